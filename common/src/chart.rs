@@ -1,0 +1,172 @@
+//! Line charts for the lessons' measurements (acne against scale, error against cost), drawn
+//! with plotters into a PNG.
+
+use std::path::Path;
+use std::sync::Once;
+
+use anyhow::{Result, anyhow};
+use image::RgbImage;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::image_io::write_png;
+
+/// DejaVu Sans (Bitstream Vera licence, `common/fonts/DejaVuSans-LICENSE.txt`), embedded so
+/// charts draw the same text on every machine.
+static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// One line on a chart.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    /// `(x, y)` points in order of x.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// How an axis maps values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    Linear,
+    /// Powers of ten; points with a value <= 0 on this axis are left out of the line.
+    Log,
+}
+
+/// A chart: a title, two labelled axes and some lines.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_axis: Axis,
+    pub y_axis: Axis,
+    pub series: Vec<Series>,
+}
+
+/// Each chart's size in pixels, side by side in the saved image.
+const PANEL: (u32, u32) = (640, 480);
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// Draws `charts` side by side and writes them to `path` as a PNG, atomically.
+pub fn save_charts(charts: &[Chart], path: &Path) -> Result<()> {
+    static REGISTER: Once = Once::new();
+    REGISTER.call_once(|| {
+        // The embedded font is known good; a failure here would show as missing text only.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+    let (width, height) = (PANEL.0 * charts.len().max(1) as u32, PANEL.1);
+    let mut pixels = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+        let panels = root.split_evenly((1, charts.len().max(1)));
+        for (chart, panel) in charts.iter().zip(&panels) {
+            draw(chart, panel)
+                .map_err(|err| anyhow!("cannot draw chart {:?}: {err}", chart.title))?;
+        }
+        root.present()
+            .map_err(|err| anyhow!("cannot draw charts: {err}"))?;
+    }
+    let image = RgbImage::from_raw(width, height, pixels)
+        .ok_or_else(|| anyhow!("chart buffer has the wrong size"))?;
+    write_png(&image, path)
+}
+
+fn draw<DB: DrawingBackend>(
+    chart: &Chart,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), Box<dyn std::error::Error + 'static>>
+where
+    DB::ErrorType: 'static,
+{
+    let map = |axis: Axis, v: f64| match axis {
+        Axis::Linear => Some(v),
+        Axis::Log if v > 0.0 => Some(v.log10()),
+        Axis::Log => None,
+    };
+    let lines: Vec<(String, Vec<(f64, f64)>)> = chart
+        .series
+        .iter()
+        .map(|s| {
+            let points = s
+                .points
+                .iter()
+                .filter_map(|&(x, y)| Some((map(chart.x_axis, x)?, map(chart.y_axis, y)?)))
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .collect();
+            (s.name.clone(), points)
+        })
+        .collect();
+    let all = lines.iter().flat_map(|(_, p)| p.iter().copied());
+    let (mut x_min, mut x_max, mut y_min, mut y_max) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for (x, y) in all {
+        x_min = x_min.min(x);
+        x_max = x_max.max(x);
+        y_min = y_min.min(y);
+        y_max = y_max.max(y);
+    }
+    if x_min > x_max {
+        (x_min, x_max, y_min, y_max) = (0.0, 1.0, 0.0, 1.0);
+    }
+    let pad = |lo: f64, hi: f64| {
+        let span = if hi > lo { hi - lo } else { 1.0 };
+        (lo - 0.05 * span, hi + 0.05 * span)
+    };
+    let (x_lo, x_hi) = pad(x_min, x_max);
+    let (y_lo, y_hi) = pad(y_min, y_max);
+
+    area.fill(&WHITE)?;
+    let mut ctx = ChartBuilder::on(area)
+        .caption(&chart.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)?;
+    let label = |axis: Axis| {
+        move |v: &f64| match axis {
+            Axis::Linear => format!("{v:.3}")
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .to_string(),
+            Axis::Log => format!("1e{v:.0}"),
+        }
+    };
+    let x_format = label(chart.x_axis);
+    let y_format = label(chart.y_axis);
+    ctx.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()?;
+    for (i, (name, points)) in lines.into_iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        ctx.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?
+            .label(name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        ctx.draw_series(
+            points
+                .into_iter()
+                .map(|p| Circle::new(p, 3, color.filled())),
+        )?;
+    }
+    ctx.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()?;
+    Ok(())
+}

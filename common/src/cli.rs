@@ -1,0 +1,243 @@
+//! The command line every lesson shares, and what a run does with it.
+
+use std::ffi::OsString;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{CommandFactory, FromArgMatches};
+use serde::Serialize;
+
+use crate::image_io::{OutputFormat, write_frame};
+use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
+use crate::render::{Frame, RenderSettings, Renderer};
+use crate::scene::Scene;
+use crate::scene_file::SceneError;
+use crate::window;
+
+/// Flags shared by every lesson.
+#[derive(clap::Args, Clone, Debug)]
+pub struct CommonArgs {
+    /// Scene file to render (TOML, see scenes/README.md) [default: the lesson's own scene]
+    #[arg(long, value_name = "PATH")]
+    pub scene: Option<PathBuf>,
+    /// Image width in pixels
+    #[arg(long, default_value_t = 960, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    /// Image height in pixels
+    #[arg(long, default_value_t = 540, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    /// Samples per pixel (stratified, fixed seed: the same image every run)
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub spp: u32,
+    /// Render threads [default: one per core]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Write the image here (.png: sRGB, 8-bit; .exr: linear radiance) and open no window
+    /// [default: out/<lesson>.png]
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Render once to a file even when a display is available
+    #[arg(long)]
+    pub no_window: bool,
+    /// Print one line of JSON on stdout when done: ray counts, time, rays per second
+    #[arg(long)]
+    pub stats: bool,
+    /// Paint pixels where a ray hit its own surface (acne) in magenta
+    #[arg(long)]
+    pub show_acne: bool,
+}
+
+/// A lesson's whole command line: the shared flags plus the lesson's switches.
+#[derive(clap::Parser, Clone, Debug)]
+pub struct Cli<L: Lesson> {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    #[command(flatten)]
+    pub lesson: L,
+}
+
+/// An error in what the user asked for (exit code 2), as opposed to a failure of the program
+/// (exit code 1).
+#[derive(Debug)]
+pub struct BadInput(pub String);
+
+impl fmt::Display for BadInput {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+/// 2 when the error is bad input (a scene file, a flag's value), 1 otherwise.
+pub fn exit_code(err: &anyhow::Error) -> u8 {
+    let bad_input = err
+        .chain()
+        .any(|cause| cause.is::<BadInput>() || cause.is::<SceneError>());
+    if bad_input { 2 } else { 1 }
+}
+
+/// The `clap` command for lesson `L`, with its name, title and keys.
+pub fn command<L: Lesson>() -> clap::Command {
+    let mut keys = String::from("Keys in the window:\n");
+    for binding in L::KEYS {
+        keys += &format!("  {:<9} {}\n", binding.label, binding.action);
+    }
+    for binding in window::COMMON_KEYS {
+        keys += &format!("  {:<9} {}\n", binding.label, binding.action);
+    }
+    Cli::<L>::command()
+        .name(L::NAME)
+        .bin_name(L::NAME)
+        .about(L::TITLE)
+        .after_help(keys)
+}
+
+/// Parses a lesson's command line (the first item is the program name).
+pub fn parse<L: Lesson, I, T>(args: I) -> Result<Cli<L>, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let matches = command::<L>().try_get_matches_from(args)?;
+    Cli::<L>::from_arg_matches(&matches)
+}
+
+/// A lesson's `main`: parse, run, and report an error on one line with the right exit code.
+pub fn main<L: Lesson>() -> ExitCode {
+    let cli = match parse::<L, _, _>(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(err) => err.exit(),
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(exit_code(&err))
+        }
+    }
+}
+
+/// Runs a lesson: in a window when there is a display and no `--out` or `--no-window`,
+/// otherwise once to a file.
+pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
+    let Cli { common, lesson } = cli;
+    let scene_path = common.scene.clone().unwrap_or_else(default_scene::<L>);
+    let scene = load_scene(&scene_path)?;
+    let out = common
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{}.png", L::NAME)));
+    OutputFormat::from_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
+    let renderer = Renderer::new(common.threads.map(|t| t as usize))?;
+    let settings = RenderSettings {
+        width: common.width,
+        height: common.height,
+        spp: common.spp,
+    };
+    let out_dir = match out.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let context = RunContext {
+        scene: &scene,
+        settings,
+        renderer: &renderer,
+        out_dir: &out_dir,
+    };
+    if let Some(result) = lesson.run_instead(&context) {
+        return result;
+    }
+
+    if common.out.is_none() && !common.no_window {
+        match window::run(lesson.clone(), &scene, settings, &renderer, &common, &out) {
+            Ok(Some((frame, lesson))) => {
+                if common.stats {
+                    print_stats(&lesson, &frame, &scene_path, &renderer);
+                }
+                return Ok(());
+            }
+            Ok(None) => {} // no display: fall through to a file
+            Err(err) => return Err(err),
+        }
+    }
+    let frame = render_lesson(&lesson, &scene, settings, &renderer);
+    write_frame(&frame, &out, common.show_acne)?;
+    eprintln!("{}: wrote {}", L::NAME, display_path(&out));
+    if common.stats {
+        print_stats(&lesson, &frame, &scene_path, &renderer);
+    }
+    Ok(())
+}
+
+/// Loads a scene, marking a failure as bad input.
+pub fn load_scene(path: &Path) -> Result<Scene> {
+    Scene::load(path)
+        .map_err(anyhow::Error::new)
+        .context("bad scene")
+}
+
+/// The `--stats` line.
+#[derive(Serialize, Debug)]
+pub struct StatsReport {
+    pub lesson: String,
+    pub switches: String,
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub spp: u32,
+    pub threads: usize,
+    pub seconds: f64,
+    pub rays: RayCounts,
+    pub self_hits: u64,
+    pub acne_pixels: usize,
+    pub nan_pixels: usize,
+    pub mrays_per_s: f64,
+}
+
+/// Rays cast, by kind.
+#[derive(Serialize, Debug)]
+pub struct RayCounts {
+    pub camera: u64,
+    pub reflection: u64,
+    pub refraction: u64,
+    pub shadow: u64,
+    pub total: u64,
+}
+
+impl StatsReport {
+    pub fn new<L: Lesson>(lesson: &L, frame: &Frame, scene: &Path, renderer: &Renderer) -> Self {
+        let s = frame.stats;
+        StatsReport {
+            lesson: L::NAME.to_string(),
+            switches: lesson.describe(),
+            scene: display_path(scene),
+            width: frame.width,
+            height: frame.height,
+            spp: (s.camera / (frame.width as u64 * frame.height as u64).max(1)) as u32,
+            threads: renderer.threads(),
+            seconds: frame.seconds,
+            rays: RayCounts {
+                camera: s.camera,
+                reflection: s.reflection,
+                refraction: s.refraction,
+                shadow: s.shadow,
+                total: s.total(),
+            },
+            self_hits: s.self_hits,
+            acne_pixels: frame.acne_pixels(),
+            nan_pixels: frame.nan_pixels(),
+            mrays_per_s: frame.mrays_per_second(),
+        }
+    }
+}
+
+fn print_stats<L: Lesson>(lesson: &L, frame: &Frame, scene: &Path, renderer: &Renderer) {
+    let report = StatsReport::new(lesson, frame, scene, renderer);
+    match serde_json::to_string(&report) {
+        Ok(line) => println!("{line}"),
+        Err(err) => eprintln!("error: cannot write the statistics: {err}"),
+    }
+}

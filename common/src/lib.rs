@@ -1,0 +1,21 @@
+//! `common`: everything the lessons share, so that each lesson's own code is only its concept.
+//!
+//! Geometry and rendering use `f32` (glam), as real-time and teaching ray tracers do, so the
+//! rounding error lesson 02 is about is real.
+
+pub mod camera;
+pub mod chart;
+pub mod cli;
+pub mod geometry;
+pub mod image_io;
+pub mod lesson;
+pub mod material;
+pub mod optics;
+pub mod ray;
+pub mod render;
+pub mod scene;
+pub mod scene_file;
+pub mod snapshot;
+pub mod window;
+
+pub use glam::Vec3;

@@ -1,0 +1,90 @@
+//! What a surface does with light. Colours are linear RGB.
+
+use glam::Vec3;
+
+/// Index into `Scene::materials`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MaterialId(pub u32);
+
+/// A surface material.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    /// Lit by the point lights (with shadow rays) plus the scene's ambient term.
+    Diffuse(Diffuse),
+    /// A perfect mirror (lesson 01).
+    Mirror(Mirror),
+}
+
+/// A matte surface, optionally checkered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diffuse {
+    /// Albedo in [0, 1] per channel.
+    pub color: Vec3,
+    pub checker: Option<Checker>,
+}
+
+/// A 3-D checkerboard: cubes of side `size`, alternating `Diffuse::color` and `color`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Checker {
+    pub color: Vec3,
+    /// Edge length of one square, in scene units; > 0.
+    pub size: f32,
+}
+
+/// A perfect mirror whose reflection is multiplied by `tint * intensity`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mirror {
+    pub tint: Vec3,
+    pub intensity: f32,
+}
+
+impl Diffuse {
+    /// The albedo at a hit's object-relative point ([`crate::geometry::Hit::local`]).
+    ///
+    /// The lattice is shifted by half a square so that a plane through its anchor point lies
+    /// in the middle of a row of cubes, not on a boundary where rounding noise would flip the
+    /// colour from pixel to pixel.
+    pub fn albedo(&self, local: Vec3) -> Vec3 {
+        match self.checker {
+            Some(checker) => {
+                let cell = (local / checker.size + 0.5).floor();
+                let parity = (cell.x + cell.y + cell.z).rem_euclid(2.0);
+                if parity < 0.5 {
+                    self.color
+                } else {
+                    checker.color
+                }
+            }
+            None => self.color,
+        }
+    }
+}
+
+impl Mirror {
+    /// What the mirror multiplies the reflected radiance by.
+    pub fn reflectance(&self) -> Vec3 {
+        self.tint * self.intensity
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checker_alternates_and_is_stable_on_its_plane() {
+        let d = Diffuse {
+            color: Vec3::ONE,
+            checker: Some(Checker {
+                color: Vec3::ZERO,
+                size: 1.0,
+            }),
+        };
+        assert_eq!(d.albedo(Vec3::new(0.1, 0.0, 0.1)), Vec3::ONE);
+        assert_eq!(d.albedo(Vec3::new(1.1, 0.0, 0.1)), Vec3::ZERO);
+        assert_eq!(d.albedo(Vec3::new(-0.9, 0.0, 0.1)), Vec3::ZERO);
+        // Rounding noise off the plane must not change the colour.
+        assert_eq!(d.albedo(Vec3::new(0.1, -1.0e-7, 0.1)), Vec3::ONE);
+        assert_eq!(d.albedo(Vec3::new(0.1, 1.0e-7, 0.1)), Vec3::ONE);
+    }
+}

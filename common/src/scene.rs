@@ -1,0 +1,190 @@
+//! A scene in memory: camera, lights, background, objects and their materials, and the
+//! brute-force ray cast over all objects (a handful of spheres and planes needs no BVH).
+
+use glam::Vec3;
+
+use crate::camera::CameraSpec;
+use crate::geometry::{Hit, ObjectId, Plane, Sphere};
+use crate::material::{Material, MaterialId};
+use crate::ray::Ray;
+use crate::render::RayStats;
+
+/// A point light. Its light does not fall off with distance: `intensity` is the radiance a
+/// white diffuse surface facing the light head-on reflects. This keeps images the same when a
+/// whole scene is scaled (lesson 02).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: Vec3,
+    pub intensity: Vec3,
+}
+
+impl PointLight {
+    /// Unit direction from `point` to the light, and the distance to it.
+    pub fn direction_from(&self, point: Vec3) -> (Vec3, f32) {
+        let to_light = self.position - point;
+        let distance = to_light.length();
+        (to_light / distance, distance)
+    }
+}
+
+/// What a ray that escapes the scene sees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Background {
+    Constant(Vec3),
+    /// Blends from `bottom` (looking straight down) to `top` (straight up) by the height of
+    /// the ray direction.
+    Gradient {
+        bottom: Vec3,
+        top: Vec3,
+    },
+}
+
+impl Background {
+    /// Radiance arriving along a ray travelling in unit direction `dir`.
+    pub fn radiance(&self, dir: Vec3) -> Vec3 {
+        match *self {
+            Background::Constant(color) => color,
+            Background::Gradient { bottom, top } => bottom.lerp(top, 0.5 * (dir.y + 1.0)),
+        }
+    }
+}
+
+/// Everything a lesson renders.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub camera: CameraSpec,
+    pub background: Background,
+    /// Radiance a white diffuse surface reflects with no light on it (a crude stand-in for
+    /// indirect light).
+    pub ambient: Vec3,
+    pub lights: Vec<PointLight>,
+    pub spheres: Vec<Sphere>,
+    pub planes: Vec<Plane>,
+    pub materials: Vec<Material>,
+    /// `materials[i]` was called `material_names[i]` in the scene file.
+    pub material_names: Vec<String>,
+}
+
+/// How close to its own surface a ray must hit the object it left for the hit to count as
+/// self-intersection, as a fraction of the sphere's radius. A real second hit of a sphere this
+/// close would need a ray within about a thousandth of a radian of grazing.
+const SELF_HIT_FRACTION: f32 = 1.0e-3;
+
+impl Scene {
+    /// The nearest hit with `0 < t < t_max`, over every object.
+    pub fn hit(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
+        let mut nearest: Option<(f32, ObjectId)> = None;
+        let mut t_max = t_max;
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            if let Some(t) = sphere.intersect(ray, 0.0, t_max) {
+                t_max = t;
+                nearest = Some((t, ObjectId::Sphere(i as u32)));
+            }
+        }
+        for (i, plane) in self.planes.iter().enumerate() {
+            if let Some(t) = plane.intersect(ray, 0.0, t_max) {
+                t_max = t;
+                nearest = Some((t, ObjectId::Plane(i as u32)));
+            }
+        }
+        let (t, object) = nearest?;
+        let point = ray.at(t);
+        Some(match object {
+            ObjectId::Sphere(i) => {
+                let sphere = &self.spheres[i as usize];
+                Hit {
+                    t,
+                    point,
+                    normal: sphere.normal_at(point),
+                    local: point - sphere.center,
+                    object,
+                    material: sphere.material,
+                }
+            }
+            ObjectId::Plane(i) => {
+                let plane = &self.planes[i as usize];
+                Hit {
+                    t,
+                    point,
+                    normal: plane.normal,
+                    local: plane.local(point),
+                    object,
+                    material: plane.material,
+                }
+            }
+        })
+    }
+
+    /// Casts `ray`: counts it in `stats` by its kind, finds the nearest hit before `t_max`, and
+    /// counts a self-intersection when the ray finds the surface it is leaving.
+    pub fn cast(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
+        stats.count(ray.kind);
+        let hit = self.hit(ray, t_max);
+        if let Some(hit) = &hit
+            && self.is_self_hit(ray, hit)
+        {
+            stats.self_hits += 1;
+        }
+        hit
+    }
+
+    /// True when `hit` is `ray` finding again, by rounding error, the surface it leaves.
+    ///
+    /// A straight ray cannot meet a plane twice, so any hit of the plane it left is spurious;
+    /// a sphere it left can only be met again a chord's length away, which is never tiny
+    /// unless the ray grazes.
+    pub fn is_self_hit(&self, ray: &Ray, hit: &Hit) -> bool {
+        if ray.from != Some(hit.object) {
+            return false;
+        }
+        match hit.object {
+            ObjectId::Plane(_) => true,
+            ObjectId::Sphere(i) => {
+                let radius = self.spheres[i as usize].radius;
+                hit.t * ray.dir.length() < SELF_HIT_FRACTION * radius
+            }
+        }
+    }
+
+    pub fn material(&self, id: MaterialId) -> &Material {
+        &self.materials[id.0 as usize]
+    }
+
+    /// The same scene with every length (camera, lights, objects, checker squares)
+    /// multiplied by `factor` about the world origin. Renders the same picture, up to
+    /// rounding, which is what lesson 02 uses to show rounding error.
+    pub fn scaled(&self, factor: f32) -> Scene {
+        let mut scene = self.clone();
+        scene.camera.position *= factor;
+        scene.camera.look_at *= factor;
+        for light in &mut scene.lights {
+            light.position *= factor;
+        }
+        for sphere in &mut scene.spheres {
+            sphere.center *= factor;
+            sphere.radius *= factor;
+        }
+        for plane in &mut scene.planes {
+            plane.point *= factor;
+        }
+        for material in &mut scene.materials {
+            if let Material::Diffuse(diffuse) = material
+                && let Some(checker) = &mut diffuse.checker
+            {
+                checker.size *= factor;
+            }
+        }
+        scene
+    }
+
+    /// Index of the first object that uses the material called `name`, if any.
+    pub fn object_with_material(&self, name: &str) -> Option<ObjectId> {
+        let index = self.material_names.iter().position(|n| n == name)? as u32;
+        let id = MaterialId(index);
+        if let Some(i) = self.spheres.iter().position(|s| s.material == id) {
+            return Some(ObjectId::Sphere(i as u32));
+        }
+        let i = self.planes.iter().position(|p| p.material == id)?;
+        Some(ObjectId::Plane(i as u32))
+    }
+}

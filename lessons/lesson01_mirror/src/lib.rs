@@ -1,0 +1,111 @@
+//! Lesson 01: a perfect mirror.
+//!
+//! A ray that hits a mirror goes on in the mirror direction `r = d − 2(d·n)n`, and whatever it
+//! finds is what the mirror shows, multiplied by the mirror's tint and intensity.
+//!
+//! This lesson starts every new ray (reflected and shadow rays) *exactly* at the hit point.
+//! That looks right on paper and is wrong in floating point: the hit point is rounded, lands
+//! just inside the surface about half the time, and the new ray hits the surface it starts
+//! on. The speckles this makes ("acne") are the subject of lesson 02.
+
+use common::Vec3;
+use common::geometry::Hit;
+use common::lesson::{Key, KeyBinding, Lesson, Toggle};
+use common::material::{Diffuse, Material};
+use common::optics::reflect;
+use common::ray::{Ray, RayKind};
+use common::render::RayStats;
+use common::scene::Scene;
+
+/// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
+/// about choosing this; here it only keeps two facing mirrors from recursing forever.
+pub const MAX_DEPTH: u32 = 8;
+
+/// The switches of lesson 01.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Mirror {
+    /// Trace reflected rays; `off` shows each mirror as its flat tint, as if nothing were
+    /// reflected in it
+    #[arg(long, value_enum, default_value_t = Toggle::On)]
+    pub reflections: Toggle,
+}
+
+impl Default for Mirror {
+    fn default() -> Self {
+        Mirror {
+            reflections: Toggle::On,
+        }
+    }
+}
+
+impl Lesson for Mirror {
+    const NAME: &'static str = "lesson01_mirror";
+    const TITLE: &'static str = "Lesson 01: perfect specular reflection, r = d - 2(d.n)n";
+    const SCENE_FILE: &'static str = "lesson01_mirror.toml";
+    const KEYS: &'static [KeyBinding] = &[KeyBinding {
+        key: Key::R,
+        label: "R",
+        action: "reflections on/off",
+    }];
+
+    fn press(&mut self, key: Key, _shift: bool) -> bool {
+        match key {
+            Key::R => self.reflections = self.reflections.flipped(),
+            _ => return false,
+        }
+        true
+    }
+
+    fn describe(&self) -> String {
+        format!("reflections {}", self.reflections)
+    }
+
+    fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
+            return scene.background.radiance(ray.dir);
+        };
+        match scene.material(hit.material) {
+            Material::Diffuse(diffuse) => shade_diffuse(scene, ray, &hit, diffuse, stats),
+            Material::Mirror(mirror) => {
+                if !self.reflections.is_on() {
+                    return mirror.reflectance();
+                }
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                let direction = reflect(ray.dir, hit.normal);
+                // Starts exactly on the surface: this is the mistake lesson 02 fixes.
+                let origin = hit.point;
+                let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+                mirror.reflectance() * self.trace(scene, &reflected, stats)
+            }
+        }
+    }
+}
+
+/// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
+fn shade_diffuse(
+    scene: &Scene,
+    ray: &Ray,
+    hit: &Hit,
+    diffuse: &Diffuse,
+    stats: &mut RayStats,
+) -> Vec3 {
+    let albedo = diffuse.albedo(hit.local);
+    let normal = hit.facing_normal(ray.dir);
+    let mut radiance = albedo * scene.ambient;
+    for light in &scene.lights {
+        let (to_light, distance) = light.direction_from(hit.point);
+        let cosine = normal.dot(to_light);
+        if cosine <= 0.0 {
+            continue;
+        }
+        // Starts exactly on the surface too: the floor shadows itself in speckles.
+        let origin = hit.point;
+        let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
+        if scene.cast(&shadow, distance, stats).is_none() {
+            radiance += albedo * light.intensity * cosine;
+        }
+    }
+    radiance
+}

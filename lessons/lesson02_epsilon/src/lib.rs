@@ -1,0 +1,273 @@
+//! Lesson 02: self-intersection "acne", and its fix.
+//!
+//! Lesson 01 started every new ray exactly at the hit point; rounding put about half of those
+//! points just inside the surface, and the new ray hit the surface it was leaving. The fix:
+//! move the new ray's origin a little along the normal, to the side the new ray leaves
+//! towards.
+//!
+//! How far? A fixed `epsilon` works at one scene scale only: the rounding error of a hit
+//! point grows with its coordinates, so `--scale 1e4` brings the acne back, while at small
+//! scales the same epsilon is larger than the scene's details and shadows detach from what
+//! casts them. `--offset scaled` moves the origin by an amount that grows with the hit
+//! point's coordinates, and holds at every scale. `--sweep` measures both.
+
+mod sweep;
+
+use std::borrow::Cow;
+
+use common::Vec3;
+use common::geometry::Hit;
+use common::lesson::{Key, KeyBinding, Lesson, RunContext, Toggle};
+use common::material::{Diffuse, Material};
+use common::optics::reflect;
+use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
+use common::render::RayStats;
+use common::scene::Scene;
+
+pub use sweep::{SweepRow, run_sweep, sweep};
+
+/// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
+/// about choosing this; here it only keeps two facing mirrors from recursing forever.
+pub const MAX_DEPTH: u32 = 8;
+
+/// How a new ray's origin is moved off the surface.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Offset {
+    /// By `--epsilon` scene units along the normal.
+    Fixed,
+    /// By a distance proportional to the size of the numbers the hit point was computed
+    /// from: holds at every scale.
+    Scaled,
+    /// Wächter and Binder's published offset, a number of units in the last place per
+    /// coordinate: fails where a coordinate is near zero but was computed from large numbers.
+    Ulps,
+}
+
+impl std::fmt::Display for Offset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Offset::Fixed => "fixed",
+            Offset::Scaled => "scaled",
+            Offset::Ulps => "ulps",
+        })
+    }
+}
+
+/// The switches of lesson 02.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Epsilon {
+    /// Trace reflected rays; `off` shows each mirror as its flat tint
+    #[arg(long, value_enum, default_value_t = Toggle::On)]
+    pub reflections: Toggle,
+    /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene units;
+    /// 0 brings the acne back
+    #[arg(long, default_value_t = 1.0e-3, value_parser = non_negative)]
+    pub epsilon: f32,
+    /// `fixed`: move the origin by epsilon; `scaled`: by an amount relative to the size of
+    /// the hit point's coordinates; `ulps`: Wächter and Binder's per-coordinate steps
+    #[arg(long, value_enum, default_value_t = Offset::Fixed)]
+    pub offset: Offset,
+    /// Multiply the whole scene (camera and lights included) by this factor
+    #[arg(long, default_value_t = 1.0, value_parser = scale_factor)]
+    pub scale: f32,
+    /// Instead of one render, sweep epsilon and scale: print a table and chart it
+    /// (out/lesson02_epsilon_sweep.png)
+    #[arg(long)]
+    pub sweep: bool,
+}
+
+impl Default for Epsilon {
+    fn default() -> Self {
+        Epsilon {
+            reflections: Toggle::On,
+            epsilon: 1.0e-3,
+            offset: Offset::Fixed,
+            scale: 1.0,
+            sweep: false,
+        }
+    }
+}
+
+fn non_negative(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if v >= 0.0 && v.is_finite() => Ok(v),
+        _ => Err(format!("expected a finite number >= 0, found {text:?}")),
+    }
+}
+
+fn scale_factor(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if (1.0e-6..=1.0e6).contains(&v) => Ok(v),
+        _ => Err(format!("expected a number in [1e-6, 1e6], found {text:?}")),
+    }
+}
+
+/// The epsilons the `E` key steps through, smallest first; after the largest comes 0.
+const EPSILON_STEPS: [f32; 7] = [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2, 1.0e-1, 0.0];
+
+impl Lesson for Epsilon {
+    const NAME: &'static str = "lesson02_epsilon";
+    const TITLE: &'static str =
+        "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
+    const SCENE_FILE: &'static str = "lesson02_epsilon.toml";
+    const KEYS: &'static [KeyBinding] = &[
+        KeyBinding {
+            key: Key::E,
+            label: "E",
+            action: "epsilon x10 (after 0.1 comes 0; Shift+E: /10)",
+        },
+        KeyBinding {
+            key: Key::O,
+            label: "O",
+            action: "offset fixed/scaled/ulps",
+        },
+        KeyBinding {
+            key: Key::S,
+            label: "S",
+            action: "scene scale x10 (Shift+S: /10)",
+        },
+        KeyBinding {
+            key: Key::R,
+            label: "R",
+            action: "reflections on/off",
+        },
+    ];
+
+    fn press(&mut self, key: Key, shift: bool) -> bool {
+        match key {
+            Key::E => self.epsilon = step_epsilon(self.epsilon, shift),
+            Key::O => {
+                self.offset = match self.offset {
+                    Offset::Fixed => Offset::Scaled,
+                    Offset::Scaled => Offset::Ulps,
+                    Offset::Ulps => Offset::Fixed,
+                }
+            }
+            Key::S if shift => self.scale = (self.scale / 10.0).max(1.0e-6),
+            Key::S => self.scale = (self.scale * 10.0).min(1.0e6),
+            Key::R => self.reflections = self.reflections.flipped(),
+            _ => return false,
+        }
+        true
+    }
+
+    fn describe(&self) -> String {
+        let offset = match self.offset {
+            Offset::Fixed => format!("offset fixed, epsilon {:e}", self.epsilon),
+            other => format!("offset {other}"),
+        };
+        format!(
+            "{offset}, scale {:e}, reflections {}",
+            self.scale, self.reflections
+        )
+    }
+
+    fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
+        if self.scale == 1.0 {
+            Cow::Borrowed(scene)
+        } else {
+            Cow::Owned(scene.scaled(self.scale))
+        }
+    }
+
+    fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
+            return scene.background.radiance(ray.dir);
+        };
+        match scene.material(hit.material) {
+            Material::Diffuse(diffuse) => self.shade_diffuse(scene, ray, &hit, diffuse, stats),
+            Material::Mirror(mirror) => {
+                if !self.reflections.is_on() {
+                    return mirror.reflectance();
+                }
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                let direction = reflect(ray.dir, hit.normal);
+                let origin = self.offset_origin(ray, &hit, direction);
+                let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+                mirror.reflectance() * self.trace(scene, &reflected, stats)
+            }
+        }
+    }
+
+    fn run_instead(&self, context: &RunContext<'_>) -> Option<anyhow::Result<()>> {
+        self.sweep.then(|| run_sweep(context))
+    }
+}
+
+impl Epsilon {
+    /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
+    /// on the side it travels into.
+    fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
+        match self.offset {
+            Offset::Fixed => offset_fixed(hit.point, hit.normal, direction, self.epsilon),
+            Offset::Scaled => offset_scaled(hit.point, hit.normal, direction, ray.origin),
+            Offset::Ulps => offset_ulps(hit.point, hit.normal, direction),
+        }
+    }
+
+    /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
+    fn shade_diffuse(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        diffuse: &Diffuse,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        let albedo = diffuse.albedo(hit.local);
+        let normal = hit.facing_normal(ray.dir);
+        let mut radiance = albedo * scene.ambient;
+        for light in &scene.lights {
+            let (to_light, distance) = light.direction_from(hit.point);
+            let cosine = normal.dot(to_light);
+            if cosine <= 0.0 {
+                continue;
+            }
+            let origin = self.offset_origin(ray, hit, to_light);
+            let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
+            if scene.cast(&shadow, distance, stats).is_none() {
+                radiance += albedo * light.intensity * cosine;
+            }
+        }
+        radiance
+    }
+}
+
+/// The next epsilon up (or down, with Shift) in [`EPSILON_STEPS`], wrapping around.
+fn step_epsilon(epsilon: f32, down: bool) -> f32 {
+    let n = EPSILON_STEPS.len();
+    // The step nearest the current value (by ratio; 0 is its own step).
+    let current = EPSILON_STEPS
+        .iter()
+        .position(|&e| e == epsilon)
+        .or_else(|| {
+            (epsilon > 0.0).then(|| {
+                let log = epsilon.log10().round();
+                ((log + 6.0).clamp(0.0, 5.0)) as usize
+            })
+        })
+        .unwrap_or(n - 1);
+    let next = if down {
+        (current + n - 1) % n
+    } else {
+        (current + 1) % n
+    };
+    EPSILON_STEPS[next]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn epsilon_key_steps_by_ten_and_wraps_through_zero() {
+        assert_eq!(step_epsilon(1.0e-3, false), 1.0e-2);
+        assert_eq!(step_epsilon(1.0e-1, false), 0.0);
+        assert_eq!(step_epsilon(0.0, false), 1.0e-6);
+        assert_eq!(step_epsilon(1.0e-6, true), 0.0);
+        assert_eq!(step_epsilon(0.0, true), 1.0e-1);
+        assert_eq!(step_epsilon(3.0e-3, false), 1.0e-2);
+    }
+}
