@@ -3,7 +3,7 @@
 //!
 //! Set `UPDATE_SNAPSHOTS=1` to write the references anew instead of comparing.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use image::{Rgb, RgbImage};
 
@@ -122,15 +122,35 @@ pub fn failure_dir(name: &str) -> PathBuf {
 /// says where they are.
 pub fn check(name: &str, actual: &RgbImage, tolerance: Tolerance) -> Result<(), String> {
     let reference = reference_dir().join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1") {
-        write_png(actual, &reference).map_err(|err| format!("{err:#}"))?;
+    let bless = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1");
+    check_files(
+        name,
+        actual,
+        tolerance,
+        &reference,
+        &failure_dir(name),
+        bless,
+    )
+}
+
+/// [`check`] with the reference file and the failure folder named: `bless` writes `actual` as
+/// the reference instead of comparing.
+pub fn check_files(
+    name: &str,
+    actual: &RgbImage,
+    tolerance: Tolerance,
+    reference: &Path,
+    failures: &Path,
+    bless: bool,
+) -> Result<(), String> {
+    if bless {
+        write_png(actual, reference).map_err(|err| format!("{err:#}"))?;
         eprintln!(
             "snapshot {name}: wrote a new reference {}",
             reference.display()
         );
         return Ok(());
     }
-    let failures = failure_dir(name);
     let keep = |what: &str, image: &RgbImage| -> String {
         let path = failures.join(what);
         match write_png(image, &path) {
@@ -138,7 +158,7 @@ pub fn check(name: &str, actual: &RgbImage, tolerance: Tolerance) -> Result<(), 
             Err(err) => format!("(could not write {}: {err:#})", path.display()),
         }
     };
-    let expected = match image::open(&reference) {
+    let expected = match image::open(reference) {
         Ok(image) => image.to_rgb8(),
         Err(err) => {
             let actual_path = keep("actual.png", actual);

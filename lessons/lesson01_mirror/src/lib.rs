@@ -23,22 +23,22 @@ pub const MAX_DEPTH: u32 = 8;
 
 /// The switches of lesson 01.
 #[derive(clap::Args, Clone, Debug)]
-pub struct Mirror {
+pub struct Switches {
     /// Trace reflected rays; `off` shows each mirror as its flat tint, as if nothing were
     /// reflected in it
     #[arg(long, value_enum, default_value_t = Toggle::On)]
     pub reflections: Toggle,
 }
 
-impl Default for Mirror {
+impl Default for Switches {
     fn default() -> Self {
-        Mirror {
+        Switches {
             reflections: Toggle::On,
         }
     }
 }
 
-impl Lesson for Mirror {
+impl Lesson for Switches {
     const NAME: &'static str = "lesson01_mirror";
     const TITLE: &'static str = "Lesson 01: perfect specular reflection, r = d - 2(d.n)n";
     const SCENE_FILE: &'static str = "lesson01_mirror.toml";
@@ -65,7 +65,7 @@ impl Lesson for Mirror {
             return scene.background.radiance(ray.dir);
         };
         match scene.material(hit.material) {
-            Material::Diffuse(diffuse) => shade_diffuse(scene, ray, &hit, diffuse, stats),
+            Material::Diffuse(diffuse) => self.shade_diffuse(scene, ray, &hit, diffuse, stats),
             Material::Mirror(mirror) => {
                 if !self.reflections.is_on() {
                     return mirror.reflectance();
@@ -74,8 +74,7 @@ impl Lesson for Mirror {
                     return Vec3::ZERO;
                 }
                 let direction = reflect(ray.dir, hit.normal);
-                // Starts exactly on the surface: this is the mistake lesson 02 fixes.
-                let origin = hit.point;
+                let origin = self.offset_origin(ray, &hit, direction);
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
                 mirror.reflectance() * self.trace(scene, &reflected, stats)
             }
@@ -83,29 +82,38 @@ impl Lesson for Mirror {
     }
 }
 
-/// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
-fn shade_diffuse(
-    scene: &Scene,
-    ray: &Ray,
-    hit: &Hit,
-    diffuse: &Diffuse,
-    stats: &mut RayStats,
-) -> Vec3 {
-    let albedo = diffuse.albedo(hit.local);
-    let normal = hit.facing_normal(ray.dir);
-    let mut radiance = albedo * scene.ambient;
-    for light in &scene.lights {
-        let (to_light, distance) = light.direction_from(hit.point);
-        let cosine = normal.dot(to_light);
-        if cosine <= 0.0 {
-            continue;
-        }
-        // Starts exactly on the surface too: the floor shadows itself in speckles.
-        let origin = hit.point;
-        let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
-        if scene.cast(&shadow, distance, stats).is_none() {
-            radiance += albedo * light.intensity * cosine;
-        }
+impl Switches {
+    /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: exactly at the
+    /// hit point. This is the mistake lesson 02 fixes: the rounded hit point lies just inside
+    /// the surface about half the time, and the new ray finds the surface it leaves.
+    fn offset_origin(&self, _ray: &Ray, hit: &Hit, _direction: Vec3) -> Vec3 {
+        hit.point
     }
-    radiance
+
+    /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
+    fn shade_diffuse(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        diffuse: &Diffuse,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        let albedo = diffuse.albedo(hit.local);
+        let normal = hit.facing_normal(ray.dir);
+        let mut radiance = albedo * scene.ambient;
+        for light in &scene.lights {
+            let (to_light, distance) = light.direction_from(hit.point);
+            let cosine = normal.dot(to_light);
+            if cosine <= 0.0 {
+                continue;
+            }
+            let origin = self.offset_origin(ray, hit, to_light);
+            let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
+            if scene.cast(&shadow, distance, stats).is_none() {
+                radiance += albedo * light.intensity * cosine;
+            }
+        }
+        radiance
+    }
 }

@@ -55,7 +55,7 @@ impl std::fmt::Display for Offset {
 
 /// The switches of lesson 02.
 #[derive(clap::Args, Clone, Debug)]
-pub struct Epsilon {
+pub struct Switches {
     /// Trace reflected rays; `off` shows each mirror as its flat tint
     #[arg(long, value_enum, default_value_t = Toggle::On)]
     pub reflections: Toggle,
@@ -76,9 +76,9 @@ pub struct Epsilon {
     pub sweep: bool,
 }
 
-impl Default for Epsilon {
+impl Default for Switches {
     fn default() -> Self {
-        Epsilon {
+        Switches {
             reflections: Toggle::On,
             epsilon: 1.0e-3,
             offset: Offset::Fixed,
@@ -105,7 +105,7 @@ fn scale_factor(text: &str) -> Result<f32, String> {
 /// The epsilons the `E` key steps through, smallest first; after the largest comes 0.
 const EPSILON_STEPS: [f32; 7] = [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2, 1.0e-1, 0.0];
 
-impl Lesson for Epsilon {
+impl Lesson for Switches {
     const NAME: &'static str = "lesson02_epsilon";
     const TITLE: &'static str =
         "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
@@ -196,7 +196,7 @@ impl Lesson for Epsilon {
     }
 }
 
-impl Epsilon {
+impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
     /// on the side it travels into.
     fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {

@@ -15,7 +15,7 @@ use common::render::{RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
 
-use crate::{Epsilon, Offset};
+use crate::{Offset, Switches};
 
 /// The scene scales swept, a decade apart.
 pub const SCALES: [f32; 10] = [
@@ -45,20 +45,20 @@ pub struct SweepRow {
 }
 
 /// The methods swept, as lesson-02 switches.
-pub fn methods() -> Vec<Epsilon> {
-    let fixed = EPSILONS.iter().map(|&epsilon| Epsilon {
+pub fn methods() -> Vec<Switches> {
+    let fixed = EPSILONS.iter().map(|&epsilon| Switches {
         epsilon,
         offset: Offset::Fixed,
-        ..Epsilon::default()
+        ..Switches::default()
     });
-    let others = [Offset::Ulps, Offset::Scaled].map(|offset| Epsilon {
+    let others = [Offset::Ulps, Offset::Scaled].map(|offset| Switches {
         offset,
-        ..Epsilon::default()
+        ..Switches::default()
     });
     fixed.chain(others).collect()
 }
 
-fn method_name(lesson: &Epsilon) -> String {
+fn method_name(lesson: &Switches) -> String {
     match lesson.offset {
         Offset::Fixed if lesson.epsilon == 0.0 => "fixed 0".to_string(),
         Offset::Fixed => format!("fixed {:e}", lesson.epsilon),
@@ -73,9 +73,9 @@ pub fn sweep(
     renderer: &Renderer,
     scales: &[f32],
 ) -> Vec<SweepRow> {
-    let reference_switches = Epsilon {
+    let reference_switches = Switches {
         offset: Offset::Scaled,
-        ..Epsilon::default()
+        ..Switches::default()
     };
     let reference = to_rgb8(
         &render_lesson(&reference_switches, scene, settings, renderer),
@@ -85,7 +85,7 @@ pub fn sweep(
     let mut rows = Vec::new();
     for method in methods() {
         for &scale in scales {
-            let lesson = Epsilon {
+            let lesson = Switches {
                 scale,
                 ..method.clone()
             };
@@ -110,7 +110,7 @@ pub fn sweep(
 /// How far `lesson` moves a new ray's origin at the top of the scene's first sphere (or at
 /// the camera's target, with no sphere), for a ray from the camera, relative to the scene
 /// scale.
-fn displacement(scene: &Scene, lesson: &Epsilon) -> f64 {
+fn displacement(scene: &Scene, lesson: &Switches) -> f64 {
     let point = match scene.spheres.first() {
         Some(sphere) => sphere.center + sphere.radius * Vec3::Y,
         None => scene.camera.look_at,
@@ -141,9 +141,11 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
             row.displacement
         );
     }
-    let chart_path = context.out_dir.join(format!("{}_sweep.png", Epsilon::NAME));
+    let chart_path = context
+        .out_dir
+        .join(format!("{}_sweep.png", Switches::NAME));
     save_charts(&charts(&rows), &chart_path)?;
-    eprintln!("{}: wrote {}", Epsilon::NAME, display_path(&chart_path));
+    eprintln!("{}: wrote {}", Switches::NAME, display_path(&chart_path));
     Ok(())
 }
 
