@@ -1,0 +1,260 @@
+//! The shared command line: flags, output files, `--stats`, exit codes.
+
+use std::path::{Path, PathBuf};
+
+use common::cli::{Cli, StatsReport, command, exit_code, parse, run};
+use common::lesson::{Lesson, default_scene, render_lesson};
+use common::render::{RenderSettings, Renderer};
+use lesson01_mirror::Switches as Mirror;
+use lesson02_epsilon::{Offset, Switches as Epsilon};
+
+/// A fresh, empty folder for one test's files.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-cli-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn cli<L: Lesson>(args: &[&str]) -> Cli<L> {
+    let mut argv = vec![L::NAME];
+    argv.extend_from_slice(args);
+    parse::<L, _, _>(argv).unwrap_or_else(|err| panic!("{args:?}: {err}"))
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn out_writes_a_png_of_the_requested_size_and_nothing_else() {
+    let dir = scratch("png");
+    let out = dir.join("shot.png");
+    let out_arg = out.to_str().unwrap();
+    run(cli::<Mirror>(&[
+        "--width", "64", "--height", "36", "--out", out_arg,
+    ]))
+    .unwrap();
+    let image = image::open(&out).unwrap();
+    assert_eq!((image.width(), image.height()), (64, 36));
+    assert_eq!(files_in(&dir), ["shot.png"], "no temporary file is left");
+}
+
+#[test]
+fn exr_output_holds_the_linear_unclamped_radiance() {
+    let dir = scratch("exr");
+    let out = dir.join("shot.exr");
+    let args = [
+        "--width",
+        "40",
+        "--height",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    run(cli::<Mirror>(&args)).unwrap();
+    let exr = image::open(&out).unwrap().to_rgb32f();
+
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let settings = RenderSettings {
+        width: 40,
+        height: 20,
+        spp: 1,
+    };
+    let frame = render_lesson(
+        &Mirror::default(),
+        &scene,
+        settings,
+        &Renderer::new(None).unwrap(),
+    );
+    for (pixel, expected) in exr.pixels().zip(&frame.pixels) {
+        assert_eq!(pixel.0, expected.to_array());
+    }
+}
+
+#[test]
+fn a_bad_scene_is_exit_code_2_and_leaves_no_file() {
+    let dir = scratch("bad-scene");
+    let scene = dir.join("broken.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 1, 5]\nlook_at = [0, 1, 0]\nvfov = 0\n",
+    )
+    .unwrap();
+    let out = dir.join("never.png");
+    let err = run(cli::<Mirror>(&[
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]))
+    .unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    let message = format!("{err:#}");
+    assert!(message.contains("broken.toml:4:8"), "{message}");
+    assert!(message.contains("vfov must be in (0, 180)"), "{message}");
+    assert_eq!(files_in(&dir), ["broken.toml"]);
+}
+
+#[test]
+fn a_missing_scene_file_is_exit_code_2() {
+    let err = run(cli::<Mirror>(&["--scene", "no/such.toml", "--no-window"])).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    assert!(format!("{err:#}").contains("no/such.toml: cannot read the scene file"));
+}
+
+#[test]
+fn an_unsupported_output_type_is_exit_code_2_and_writes_nothing() {
+    let dir = scratch("jpg");
+    let out = dir.join("shot.jpg");
+    let err = run(cli::<Mirror>(&["--out", out.to_str().unwrap()])).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    assert!(format!("{err:#}").contains(".png or .exr"));
+    assert!(files_in(&dir).is_empty());
+}
+
+#[test]
+fn an_unwritable_output_is_an_internal_error_not_bad_input() {
+    let dir = scratch("unwritable");
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, "not a folder").unwrap();
+    let out = blocker.join("shot.png");
+    let err = run(cli::<Mirror>(&[
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]))
+    .unwrap_err();
+    assert_eq!(exit_code(&err), 1);
+}
+
+#[test]
+fn flag_values_out_of_range_are_usage_errors_with_exit_code_2() {
+    for args in [
+        vec!["--width", "0"],
+        vec!["--spp", "0"],
+        vec!["--threads", "0"],
+        vec!["--height", "tall"],
+        vec!["--reflections", "maybe"],
+        vec!["--no-such-flag"],
+    ] {
+        let mut argv = vec!["lesson01_mirror"];
+        argv.extend(&args);
+        let err = parse::<Mirror, _, _>(argv).unwrap_err();
+        assert_eq!(err.exit_code(), 2, "{args:?}");
+    }
+    for args in [
+        vec!["--epsilon", "-1"],
+        vec!["--scale", "0"],
+        vec!["--offset", "big"],
+    ] {
+        let mut argv = vec!["lesson02_epsilon"];
+        argv.extend(&args);
+        let err = parse::<Epsilon, _, _>(argv).unwrap_err();
+        assert_eq!(err.exit_code(), 2, "{args:?}");
+    }
+}
+
+#[test]
+fn lesson_switches_parse() {
+    let c = cli::<Epsilon>(&["--epsilon", "0", "--offset", "scaled", "--scale", "1e4"]);
+    assert_eq!(c.lesson.epsilon, 0.0);
+    assert_eq!(c.lesson.offset, Offset::Scaled);
+    assert_eq!(c.lesson.scale, 1.0e4);
+    let c = cli::<Mirror>(&["--reflections", "off", "--spp", "4", "--threads", "1"]);
+    assert!(!c.lesson.reflections.is_on());
+    assert_eq!((c.common.spp, c.common.threads), (4, Some(1)));
+}
+
+#[test]
+fn help_lists_the_flags_and_the_keys() {
+    let help = command::<Epsilon>().render_long_help().to_string();
+    for flag in [
+        "--scene",
+        "--width",
+        "--height",
+        "--spp",
+        "--threads",
+        "--out",
+        "--no-window",
+        "--stats",
+        "--epsilon",
+        "--offset",
+        "--scale",
+        "--sweep",
+    ] {
+        assert!(help.contains(flag), "{flag} missing from --help");
+    }
+    for key in Epsilon::KEYS.iter().chain(common::window::COMMON_KEYS) {
+        assert!(
+            help.contains(key.action),
+            "key {} missing from --help",
+            key.label
+        );
+    }
+}
+
+#[test]
+fn stats_report_has_the_documented_fields() {
+    let scene_path = default_scene::<Epsilon>();
+    let scene = common::cli::load_scene(&scene_path).unwrap();
+    let lesson = Epsilon {
+        scale: 1.0e4,
+        ..Default::default()
+    };
+    let settings = RenderSettings {
+        width: 48,
+        height: 27,
+        spp: 2,
+    };
+    let renderer = Renderer::new(Some(2)).unwrap();
+    let frame = render_lesson(&lesson, &scene, settings, &renderer);
+    let report = StatsReport::new(&lesson, &frame, &scene_path, &renderer);
+    let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["lesson"], "lesson02_epsilon");
+    assert_eq!(json["width"], 48);
+    assert_eq!(json["height"], 27);
+    assert_eq!(json["spp"], 2);
+    assert_eq!(json["threads"], 2);
+    assert_eq!(json["rays"]["camera"], 48 * 27 * 2);
+    let rays = &json["rays"];
+    let sum: u64 = ["camera", "reflection", "refraction", "shadow"]
+        .iter()
+        .map(|k| rays[k].as_u64().unwrap())
+        .sum();
+    assert_eq!(rays["total"].as_u64().unwrap(), sum);
+    assert!(json["seconds"].as_f64().unwrap() > 0.0);
+    assert!(json["mrays_per_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(json["nan_pixels"], 0);
+    assert!(
+        json["acne_pixels"].as_u64().unwrap() > 0,
+        "fixed epsilon at 1e4 has acne"
+    );
+    assert!(json["switches"].as_str().unwrap().contains("scale 1e4"));
+}
+
+#[test]
+fn sweep_writes_its_chart_next_to_the_output() {
+    let dir = scratch("sweep");
+    let out = dir.join("image.png");
+    let args = [
+        "--sweep",
+        "--width",
+        "32",
+        "--height",
+        "18",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    run(cli::<Epsilon>(&args)).unwrap();
+    let chart = image::open(dir.join("lesson02_epsilon_sweep.png")).unwrap();
+    assert!(chart.width() > chart.height());
+}

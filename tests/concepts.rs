@@ -1,0 +1,269 @@
+//! Tests of what each lesson teaches, measured on its renders rather than compared as
+//! pictures: lesson 01 shows acne and tinted reflections; lesson 02's offsets remove the acne
+//! at the scales where they should, and fail where they should.
+
+use common::Vec3;
+use common::geometry::ObjectId;
+use common::image_io::to_rgb8;
+use common::lesson::{Lesson, Toggle, default_scene, render_lesson};
+use common::optics::reflect;
+use common::render::{Frame, RenderSettings, Renderer};
+use common::scene::Scene;
+use common::snapshot::compare;
+use lesson01_mirror::Switches as Mirror;
+use lesson02_epsilon::{Offset, Switches as Epsilon, sweep};
+
+const SMALL: RenderSettings = RenderSettings {
+    width: 160,
+    height: 90,
+    spp: 1,
+};
+
+fn scene_of<L: Lesson>() -> Scene {
+    common::cli::load_scene(&default_scene::<L>()).unwrap()
+}
+
+fn render<L: Lesson>(lesson: &L, scene: &Scene, settings: RenderSettings) -> Frame {
+    render_lesson(lesson, scene, settings, &Renderer::new(None).unwrap())
+}
+
+/// Which pixels' camera rays first hit `object`.
+fn pixels_showing(scene: &Scene, object: ObjectId, settings: RenderSettings) -> Vec<bool> {
+    let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
+    let mut mask = Vec::new();
+    for y in 0..settings.height {
+        for x in 0..settings.width {
+            let u = (x as f32 + 0.5) / settings.width as f32;
+            let v = (y as f32 + 0.5) / settings.height as f32;
+            let hit = scene.hit(&camera.ray(u, v), f32::INFINITY);
+            mask.push(hit.is_some_and(|h| h.object == object));
+        }
+    }
+    mask
+}
+
+#[test]
+fn lesson01_mirror_sphere_has_acne() {
+    let scene = scene_of::<Mirror>();
+    let frame = render(&Mirror::default(), &scene, SMALL);
+    let mirror = scene.object_with_material("chrome").unwrap();
+    let on_mirror = pixels_showing(&scene, mirror, SMALL);
+    let mirror_pixels = on_mirror.iter().filter(|&&m| m).count();
+    let acne_on_mirror = on_mirror
+        .iter()
+        .zip(&frame.acne)
+        .filter(|(m, a)| **m && **a)
+        .count();
+    assert!(
+        mirror_pixels > 1000,
+        "the mirror fills {mirror_pixels} pixels"
+    );
+    let fraction = acne_on_mirror as f64 / mirror_pixels as f64;
+    // Rounding puts roughly half the reflected rays' origins inside the sphere.
+    assert!(
+        fraction > 0.2,
+        "only {:.1}% of mirror pixels have acne",
+        100.0 * fraction
+    );
+    assert!(frame.stats.self_hits > 0);
+}
+
+#[test]
+fn lesson01_reflections_off_casts_no_reflected_rays() {
+    let scene = scene_of::<Mirror>();
+    let on = render(&Mirror::default(), &scene, SMALL);
+    let off = render(
+        &Mirror {
+            reflections: Toggle::Off,
+        },
+        &scene,
+        SMALL,
+    );
+    assert!(on.stats.reflection > 0);
+    assert_eq!(off.stats.reflection, 0);
+    assert_eq!(on.stats.camera, off.stats.camera);
+}
+
+/// A tinted, dimmed mirror floor under a gradient sky: every pixel must be exactly the sky in
+/// the mirror direction times tint times intensity.
+#[test]
+fn lesson01_reflection_is_tinted_and_scaled() {
+    let source = r#"
+        [camera]
+        position = [0.0, 2.0, 0.0]
+        look_at  = [0.0, 0.0, -3.0]
+        vfov     = 60.0
+        [background]
+        kind   = "gradient"
+        bottom = [0.0, 0.0, 0.0]
+        top    = [1.0, 1.0, 1.0]
+        [[plane]]
+        point    = [0.0, 0.0, 0.0]
+        normal   = [0.0, 1.0, 0.0]
+        material = "mirror"
+        [materials.mirror]
+        kind      = "mirror"
+        tint      = [1.0, 0.5, 0.25]
+        intensity = 0.8
+    "#;
+    let scene = Scene::from_toml(source, "tinted.toml").unwrap();
+    let settings = RenderSettings {
+        width: 32,
+        height: 18,
+        spp: 1,
+    };
+    let frame = render(&Mirror::default(), &scene, settings);
+    let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
+    let mut mirrored = 0;
+    for y in 0..settings.height {
+        for x in 0..settings.width {
+            let ray = camera.ray(
+                (x as f32 + 0.5) / settings.width as f32,
+                (y as f32 + 0.5) / settings.height as f32,
+            );
+            let pixel = frame.pixels[(y * settings.width + x) as usize];
+            let expected = if ray.dir.y < 0.0 {
+                mirrored += 1;
+                let sky = scene.background.radiance(reflect(ray.dir, Vec3::Y));
+                Vec3::new(1.0, 0.5, 0.25) * 0.8 * sky
+            } else {
+                scene.background.radiance(ray.dir)
+            };
+            assert!(
+                (pixel - expected).abs().max_element() < 1e-3,
+                "pixel ({x}, {y}): {pixel} != {expected}"
+            );
+        }
+    }
+    assert!(mirrored > 100);
+}
+
+#[test]
+fn lesson02_with_zero_epsilon_is_exactly_lesson01() {
+    let scene = scene_of::<Mirror>();
+    let lesson01 = render(&Mirror::default(), &scene, SMALL);
+    let zero = Epsilon {
+        epsilon: 0.0,
+        ..Default::default()
+    };
+    let lesson02 = render(&zero, &scene, SMALL);
+    assert_eq!(lesson01.pixels, lesson02.pixels);
+    assert_eq!(lesson01.acne, lesson02.acne);
+}
+
+#[test]
+fn lesson02_default_has_no_acne() {
+    let scene = scene_of::<Epsilon>();
+    let frame = render(&Epsilon::default(), &scene, SMALL);
+    assert_eq!(frame.acne_pixels(), 0);
+    assert_eq!(frame.stats.self_hits, 0);
+}
+
+#[test]
+fn lesson02_scaled_offset_has_no_acne_at_any_scale() {
+    let scene = scene_of::<Epsilon>();
+    for scale in [
+        1.0e-4, 1.0e-2, 1.0e-1, 1.0, 1.0e1, 1.0e2, 1.0e3, 1.0e4, 1.0e5,
+    ] {
+        let lesson = Epsilon {
+            offset: Offset::Scaled,
+            scale,
+            ..Default::default()
+        };
+        let frame = render(&lesson, &scene, SMALL);
+        assert_eq!(frame.acne_pixels(), 0, "acne at scale {scale:e}");
+    }
+}
+
+#[test]
+fn lesson02_scaled_offset_renders_the_same_picture_at_every_scale() {
+    let scene = scene_of::<Epsilon>();
+    let picture = |scale: f32| {
+        let lesson = Epsilon {
+            offset: Offset::Scaled,
+            scale,
+            ..Default::default()
+        };
+        to_rgb8(&render(&lesson, &scene, SMALL), false)
+    };
+    let reference = picture(1.0);
+    for scale in [1.0e-3, 1.0e3, 1.0e5] {
+        let c = compare(&picture(scale), &reference, 8).unwrap();
+        assert!(
+            c.differing_fraction() < 0.002,
+            "at scale {scale:e}, {} pixels differ",
+            c.differing_pixels
+        );
+    }
+}
+
+/// The sweep behind lesson 02's chart, checked at the scales the lesson text discusses.
+#[test]
+fn lesson02_fixed_epsilon_fails_at_large_and_small_scales() {
+    let scene = scene_of::<Epsilon>();
+    let renderer = Renderer::new(None).unwrap();
+    let rows = sweep(&scene, SMALL, &renderer, &[1.0e-2, 1.0, 1.0e4]);
+    let row = |method: &str, scale: f32| {
+        rows.iter()
+            .find(|r| r.method == method && r.scale == scale)
+            .unwrap_or_else(|| panic!("no row for {method} at {scale}"))
+    };
+    // The lecture's fix works at the scale it was tuned for ...
+    assert_eq!(row("fixed 1e-3", 1.0).acne, 0.0);
+    assert!(row("fixed 1e-3", 1.0).changed < 0.002);
+    // ... acne comes back when the coordinates grow (ulp(16384) is about 0.002) ...
+    assert!(
+        row("fixed 1e-3", 1.0e4).acne > 0.01,
+        "{:?}",
+        row("fixed 1e-3", 1.0e4)
+    );
+    // ... and when the scene shrinks, the offset jumps over detail: shadows come loose.
+    let small = row("fixed 1e-3", 1.0e-2);
+    assert_eq!(small.acne, 0.0);
+    assert!(small.changed > 0.01, "{small:?}");
+    assert!((small.displacement - 0.1).abs() < 1e-3, "{small:?}");
+    // Zero epsilon is lesson 01: acne everywhere.
+    for scale in [1.0e-2, 1.0, 1.0e4] {
+        assert!(row("fixed 0", scale).acne > 0.02);
+    }
+    // The scaled offset holds at every scale.
+    for scale in [1.0e-2, 1.0, 1.0e4] {
+        let scaled = row("scaled", scale);
+        assert_eq!(scaled.acne, 0.0, "{scaled:?}");
+        assert!(scaled.changed < 0.002, "{scaled:?}");
+    }
+    // Wächter and Binder's per-coordinate ulps fail on the floor (y near 0) seen from far.
+    assert!(row("ulps", 1.0e4).acne > 0.01, "{:?}", row("ulps", 1.0e4));
+    assert_eq!(row("ulps", 1.0).acne, row("ulps", 1.0).acne.min(0.001));
+}
+
+#[test]
+fn renders_are_the_same_whatever_the_thread_count() {
+    let scene = scene_of::<Epsilon>();
+    let lesson = Epsilon {
+        scale: 1.0e4,
+        ..Default::default()
+    };
+    let settings = RenderSettings { spp: 4, ..SMALL };
+    let one = render_lesson(&lesson, &scene, settings, &Renderer::new(Some(1)).unwrap());
+    let three = render_lesson(&lesson, &scene, settings, &Renderer::new(Some(3)).unwrap());
+    assert_eq!(one.pixels, three.pixels);
+    assert_eq!(one.acne, three.acne);
+    assert_eq!(one.stats, three.stats);
+}
+
+#[test]
+fn ray_counts_add_up() {
+    let scene = scene_of::<Mirror>();
+    let settings = RenderSettings { spp: 2, ..SMALL };
+    let frame = render(&Mirror::default(), &scene, settings);
+    let s = frame.stats;
+    assert_eq!(s.camera, 2 * 160 * 90);
+    assert_eq!(s.total(), s.camera + s.reflection + s.refraction + s.shadow);
+    assert_eq!(s.refraction, 0, "nothing refracts before lesson 03");
+    assert!(
+        s.shadow > s.camera / 2,
+        "most camera rays hit a lit matte surface"
+    );
+    assert_eq!(frame.nan_pixels(), 0);
+}

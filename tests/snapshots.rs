@@ -1,0 +1,132 @@
+//! Each lesson's default scene, rendered small, against a committed reference picture.
+//!
+//! Tolerance: [`common::snapshot::DEFAULT_TOLERANCE`] (a pixel differs when a channel is off by
+//! more than 2 levels; at most 0.1 % of pixels may differ). On failure the actual image, the
+//! reference and a diff heat-map are written to `target/snapshots/<name>/`. Regenerate the
+//! references with `UPDATE_SNAPSHOTS=1 cargo test --release --test snapshots`.
+
+use common::image_io::to_rgb8;
+use common::lesson::{Lesson, default_scene, render_lesson};
+use common::render::{RenderSettings, Renderer};
+use common::snapshot::{DEFAULT_TOLERANCE, check, check_files, compare, failure_dir};
+
+const SMALL: RenderSettings = RenderSettings {
+    width: 160,
+    height: 90,
+    spp: 1,
+};
+
+fn snapshot<L: Lesson>(name: &str, lesson: &L, settings: RenderSettings) {
+    let scene = common::cli::load_scene(&default_scene::<L>()).unwrap();
+    let frame = render_lesson(lesson, &scene, settings, &Renderer::new(None).unwrap());
+    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+}
+
+#[test]
+fn lesson01_mirror() {
+    snapshot(
+        "lesson01_mirror",
+        &lesson01_mirror::Switches::default(),
+        SMALL,
+    );
+}
+
+#[test]
+fn lesson01_mirror_reflections_off() {
+    let lesson = lesson01_mirror::Switches {
+        reflections: common::lesson::Toggle::Off,
+    };
+    snapshot("lesson01_mirror_reflections_off", &lesson, SMALL);
+}
+
+#[test]
+fn lesson01_mirror_antialiased() {
+    let settings = RenderSettings { spp: 4, ..SMALL };
+    snapshot(
+        "lesson01_mirror_spp4",
+        &lesson01_mirror::Switches::default(),
+        settings,
+    );
+}
+
+#[test]
+fn lesson02_epsilon() {
+    snapshot(
+        "lesson02_epsilon",
+        &lesson02_epsilon::Switches::default(),
+        SMALL,
+    );
+}
+
+#[test]
+fn lesson02_epsilon_fixed_at_scale_1e4() {
+    let lesson = lesson02_epsilon::Switches {
+        scale: 1.0e4,
+        ..Default::default()
+    };
+    snapshot("lesson02_epsilon_scale1e4", &lesson, SMALL);
+}
+
+#[test]
+fn a_changed_picture_fails_and_leaves_actual_and_diff_images() {
+    let scene = common::cli::load_scene(&default_scene::<lesson01_mirror::Switches>()).unwrap();
+    let lesson = lesson01_mirror::Switches::default();
+    let frame = render_lesson(&lesson, &scene, SMALL, &Renderer::new(None).unwrap());
+    let original = to_rgb8(&frame, false);
+    // A reference of this test's own, so that it neither reads nor disturbs the committed ones.
+    let failures = failure_dir("self_test_changed_picture");
+    let reference = failures.join("reference.png");
+    common::image_io::write_png(&original, &reference).unwrap();
+
+    // Changing a pixel by 2 levels is within tolerance ...
+    let mut image = original.clone();
+    let p = image.get_pixel(50, 50).0;
+    image.put_pixel(50, 50, image::Rgb([p[0].saturating_add(2), p[1], p[2]]));
+    check_files(
+        "self-test",
+        &image,
+        DEFAULT_TOLERANCE,
+        &reference,
+        &failures,
+        false,
+    )
+    .unwrap();
+
+    // ... changing a block of 8x8 pixels (0.4 % of the image, over the 0.1 % allowed) is not.
+    for y in 0..8 {
+        for x in 0..8 {
+            image.put_pixel(x, y, image::Rgb([255, 0, 0]));
+        }
+    }
+    let comparison = compare(&image, &original, DEFAULT_TOLERANCE.max_channel_diff).unwrap();
+    assert!(comparison.differing_pixels >= 60, "{comparison:?}");
+    assert!(!comparison.within(DEFAULT_TOLERANCE));
+    let result = check_files(
+        "self-test",
+        &image,
+        DEFAULT_TOLERANCE,
+        &reference,
+        &failures,
+        false,
+    );
+    let message = result.expect_err("a changed picture must fail");
+    for file in ["actual.png", "expected.png", "diff.png"] {
+        let path = failures.join(file);
+        assert!(path.exists(), "{} was not written", path.display());
+        assert!(message.contains(&path.display().to_string()), "{message}");
+    }
+    assert!(message.contains("of 14400 pixels"), "{message}");
+    let diff = image::open(failures.join("diff.png")).unwrap().to_rgb8();
+    assert_ne!(
+        diff.get_pixel(0, 0),
+        &image::Rgb([0, 0, 0]),
+        "changed pixels are lit"
+    );
+    assert_eq!(
+        diff.get_pixel(100, 60),
+        &image::Rgb([0, 0, 0]),
+        "others are black"
+    );
+}
