@@ -121,7 +121,9 @@ where
         (lo - 0.05 * span, hi + 0.05 * span)
     };
     let (x_lo, x_hi) = pad(x_min, x_max);
-    let (y_lo, y_hi) = pad(y_min, y_max);
+    let (y_lo, mut y_hi) = pad(y_min, y_max);
+    // Headroom above the data for the legend, one line of it per series.
+    y_hi += (y_hi - y_lo) * 0.07 * chart.series.len() as f64;
 
     area.fill(&WHITE)?;
     let mut ctx = ChartBuilder::on(area)

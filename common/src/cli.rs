@@ -216,7 +216,7 @@ impl StatsReport {
             scene: display_path(scene),
             width: frame.width,
             height: frame.height,
-            spp: (s.camera / (frame.width as u64 * frame.height as u64).max(1)) as u32,
+            spp: frame.spp,
             threads: renderer.threads(),
             seconds: frame.seconds,
             rays: RayCounts {

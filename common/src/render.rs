@@ -65,6 +65,8 @@ pub struct RenderSettings {
 pub struct Frame {
     pub width: u32,
     pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
     /// Row-major, top row first; the mean of the pixel's samples, not clamped.
     pub pixels: Vec<Vec3>,
     /// `acne[i]` is true when some ray traced for pixel `i` hit its own surface.
@@ -150,6 +152,7 @@ impl Renderer {
         Frame {
             width,
             height,
+            spp,
             pixels,
             acne,
             stats,

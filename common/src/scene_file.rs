@@ -271,10 +271,6 @@ impl SceneFile {
                 material: material_id(&plane.material, &owner)?,
             });
         }
-        if spheres.len() > u32::MAX as usize || planes.len() > u32::MAX as usize {
-            return invalid(0..0, "too many objects".to_string());
-        }
-
         Ok(Scene {
             camera,
             background,

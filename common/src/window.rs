@@ -21,7 +21,7 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     KeyBinding {
         key: Key::P,
         label: "P",
-        action: "save the image shown (to --out's path, default out/<lesson>.png)",
+        action: "save the image shown to out/<lesson>.png",
     },
     KeyBinding {
         key: Key::Escape,
@@ -73,10 +73,11 @@ pub fn run<L: Lesson>(
                     show_acne = !show_acne;
                     redraw = true;
                 }
-                Key::P => {
-                    write_frame(&frame, save_path, show_acne)?;
-                    eprintln!("{}: wrote {}", L::NAME, display_path(save_path));
-                }
+                // A failed save is reported and the class goes on.
+                Key::P => match write_frame(&frame, save_path, show_acne) {
+                    Ok(()) => eprintln!("{}: wrote {}", L::NAME, display_path(save_path)),
+                    Err(err) => eprintln!("{}: error: {err:#}", L::NAME),
+                },
                 key => rerender |= lesson.press(key, shift),
             }
         }
