@@ -1,9 +1,12 @@
 //! The lesson window: shows the render, redraws when a switch's key is pressed.
 
+use std::collections::HashSet;
 use std::path::Path;
+use std::sync::{Arc, Mutex};
+use std::thread::ScopedJoinHandle;
 
 use anyhow::{Result, anyhow};
-use minifb::{KeyRepeat, Window, WindowOptions};
+use minifb::{InputCallback, Window, WindowOptions};
 
 use crate::cli::CommonArgs;
 use crate::image_io::{to_rgb8, write_frame};
@@ -30,8 +33,12 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     },
 ];
 
-/// Shows `lesson` in a window until it is closed, and returns the last frame and switches.
-/// Returns `Ok(None)` when there is no display to open a window on.
+/// Shows `lesson` in a window until it is closed, and returns the last frame and the switches
+/// it was rendered with. Returns `Ok(None)` when there is no display to open a window on.
+///
+/// Frames render on a worker thread while the window keeps answering: a key pressed during a
+/// long render (high `--spp`) is not lost, and when the render ends the latest switches are
+/// rendered next.
 pub fn run<L: Lesson>(
     mut lesson: L,
     scene: &Scene,
@@ -59,74 +66,176 @@ pub fn run<L: Lesson>(
         }
     };
     window.set_target_fps(60);
+    let presses = KeyPresses::default();
+    window.set_input_callback(Box::new(presses.clone()));
 
     let mut show_acne = common.show_acne;
-    let mut frame = render_and_log(&lesson, scene, settings, renderer);
-    let mut buffer = to_buffer(&frame, show_acne);
-    window.set_title(&title(&lesson, show_acne));
-    while window.is_open() && !window.is_key_down(Key::Escape) {
-        let shift = window.is_key_down(Key::LeftShift) || window.is_key_down(Key::RightShift);
-        let (mut rerender, mut redraw) = (false, false);
-        for key in window.get_keys_pressed(KeyRepeat::No) {
-            match key {
-                Key::A => {
-                    show_acne = !show_acne;
-                    redraw = true;
+    std::thread::scope(|scope| {
+        let start = |switches: L| {
+            scope.spawn(move || {
+                (
+                    render_lesson(&switches, scene, settings, renderer),
+                    switches,
+                )
+            })
+        };
+        let mut job = Some(start(lesson.clone()));
+        // The frame on screen, and the switches it was rendered with.
+        let mut shown: Option<(Frame, L)> = None;
+        // The switches changed since the running job started.
+        let mut stale = false;
+        let mut buffer = vec![0u32; width * height];
+        let mut just_shown = false;
+        window.set_title(&title(&lesson, show_acne, true));
+        loop {
+            let mut quit = !window.is_open() || window.is_key_down(Key::Escape);
+            let mut redraw = false;
+            for (key, shift) in presses.take() {
+                match key {
+                    Key::Escape => quit = true,
+                    Key::A => {
+                        show_acne = !show_acne;
+                        redraw = true;
+                    }
+                    Key::P => save(
+                        shown.as_ref().map(|(f, _)| f),
+                        save_path,
+                        show_acne,
+                        L::NAME,
+                    ),
+                    key => {
+                        if lesson.press(key, shift) {
+                            stale = true;
+                            redraw = true;
+                        }
+                    }
                 }
-                // A failed save is reported and the class goes on.
-                Key::P => match write_frame(&frame, save_path, show_acne) {
-                    Ok(()) => eprintln!("{}: wrote {}", L::NAME, display_path(save_path)),
-                    Err(err) => eprintln!("{}: error: {err:#}", L::NAME),
-                },
-                key => rerender |= lesson.press(key, shift),
+            }
+            if quit {
+                break;
+            }
+            if job.as_ref().is_some_and(|job| job.is_finished()) {
+                shown = Some(finish(job.take())?);
+                just_shown = true;
+                redraw = true;
+            }
+            if job.is_none() && stale {
+                job = Some(start(lesson.clone()));
+                stale = false;
+                redraw = true;
+            }
+            if redraw {
+                if let Some((frame, _)) = &shown {
+                    buffer = to_buffer(frame, show_acne);
+                }
+                window.set_title(&title(&lesson, show_acne, job.is_some()));
+            }
+            window
+                .update_with_buffer(&buffer, width, height)
+                .map_err(|err| anyhow!("cannot draw in the window: {err}"))?;
+            if just_shown && let Some((frame, switches)) = &shown {
+                // Said once the frame is on screen, so a reader of the log can rely on it.
+                log_frame(switches, frame);
+                just_shown = false;
             }
         }
-        if rerender {
-            frame = render_and_log(&lesson, scene, settings, renderer);
+        // Closed during a render: that render is the last frame if nothing was shown yet.
+        if let Some(job) = job {
+            let finished = finish(Some(job))?;
+            shown.get_or_insert(finished);
         }
-        if rerender || redraw {
-            buffer = to_buffer(&frame, show_acne);
-            window.set_title(&title(&lesson, show_acne));
-        }
-        window
-            .update_with_buffer(&buffer, width, height)
-            .map_err(|err| anyhow!("cannot draw in the window: {err}"))?;
-    }
-    Ok(Some((frame, lesson)))
+        Ok(shown)
+    })
 }
 
-/// Renders and says so on stderr, one line a frame (an instructor's log; tests read it).
-fn render_and_log<L: Lesson>(
-    lesson: &L,
-    scene: &Scene,
-    settings: RenderSettings,
-    renderer: &Renderer,
-) -> Frame {
-    let frame = render_lesson(lesson, scene, settings, renderer);
+/// Waits for a render job and hands back its frame.
+fn finish<L>(job: Option<ScopedJoinHandle<'_, (Frame, L)>>) -> Result<(Frame, L)> {
+    job.ok_or_else(|| anyhow!("no render is running"))?
+        .join()
+        .map_err(|_| anyhow!("the render thread failed"))
+}
+
+/// `P`: writes the frame on screen; a failure is reported and the class goes on.
+fn save(frame: Option<&Frame>, path: &Path, show_acne: bool, lesson: &str) {
+    let Some(frame) = frame else {
+        eprintln!("{lesson}: nothing to save yet, the first frame is still rendering");
+        return;
+    };
+    match write_frame(frame, path, show_acne) {
+        Ok(()) => eprintln!("{lesson}: wrote {}", display_path(path)),
+        Err(err) => eprintln!("{lesson}: error: {err:#}"),
+    }
+}
+
+/// Key presses as the window system reports them, with the state of Shift at the time.
+///
+/// Polling the window once a frame misses a tap shorter than a frame (minifb only reports a
+/// key that is still down); the callback sees every press.
+#[derive(Clone, Default)]
+struct KeyPresses(Arc<Mutex<KeyState>>);
+
+#[derive(Default)]
+struct KeyState {
+    presses: Vec<(Key, bool)>,
+    down: HashSet<Key>,
+}
+
+impl KeyPresses {
+    /// The presses since the last call, oldest first.
+    fn take(&self) -> Vec<(Key, bool)> {
+        match self.0.lock() {
+            Ok(mut state) => std::mem::take(&mut state.presses),
+            Err(_) => Vec::new(),
+        }
+    }
+}
+
+impl InputCallback for KeyPresses {
+    fn add_char(&mut self, _uni_char: u32) {}
+
+    fn set_key_state(&mut self, key: Key, down: bool) {
+        let Ok(mut state) = self.0.lock() else {
+            return;
+        };
+        if !down {
+            state.down.remove(&key);
+            return;
+        }
+        // A key held down repeats; only its first press counts.
+        if state.down.insert(key) && !matches!(key, Key::LeftShift | Key::RightShift) {
+            let shift =
+                state.down.contains(&Key::LeftShift) || state.down.contains(&Key::RightShift);
+            state.presses.push((key, shift));
+        }
+    }
+}
+
+/// One line a frame on stderr, once it is on screen (an instructor's log; tests read it).
+fn log_frame<L: Lesson>(switches: &L, frame: &Frame) {
     eprintln!(
         "{}: [{}] rendered {}x{} in {:.3} s ({:.1} Mrays/s), {} acne pixels",
         L::NAME,
-        lesson.describe(),
+        switches.describe(),
         frame.width,
         frame.height,
         frame.seconds,
         frame.mrays_per_second(),
         frame.acne_pixels()
     );
-    frame
 }
 
-/// The title: the lesson, its switches now, and the keys.
-fn title<L: Lesson>(lesson: &L, show_acne: bool) -> String {
+/// The title: the lesson, its switches now, whether a render is running, and the keys.
+fn title<L: Lesson>(lesson: &L, show_acne: bool, rendering: bool) -> String {
     let keys: Vec<String> = L::KEYS
         .iter()
         .map(|binding| format!("{} {}", binding.label, binding.action))
         .collect();
     format!(
-        "{} [{}{}] keys: {} | A acne | P save | Esc quit",
+        "{} [{}{}]{} keys: {} | A acne | P save | Esc quit",
         L::NAME,
         lesson.describe(),
         if show_acne { ", acne shown" } else { "" },
+        if rendering { " rendering..." } else { "" },
         keys.join(" | ")
     )
 }
