@@ -48,8 +48,10 @@ impl Diffuse {
         match self.checker {
             Some(checker) => {
                 let cell = (local / checker.size + 0.5).floor();
-                let parity = (cell.x + cell.y + cell.z).rem_euclid(2.0);
-                if parity < 0.5 {
+                // Integer parity; the casts saturate far from the origin, which only freezes
+                // the pattern there.
+                let sum = cell.x as i64 + cell.y as i64 + cell.z as i64;
+                if sum & 1 == 0 {
                     self.color
                 } else {
                     checker.color
