@@ -9,6 +9,8 @@ use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::render::{RenderSettings, Renderer};
 use common::snapshot::{DEFAULT_TOLERANCE, check, check_files, compare, failure_dir};
+use lesson01_mirror::Switches as Mirror;
+use lesson02_epsilon::Switches as Epsilon;
 
 const SMALL: RenderSettings = RenderSettings {
     width: 160,
@@ -26,16 +28,12 @@ fn snapshot<L: Lesson>(name: &str, lesson: &L, settings: RenderSettings) {
 
 #[test]
 fn lesson01_mirror() {
-    snapshot(
-        "lesson01_mirror",
-        &lesson01_mirror::Switches::default(),
-        SMALL,
-    );
+    snapshot("lesson01_mirror", &Mirror::default(), SMALL);
 }
 
 #[test]
 fn lesson01_mirror_reflections_off() {
-    let lesson = lesson01_mirror::Switches {
+    let lesson = Mirror {
         reflections: common::lesson::Toggle::Off,
     };
     snapshot("lesson01_mirror_reflections_off", &lesson, SMALL);
@@ -44,25 +42,17 @@ fn lesson01_mirror_reflections_off() {
 #[test]
 fn lesson01_mirror_antialiased() {
     let settings = RenderSettings { spp: 4, ..SMALL };
-    snapshot(
-        "lesson01_mirror_spp4",
-        &lesson01_mirror::Switches::default(),
-        settings,
-    );
+    snapshot("lesson01_mirror_spp4", &Mirror::default(), settings);
 }
 
 #[test]
 fn lesson02_epsilon() {
-    snapshot(
-        "lesson02_epsilon",
-        &lesson02_epsilon::Switches::default(),
-        SMALL,
-    );
+    snapshot("lesson02_epsilon", &Epsilon::default(), SMALL);
 }
 
 #[test]
 fn lesson02_epsilon_fixed_at_scale_1e4() {
-    let lesson = lesson02_epsilon::Switches {
+    let lesson = Epsilon {
         scale: 1.0e4,
         ..Default::default()
     };
@@ -71,8 +61,8 @@ fn lesson02_epsilon_fixed_at_scale_1e4() {
 
 #[test]
 fn a_changed_picture_fails_and_leaves_actual_and_diff_images() {
-    let scene = common::cli::load_scene(&default_scene::<lesson01_mirror::Switches>()).unwrap();
-    let lesson = lesson01_mirror::Switches::default();
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let lesson = Mirror::default();
     let frame = render_lesson(&lesson, &scene, SMALL, &Renderer::new(None).unwrap());
     let original = to_rgb8(&frame, false);
     // A reference of this test's own, so that it neither reads nor disturbs the committed ones.

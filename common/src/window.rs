@@ -247,3 +247,27 @@ fn to_buffer(frame: &Frame, show_acne: bool) -> Vec<u32> {
         .map(|p| u32::from_be_bytes([0, p.0[0], p.0[1], p.0[2]]))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_press_is_kept_with_its_shift_state_and_repeats_are_not() {
+        let presses = KeyPresses::default();
+        let mut callback = presses.clone();
+        callback.set_key_state(Key::E, true);
+        callback.set_key_state(Key::E, false);
+        callback.set_key_state(Key::LeftShift, true);
+        callback.set_key_state(Key::S, true);
+        callback.set_key_state(Key::S, true); // held: the system repeats it
+        callback.set_key_state(Key::S, false);
+        callback.set_key_state(Key::LeftShift, false);
+        callback.set_key_state(Key::S, true);
+        assert_eq!(
+            presses.take(),
+            [(Key::E, false), (Key::S, true), (Key::S, false)]
+        );
+        assert!(presses.take().is_empty(), "taken presses are gone");
+    }
+}
