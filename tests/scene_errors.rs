@@ -111,7 +111,7 @@ fn radius_must_be_positive() {
         rejects(
             &with("radius   = 1.0", &format!("radius   = {bad}")),
             13,
-            &["sphere #1: radius must be a finite number > 0"],
+            &["sphere #1: radius must be a number from 1e-18 to 1e18"],
         );
     }
 }
@@ -121,7 +121,7 @@ fn plane_normal_must_not_be_zero() {
     rejects(
         &with("normal   = [0.0, 1.0, 0.0]", "normal   = [0.0, 0.0, 0.0]"),
         18,
-        &["plane #1: normal must be a non-zero direction"],
+        &["plane #1: normal must be a direction", "not all zero"],
     );
 }
 
@@ -141,12 +141,15 @@ fn nan_and_infinite_numbers_are_refused() {
     rejects(
         &with("center   = [0.0, 1.0, 0.0]", "center   = [0.0, nan, 0.0]"),
         12,
-        &["sphere #1: center must be three finite numbers"],
+        &[
+            "sphere #1: center must be three numbers within ±1e18",
+            "NaN",
+        ],
     );
     rejects(
         &with("radius   = 1.0", "radius   = inf"),
         13,
-        &["radius must be a finite number > 0, found inf"],
+        &["radius must be a number from 1e-18 to 1e18, found inf"],
     );
     rejects(
         &with("intensity = [1.0, 1.0, 1.0]", "intensity = [inf, 1.0, 1.0]"),
@@ -156,7 +159,7 @@ fn nan_and_infinite_numbers_are_refused() {
     rejects(
         &with("position = [0.0, 1.0, 5.0]", "position = [0.0, -inf, 5.0]"),
         3,
-        &["camera: position must be three finite numbers"],
+        &["camera: position must be three numbers within ±1e18"],
     );
 }
 
@@ -165,7 +168,7 @@ fn sizes_must_be_positive() {
     rejects(
         &with("size = 1.0", "size = 0.0"),
         29,
-        &["materials.floor: checker.size must be a finite number > 0"],
+        &["materials.floor: checker.size must be a number from 1e-18"],
     );
 }
 
@@ -187,17 +190,21 @@ fn colours_must_be_in_range() {
             "intensity = [-1.0, 1.0, 1.0]",
         ),
         9,
-        &["light #1: intensity", ">= 0"],
+        &["light #1: intensity", "[0, 1e18]"],
     );
 }
 
 #[test]
 fn wrong_types_and_lengths_are_explained() {
-    rejects(&with("radius   = 1.0", "radius   = \"one\""), 13, &["f32"]);
+    rejects(
+        &with("radius   = 1.0", "radius   = \"one\""),
+        13,
+        &["invalid type: string \"one\", expected f64"],
+    );
     rejects(
         &with("center   = [0.0, 1.0, 0.0]", "center   = [0.0, 1.0]"),
         12,
-        &["expected a sequence of 3"],
+        &["invalid length 2, expected an array of length 3"],
     );
 }
 
@@ -228,7 +235,7 @@ fn camera_must_be_able_to_see() {
     rejects(
         &with("look_at  = [0.0, 1.0, 0.0]", "look_at  = [0.0, 1.0, 5.0]"),
         4,
-        &["look_at must differ from position"],
+        &["look_at must be at least 1e-18 from position, found 0"],
     );
     rejects(
         &with("vfov     = 40.0", "vfov     = 40.0\nup = [0.0, 0.0, 2.0]"),
@@ -270,4 +277,92 @@ fn errors_show_the_offending_line_with_a_caret() {
     let excerpt = err.excerpt.expect("an excerpt");
     assert!(excerpt.contains("13 | radius   = -2.5"), "{excerpt}");
     assert!(excerpt.ends_with("^^^^"), "{excerpt}");
+}
+
+#[test]
+fn numbers_f32_cannot_hold_are_refused_in_their_own_words() {
+    rejects(
+        &with("radius   = 1.0", "radius   = 1e39"),
+        13,
+        &["radius must be a number from 1e-18 to 1e18, found 1e39"],
+    );
+    rejects(
+        &with("radius   = 1.0", "radius   = 1e-50"),
+        13,
+        &["found 1e-50"],
+    );
+    rejects(
+        &with("position = [0.0, 1.0, 5.0]", "position = [0.0, 1.0, 1e20]"),
+        3,
+        &["camera: position must be three numbers within ±1e18, found [0, 1, 1e20]"],
+    );
+    let tiny = with(
+        "position = [0.0, 1.0, 5.0]",
+        "position = [0.0, 1e-30, 1e-30]",
+    )
+    .replacen(
+        "look_at  = [0.0, 1.0, 0.0]",
+        "look_at  = [0.0, 0.0, 0.0]",
+        1,
+    );
+    rejects(
+        &tiny,
+        4,
+        &["look_at must be at least 1e-18 from position, found 1.414213562373095e-30"],
+    );
+}
+
+#[test]
+fn directions_of_any_finite_length_are_normalised() {
+    for normal in ["[0.0, 3e38, 3e38]", "[0.0, 1e-30, 0.0]", "[0, 2, 0]"] {
+        let source = with(
+            "normal   = [0.0, 1.0, 0.0]",
+            &format!("normal   = {normal}"),
+        );
+        let scene = Scene::from_toml(&source, "ok.toml").unwrap();
+        let n = scene.planes[0].normal;
+        assert!((n.length() - 1.0).abs() < 1e-6, "{normal}: {n}");
+    }
+}
+
+#[test]
+fn integers_are_accepted_where_numbers_are_expected() {
+    let source = with("radius   = 1.0", "radius   = 2");
+    assert_eq!(
+        Scene::from_toml(&source, "ok.toml").unwrap().spheres[0].radius,
+        2.0
+    );
+}
+
+#[test]
+fn an_empty_file_asks_for_a_camera() {
+    let err = Scene::from_toml("", "empty.toml").unwrap_err();
+    assert!(err.to_string().contains("missing field `camera`"), "{err}");
+}
+
+#[test]
+fn a_top_level_key_after_a_table_gets_a_hint() {
+    let source = format!("{GOOD}ambient = [0.1, 0.1, 0.1]\n");
+    let err = Scene::from_toml(&source, "late.toml").unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("must come before the first [table]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_file_that_is_not_text_is_a_clear_error() {
+    let dir = std::env::temp_dir().join(format!("workbook-binary-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("binary.toml");
+    std::fs::write(&path, [0x5b, 0xff, 0xfe, 0x5d]).unwrap();
+    let err = Scene::load(&path).unwrap_err();
+    assert!(err.to_string().contains("not UTF-8 text"), "{err}");
+    let err = Scene::load(&dir).unwrap_err();
+    assert!(
+        err.to_string().contains("cannot read the scene file"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

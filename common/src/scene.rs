@@ -19,11 +19,12 @@ pub struct PointLight {
 }
 
 impl PointLight {
-    /// Unit direction from `point` to the light, and the distance to it.
-    pub fn direction_from(&self, point: Vec3) -> (Vec3, f32) {
+    /// Unit direction from `point` to the light, and the distance to it; `None` when the point
+    /// is at the light (or so far away that the distance overflows), where no direction exists.
+    pub fn direction_from(&self, point: Vec3) -> Option<(Vec3, f32)> {
         let to_light = self.position - point;
         let distance = to_light.length();
-        (to_light / distance, distance)
+        (distance > 0.0 && distance.is_finite()).then(|| (to_light / distance, distance))
     }
 }
 

@@ -220,7 +220,9 @@ impl Switches {
         let normal = hit.facing_normal(ray.dir);
         let mut radiance = albedo * scene.ambient;
         for light in &scene.lights {
-            let (to_light, distance) = light.direction_from(hit.point);
+            let Some((to_light, distance)) = light.direction_from(hit.point) else {
+                continue; // the point is at the light: no direction to it
+            };
             let cosine = normal.dot(to_light);
             if cosine <= 0.0 {
                 continue;

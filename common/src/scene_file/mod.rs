@@ -1,12 +1,14 @@
 //! The scene file format (TOML, documented in `scenes/README.md`) and its validation.
 //!
 //! Parsing happens in two steps: serde reads the file into the `*File` structs below, which
-//! mirror the format and remember where each value was written (`Spanned`); then
-//! [`SceneFile::validate`] checks every value and builds a [`Scene`]. Every error names the
-//! file, line and column, the field, and what was expected.
+//! mirror the format and remember where each value was written (`Spanned`); then `validate`
+//! checks every value ([`checks`]) and builds a [`Scene`]. Every error names the file, line and
+//! column, the field, and what was expected ([`SceneError`]).
+
+mod checks;
+mod error;
 
 use std::collections::BTreeMap;
-use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
@@ -14,114 +16,44 @@ use glam::Vec3;
 use serde::Deserialize;
 use toml::Spanned;
 
+pub use checks::{MAX_LENGTH, MAX_RADIANCE, MIN_LENGTH};
+pub use error::SceneError;
+
 use crate::camera::CameraSpec;
 use crate::geometry::{Plane, Sphere};
 use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
 use crate::scene::{Background, PointLight, Scene};
-
-/// A scene file that could not be read or is not a valid scene.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneError {
-    /// The file, as the user named it.
-    pub path: String,
-    /// 1-based line and column of the offending text, when there is one.
-    pub location: Option<(usize, usize)>,
-    pub message: String,
-    /// The offending line with a caret under the value, when there is one.
-    pub excerpt: Option<String>,
-}
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.location {
-            Some((line, column)) => write!(f, "{}:{line}:{column}: {}", self.path, self.message)?,
-            None => write!(f, "{}: {}", self.path, self.message)?,
-        }
-        if let Some(excerpt) = &self.excerpt {
-            write!(f, "\n{excerpt}")?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for SceneError {}
+use checks::{Checked, color, direction, invalid, length, number, point, triple};
 
 impl Scene {
     /// Reads and validates the scene file at `path`.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let source = std::fs::read_to_string(path).map_err(|err| SceneError {
-            path: name.clone(),
-            location: None,
-            message: format!("cannot read the scene file: {err}"),
-            excerpt: None,
+        let bytes = std::fs::read(path).map_err(|err| {
+            SceneError::whole_file(&name, format!("cannot read the scene file: {err}"))
+        })?;
+        let source = String::from_utf8(bytes).map_err(|err| {
+            SceneError::whole_file(&name, format!("the scene file is not UTF-8 text ({err})"))
         })?;
         Scene::from_toml(&source, &name)
     }
 
     /// Parses and validates scene text; `name` is what errors call the file.
     pub fn from_toml(source: &str, name: &str) -> Result<Scene, SceneError> {
-        let error_at = |span: Option<Range<usize>>, message: String| {
-            let (location, excerpt) = match span {
-                Some(span) => {
-                    let (line, column) = line_and_column(source, span.start);
-                    (Some((line, column)), Some(excerpt(source, &span)))
-                }
-                None => (None, None),
-            };
-            SceneError {
-                path: name.to_string(),
-                location,
-                message,
-                excerpt,
+        let file: SceneFile = toml::from_str(source).map_err(|err| {
+            let mut message = err.message().trim_end().to_string();
+            if message.contains("unknown field `ambient`") {
+                message += " (a top-level key such as `ambient` must come before the first \
+                            [table] of the file)";
             }
-        };
-        let file: SceneFile = toml::from_str(source)
-            .map_err(|err| error_at(err.span(), err.message().trim_end().to_string()))?;
+            match err.span() {
+                Some(span) => SceneError::at(name, source, span, message),
+                None => SceneError::whole_file(name, message),
+            }
+        })?;
         file.validate()
-            .map_err(|invalid| error_at(Some(invalid.span), invalid.message))
+            .map_err(|invalid| SceneError::at(name, source, invalid.span, invalid.message))
     }
-}
-
-/// 1-based line and column (in characters) of byte `offset`.
-fn line_and_column(source: &str, offset: usize) -> (usize, usize) {
-    let before = &source[..offset.min(source.len())];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    (line, before[line_start..].chars().count() + 1)
-}
-
-/// The line holding `span`, numbered, with carets under the span.
-fn excerpt(source: &str, span: &Range<usize>) -> String {
-    let start = span.start.min(source.len());
-    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
-    let line_end = source[start..]
-        .find('\n')
-        .map_or(source.len(), |i| start + i);
-    let (line, column) = line_and_column(source, start);
-    let text = &source[line_start..line_end];
-    let width = source[start..span.end.clamp(start, line_end)]
-        .chars()
-        .count()
-        .max(1);
-    let gutter = " ".repeat(line.to_string().len());
-    format!(
-        "{gutter} |\n{line} | {text}\n{gutter} | {}{}",
-        " ".repeat(column - 1),
-        "^".repeat(width)
-    )
-}
-
-/// A value that failed validation, and where it was written.
-struct Invalid {
-    span: Range<usize>,
-    message: String,
-}
-
-type Checked<T> = Result<T, Invalid>;
-
-fn invalid<T>(span: Range<usize>, message: String) -> Checked<T> {
-    Err(Invalid { span, message })
 }
 
 #[derive(Deserialize)]
@@ -129,7 +61,7 @@ fn invalid<T>(span: Range<usize>, message: String) -> Checked<T> {
 struct SceneFile {
     camera: Spanned<CameraFile>,
     background: Option<BackgroundFile>,
-    ambient: Option<Spanned<Vec3>>,
+    ambient: Option<Spanned<[f64; 3]>>,
     #[serde(default, rename = "light")]
     lights: Vec<LightFile>,
     #[serde(default, rename = "sphere")]
@@ -143,41 +75,41 @@ struct SceneFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraFile {
-    position: Spanned<Vec3>,
-    look_at: Spanned<Vec3>,
-    up: Option<Spanned<Vec3>>,
-    vfov: Spanned<f32>,
+    position: Spanned<[f64; 3]>,
+    look_at: Spanned<[f64; 3]>,
+    up: Option<Spanned<[f64; 3]>>,
+    vfov: Spanned<f64>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BackgroundFile {
     kind: Spanned<String>,
-    color: Option<Spanned<Vec3>>,
-    bottom: Option<Spanned<Vec3>>,
-    top: Option<Spanned<Vec3>>,
+    color: Option<Spanned<[f64; 3]>>,
+    bottom: Option<Spanned<[f64; 3]>>,
+    top: Option<Spanned<[f64; 3]>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LightFile {
-    position: Spanned<Vec3>,
-    intensity: Spanned<Vec3>,
+    position: Spanned<[f64; 3]>,
+    intensity: Spanned<[f64; 3]>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereFile {
-    center: Spanned<Vec3>,
-    radius: Spanned<f32>,
+    center: Spanned<[f64; 3]>,
+    radius: Spanned<f64>,
     material: Spanned<String>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PlaneFile {
-    point: Spanned<Vec3>,
-    normal: Spanned<Vec3>,
+    point: Spanned<[f64; 3]>,
+    normal: Spanned<[f64; 3]>,
     material: Spanned<String>,
 }
 
@@ -187,17 +119,17 @@ struct PlaneFile {
 #[serde(deny_unknown_fields)]
 struct MaterialFile {
     kind: Spanned<String>,
-    color: Option<Spanned<Vec3>>,
+    color: Option<Spanned<[f64; 3]>>,
     checker: Option<Spanned<CheckerFile>>,
-    tint: Option<Spanned<Vec3>>,
-    intensity: Option<Spanned<f32>>,
+    tint: Option<Spanned<[f64; 3]>>,
+    intensity: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CheckerFile {
-    color: Spanned<Vec3>,
-    size: Spanned<f32>,
+    color: Spanned<[f64; 3]>,
+    size: Spanned<f64>,
 }
 
 const MATERIAL_KINDS: &str = "\"diffuse\" or \"mirror\"";
@@ -214,7 +146,7 @@ impl SceneFile {
             },
         };
         let ambient = match &self.ambient {
-            Some(ambient) => color(ambient, "ambient", f32::INFINITY)?,
+            Some(ambient) => color(ambient, "ambient", MAX_RADIANCE)?,
             None => Vec3::splat(0.1),
         };
 
@@ -245,11 +177,11 @@ impl SceneFile {
         for (i, light) in self.lights.iter().enumerate() {
             let owner = format!("light #{}", i + 1);
             lights.push(PointLight {
-                position: finite(&light.position, &format!("{owner}: position"))?,
+                position: point(&light.position, &format!("{owner}: position"))?,
                 intensity: color(
                     &light.intensity,
                     &format!("{owner}: intensity"),
-                    f32::INFINITY,
+                    MAX_RADIANCE,
                 )?,
             });
         }
@@ -257,8 +189,8 @@ impl SceneFile {
         for (i, sphere) in self.spheres.iter().enumerate() {
             let owner = format!("sphere #{}", i + 1);
             spheres.push(Sphere {
-                center: finite(&sphere.center, &format!("{owner}: center"))?,
-                radius: positive(&sphere.radius, &format!("{owner}: radius"))?,
+                center: point(&sphere.center, &format!("{owner}: center"))?,
+                radius: length(&sphere.radius, &format!("{owner}: radius"))?,
                 material: material_id(&sphere.material, &owner)?,
             });
         }
@@ -266,11 +198,12 @@ impl SceneFile {
         for (i, plane) in self.planes.iter().enumerate() {
             let owner = format!("plane #{}", i + 1);
             planes.push(Plane {
-                point: finite(&plane.point, &format!("{owner}: point"))?,
+                point: point(&plane.point, &format!("{owner}: point"))?,
                 normal: direction(&plane.normal, &format!("{owner}: normal"))?,
                 material: material_id(&plane.material, &owner)?,
             });
         }
+
         Ok(Scene {
             camera,
             background,
@@ -286,8 +219,8 @@ impl SceneFile {
 
 impl CameraFile {
     fn validate(self) -> Checked<CameraSpec> {
-        let position = finite(&self.position, "camera: position")?;
-        let look_at = finite(&self.look_at, "camera: look_at")?;
+        let position = point(&self.position, "camera: position")?;
+        let look_at = point(&self.look_at, "camera: look_at")?;
         let up = match &self.up {
             Some(up) => direction(up, "camera: up")?,
             None => Vec3::Y,
@@ -296,23 +229,36 @@ impl CameraFile {
         if !(vfov > 0.0 && vfov < 180.0) {
             return invalid(
                 self.vfov.span(),
-                format!("camera: vfov must be in (0, 180) degrees, found {vfov}"),
+                format!(
+                    "camera: vfov must be in (0, 180) degrees, found {}",
+                    number(vfov)
+                ),
             );
         }
-        let forward = look_at - position;
-        if forward.length_squared() == 0.0 {
+        // Checked in f64 from the numbers as written, so that neither a huge nor a tiny
+        // distance is mistaken for another problem.
+        let forward = glam::DVec3::from(*self.look_at.get_ref())
+            - glam::DVec3::from(*self.position.get_ref());
+        let distance = forward.length();
+        if distance < MIN_LENGTH {
             return invalid(
                 self.look_at.span(),
-                "camera: look_at must differ from position".to_string(),
+                format!(
+                    "camera: look_at must be at least {} from position, found {}",
+                    number(MIN_LENGTH),
+                    number(distance)
+                ),
             );
         }
-        if forward.normalize().cross(up).length() < 1.0e-4 {
+        if (forward / distance).cross(up.as_dvec3()).length() < 1.0e-4 {
             let span = self.up.as_ref().unwrap_or(&self.look_at).span();
+            let written = self.up.as_ref().map_or([0.0, 1.0, 0.0], |u| *u.get_ref());
             return invalid(
                 span,
                 format!(
-                    "camera: up {up} is parallel to the view direction; \
-                     choose an up that is not (default [0, 1, 0])"
+                    "camera: up {} is parallel to the view direction; choose an up that is \
+                     not (default [0, 1, 0])",
+                    triple(written)
                 ),
             );
         }
@@ -320,16 +266,16 @@ impl CameraFile {
             position,
             look_at,
             up,
-            vfov,
+            vfov: vfov as f32,
         })
     }
 }
 
 impl BackgroundFile {
     fn validate(self) -> Checked<Background> {
-        let required = |field: &Option<Spanned<Vec3>>, name: &str| -> Checked<Vec3> {
+        let required = |field: &Option<Spanned<[f64; 3]>>, name: &str| -> Checked<Vec3> {
             match field {
-                Some(value) => color(value, &format!("background: {name}"), f32::INFINITY),
+                Some(value) => color(value, &format!("background: {name}"), MAX_RADIANCE),
                 None => invalid(
                     self.kind.span(),
                     format!(
@@ -390,7 +336,7 @@ impl MaterialFile {
                         let checker = checker.get_ref();
                         Some(Checker {
                             color: color(&checker.color, &format!("{owner}: checker.color"), 1.0)?,
-                            size: positive(&checker.size, &format!("{owner}: checker.size"))?,
+                            size: length(&checker.size, &format!("{owner}: checker.size"))?,
                         })
                     }
                     None => None,
@@ -414,11 +360,12 @@ impl MaterialFile {
                                 value.span(),
                                 format!(
                                     "{owner}: intensity must be in [0, 1] (a mirror cannot \
-                                     reflect more light than it receives), found {intensity}"
+                                     reflect more light than it receives), found {}",
+                                    number(intensity)
                                 ),
                             );
                         }
-                        intensity
+                        intensity as f32
                     }
                     None => 1.0,
                 };
@@ -470,61 +417,4 @@ fn refuse_other_fields(
         }
     }
     Ok(())
-}
-
-fn finite(value: &Spanned<Vec3>, what: &str) -> Checked<Vec3> {
-    let v = *value.get_ref();
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        invalid(
-            value.span(),
-            format!("{what} must be three finite numbers, found {v}"),
-        )
-    }
-}
-
-/// A non-zero, finite vector, returned normalised.
-fn direction(value: &Spanned<Vec3>, what: &str) -> Checked<Vec3> {
-    let v = finite(value, what)?;
-    let length = v.length();
-    if length > 0.0 && length.is_finite() {
-        Ok(v / length)
-    } else {
-        invalid(
-            value.span(),
-            format!("{what} must be a non-zero direction, found {v}"),
-        )
-    }
-}
-
-/// An RGB triple with every channel in `[0, max]`.
-fn color(value: &Spanned<Vec3>, what: &str, max: f32) -> Checked<Vec3> {
-    let v = *value.get_ref();
-    let in_range = |c: f32| (0.0..=max).contains(&c) && c.is_finite();
-    if v.to_array().into_iter().all(in_range) {
-        Ok(v)
-    } else {
-        let range = if max.is_finite() {
-            format!("in [0, {max}]")
-        } else {
-            "finite and >= 0".to_string()
-        };
-        invalid(
-            value.span(),
-            format!("{what} must be an RGB colour with channels {range}, found {v}"),
-        )
-    }
-}
-
-fn positive(value: &Spanned<f32>, what: &str) -> Checked<f32> {
-    let v = *value.get_ref();
-    if v > 0.0 && v.is_finite() {
-        Ok(v)
-    } else {
-        invalid(
-            value.span(),
-            format!("{what} must be a finite number > 0, found {v}"),
-        )
-    }
 }

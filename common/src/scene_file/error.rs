@@ -1,0 +1,114 @@
+//! What a bad scene file is told: the file, line and column, the message, and the line
+//! itself with a caret under the offending value.
+
+use std::fmt;
+use std::ops::Range;
+
+/// A scene file that could not be read or is not a valid scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    /// The file, as the user named it.
+    pub path: String,
+    /// 1-based line and column of the offending text, when there is one.
+    pub location: Option<(usize, usize)>,
+    pub message: String,
+    /// The offending line with a caret under the value, when there is one.
+    pub excerpt: Option<String>,
+}
+
+impl SceneError {
+    /// An error about the whole file (it cannot be read, say).
+    pub fn whole_file(path: &str, message: String) -> Self {
+        SceneError {
+            path: path.to_string(),
+            location: None,
+            message,
+            excerpt: None,
+        }
+    }
+
+    /// An error about the text at `span` (byte offsets) of `source`.
+    pub fn at(path: &str, source: &str, span: Range<usize>, message: String) -> Self {
+        let (line, column) = line_and_column(source, span.start);
+        SceneError {
+            path: path.to_string(),
+            location: Some((line, column)),
+            message,
+            excerpt: Some(excerpt(source, &span)),
+        }
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.location {
+            Some((line, column)) => write!(f, "{}:{line}:{column}: {}", self.path, self.message)?,
+            None => write!(f, "{}: {}", self.path, self.message)?,
+        }
+        if let Some(excerpt) = &self.excerpt {
+            write!(f, "\n{excerpt}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// 1-based line and column (in characters) of byte `offset`.
+fn line_and_column(source: &str, offset: usize) -> (usize, usize) {
+    let before = &source[..floor_char_boundary(source, offset)];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// The line holding `span`, numbered, with carets under the span.
+fn excerpt(source: &str, span: &Range<usize>) -> String {
+    let start = floor_char_boundary(source, span.start);
+    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = source[start..]
+        .find('\n')
+        .map_or(source.len(), |i| start + i);
+    let (line, column) = line_and_column(source, start);
+    let text = &source[line_start..line_end];
+    let end = floor_char_boundary(source, span.end.clamp(start, line_end));
+    let width = source[start..end].chars().count().max(1);
+    let gutter = " ".repeat(line.to_string().len());
+    format!(
+        "{gutter} |\n{line} | {text}\n{gutter} | {}{}",
+        " ".repeat(column - 1),
+        "^".repeat(width)
+    )
+}
+
+/// The largest char boundary at or before `offset` (an error's span may point mid-character).
+fn floor_char_boundary(source: &str, offset: usize) -> usize {
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locates_and_underlines_the_span() {
+        let source = "a = 1\nradius = -2.5\n";
+        let err = SceneError::at("x.toml", source, 15..19, "bad".to_string());
+        assert_eq!(err.location, Some((2, 10)));
+        assert_eq!(
+            err.to_string(),
+            "x.toml:2:10: bad\n  |\n2 | radius = -2.5\n  |          ^^^^"
+        );
+    }
+
+    #[test]
+    fn columns_count_characters_not_bytes() {
+        let source = "name = \"ñandú\" x";
+        let err = SceneError::at("x.toml", source, 17..18, "bad".to_string());
+        assert_eq!(err.location, Some((1, 16)));
+    }
+}
