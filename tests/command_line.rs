@@ -119,21 +119,100 @@ fn an_unsupported_output_type_is_exit_code_2_and_writes_nothing() {
 }
 
 #[test]
-fn an_unwritable_output_is_an_internal_error_not_bad_input() {
+fn an_output_path_that_can_never_be_written_is_exit_code_2() {
     let dir = scratch("unwritable");
     let blocker = dir.join("file");
     std::fs::write(&blocker, "not a folder").unwrap();
-    let out = blocker.join("shot.png");
-    let err = run(cli::<Mirror>(&[
-        "--width",
-        "8",
-        "--height",
-        "8",
-        "--out",
-        out.to_str().unwrap(),
-    ]))
-    .unwrap_err();
-    assert_eq!(exit_code(&err), 1);
+    let folder = dir.join("folder.png");
+    std::fs::create_dir(&folder).unwrap();
+    for (out, words) in [
+        (blocker.join("shot.png"), "is a file, not a folder"),
+        (folder.clone(), "it is a folder"),
+        (dir.join("no-extension"), ".png or .exr"),
+    ] {
+        let args = [
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let err = run(cli::<Mirror>(&args)).unwrap_err();
+        assert_eq!(exit_code(&err), 2, "{}", out.display());
+        assert!(format!("{err:#}").contains(words), "{err:#}");
+    }
+    assert_eq!(files_in(&dir), ["file", "folder.png"]);
+}
+
+#[test]
+fn failures_that_are_not_the_users_input_are_exit_code_1() {
+    assert_eq!(exit_code(&anyhow::anyhow!("disk full")), 1);
+    let wrapped = anyhow::Error::new(common::cli::BadInput("bad".into())).context("while X");
+    assert_eq!(exit_code(&wrapped), 2, "bad input is found through context");
+}
+
+#[test]
+fn every_kind_of_bad_scene_is_exit_code_2_with_no_output() {
+    let dir = scratch("bad-scenes");
+    let good = std::fs::read_to_string(default_scene::<Mirror>()).unwrap();
+    let breakages = [
+        ("radius   = 1.0", "radius   = -1.0", "radius"),
+        (
+            "material = \"chrome\"",
+            "material = \"chrom\"",
+            "unknown material",
+        ),
+        (
+            "normal   = [0.0, 1.0, 0.0]",
+            "normal   = [0.0, 0.0, 0.0]",
+            "normal",
+        ),
+        ("vfov     = 40.0", "vfov     = 180.0", "vfov"),
+        (
+            "center   = [0.0, 1.0, 0.0]",
+            "center   = [0.0, nan, 0.0]",
+            "center",
+        ),
+        ("size = 1.0", "size = -1.0", "checker.size"),
+        ("[camera]", "[camera", ":4:"),
+        (
+            "kind      = \"mirror\"",
+            "kind      = \"glass\"",
+            "unknown kind",
+        ),
+        (
+            "center   = [0.0, 1.0, 0.0]",
+            "centre   = [0.0, 1.0, 0.0]",
+            "unknown field `centre`",
+        ),
+    ];
+    for (i, (from, to, words)) in breakages.iter().enumerate() {
+        assert!(good.contains(from), "{from}");
+        let scene = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&scene, good.replacen(from, to, 1)).unwrap();
+        let out = dir.join("never.png");
+        let args = [
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let err = run(cli::<Mirror>(&args)).unwrap_err();
+        let message = format!("{err:#}");
+        assert_eq!(exit_code(&err), 2, "{message}");
+        assert!(message.contains(&format!("bad{i}.toml:")), "{message}");
+        assert!(message.contains(words), "{words:?} missing from {message}");
+        assert!(!out.exists(), "{message}");
+    }
+}
+
+#[test]
+fn an_image_too_large_to_hold_is_exit_code_2() {
+    let args = ["--width", "16384", "--height", "16384", "--no-window"];
+    let err = run(cli::<Mirror>(&args)).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    assert!(format!("{err:#}").contains("at most 67108864"), "{err:#}");
 }
 
 #[test]
@@ -151,15 +230,18 @@ fn flag_values_out_of_range_are_usage_errors_with_exit_code_2() {
         let err = parse::<Mirror, _, _>(argv).unwrap_err();
         assert_eq!(err.exit_code(), 2, "{args:?}");
     }
-    for args in [
-        vec!["--epsilon", "-1"],
-        vec!["--scale", "0"],
-        vec!["--offset", "big"],
+    // Negative numbers reach the range check, which says what is expected.
+    for (args, expected) in [
+        (vec!["--epsilon", "-1"], "expected a finite number >= 0"),
+        (vec!["--scale", "-1"], "expected a number in [1e-6, 1e6]"),
+        (vec!["--scale", "0"], "expected a number in [1e-6, 1e6]"),
+        (vec!["--offset", "big"], "fixed, scaled, ulps"),
     ] {
         let mut argv = vec!["lesson02_epsilon"];
         argv.extend(&args);
         let err = parse::<Epsilon, _, _>(argv).unwrap_err();
         assert_eq!(err.exit_code(), 2, "{args:?}");
+        assert!(err.to_string().contains(expected), "{args:?}: {err}");
     }
 }
 
@@ -226,11 +308,9 @@ fn stats_report_has_the_documented_fields() {
     assert_eq!(json["threads"], 2);
     assert_eq!(json["rays"]["camera"], 48 * 27 * 2);
     let rays = &json["rays"];
-    let sum: u64 = ["camera", "reflection", "refraction", "shadow"]
-        .iter()
-        .map(|k| rays[k].as_u64().unwrap())
-        .sum();
-    assert_eq!(rays["total"].as_u64().unwrap(), sum);
+    assert_eq!(rays["reflection"], frame.stats.reflection);
+    assert_eq!(rays["shadow"], frame.stats.shadow);
+    assert_eq!(rays["total"], frame.stats.total());
     assert!(json["seconds"].as_f64().unwrap() > 0.0);
     assert!(json["mrays_per_s"].as_f64().unwrap() > 0.0);
     assert_eq!(json["nan_pixels"], 0);
@@ -242,9 +322,9 @@ fn stats_report_has_the_documented_fields() {
 }
 
 #[test]
-fn sweep_writes_its_chart_next_to_the_output() {
+fn sweep_writes_its_chart_to_out() {
     let dir = scratch("sweep");
-    let out = dir.join("image.png");
+    let out = dir.join("chart.png");
     let args = [
         "--sweep",
         "--width",
@@ -255,6 +335,22 @@ fn sweep_writes_its_chart_next_to_the_output() {
         out.to_str().unwrap(),
     ];
     run(cli::<Epsilon>(&args)).unwrap();
-    let chart = image::open(dir.join("lesson02_epsilon_sweep.png")).unwrap();
+    let chart = image::open(&out).unwrap();
     assert!(chart.width() > chart.height());
+    assert_eq!(files_in(&dir), ["chart.png"]);
+}
+
+#[test]
+fn sweep_refuses_flags_it_cannot_honour() {
+    let dir = scratch("sweep-refuses");
+    let exr = dir.join("chart.exr");
+    let png = dir.join("chart.png");
+    for args in [
+        vec!["--sweep", "--out", exr.to_str().unwrap()],
+        vec!["--sweep", "--stats", "--out", png.to_str().unwrap()],
+    ] {
+        let err = run(cli::<Epsilon>(&args)).unwrap_err();
+        assert_eq!(exit_code(&err), 2, "{args:?}: {err:#}");
+    }
+    assert!(files_in(&dir).is_empty());
 }

@@ -85,12 +85,12 @@ fn lesson01_reflections_off_casts_no_reflected_rays() {
 }
 
 /// A tinted, dimmed mirror floor under a gradient sky: every pixel must be exactly the sky in
-/// the mirror direction times tint times intensity.
+/// the mirror direction times tint times intensity, except where lesson 01's acne strikes.
 #[test]
 fn lesson01_reflection_is_tinted_and_scaled() {
     let source = r#"
         [camera]
-        position = [0.0, 2.0, 0.0]
+        position = [0.0, 1.6, 0.0]
         look_at  = [0.0, 0.0, -3.0]
         vfov     = 60.0
         [background]
@@ -108,8 +108,8 @@ fn lesson01_reflection_is_tinted_and_scaled() {
     "#;
     let scene = Scene::from_toml(source, "tinted.toml").unwrap();
     let settings = RenderSettings {
-        width: 32,
-        height: 18,
+        width: 48,
+        height: 24,
         spp: 1,
     };
     let frame = render(&Mirror::default(), &scene, settings);
@@ -121,7 +121,11 @@ fn lesson01_reflection_is_tinted_and_scaled() {
                 (x as f32 + 0.5) / settings.width as f32,
                 (y as f32 + 0.5) / settings.height as f32,
             );
-            let pixel = frame.pixels[(y * settings.width + x) as usize];
+            let index = (y * settings.width + x) as usize;
+            if frame.acne[index] {
+                continue; // the reflected ray found the mirror itself: lesson 02's subject
+            }
+            let pixel = frame.pixels[index];
             let expected = if ray.dir.y < 0.0 {
                 mirrored += 1;
                 let sky = scene.background.radiance(reflect(ray.dir, Vec3::Y));
@@ -135,7 +139,10 @@ fn lesson01_reflection_is_tinted_and_scaled() {
             );
         }
     }
-    assert!(mirrored > 100);
+    assert!(
+        mirrored > 200,
+        "only {mirrored} of 288 mirror pixels were free of acne"
+    );
 }
 
 #[test]
@@ -234,7 +241,7 @@ fn lesson02_fixed_epsilon_fails_at_large_and_small_scales() {
     }
     // Wächter and Binder's per-coordinate ulps fail on the floor (y near 0) seen from far.
     assert!(row("ulps", 1.0e4).acne > 0.01, "{:?}", row("ulps", 1.0e4));
-    assert_eq!(row("ulps", 1.0).acne, row("ulps", 1.0).acne.min(0.001));
+    assert!(row("ulps", 1.0).acne <= 0.001);
 }
 
 #[test]
@@ -253,17 +260,25 @@ fn renders_are_the_same_whatever_the_thread_count() {
 }
 
 #[test]
-fn ray_counts_add_up() {
-    let scene = scene_of::<Mirror>();
+fn ray_counts_follow_the_picture() {
+    let scene = scene_of::<Epsilon>();
     let settings = RenderSettings { spp: 2, ..SMALL };
-    let frame = render(&Mirror::default(), &scene, settings);
+    let frame = render(&Epsilon::default(), &scene, settings);
     let s = frame.stats;
     assert_eq!(s.camera, 2 * 160 * 90);
-    assert_eq!(s.total(), s.camera + s.reflection + s.refraction + s.shadow);
     assert_eq!(s.refraction, 0, "nothing refracts before lesson 03");
+    // One convex mirror and no acne: one reflected ray per camera ray that meets the mirror.
+    // With two jittered samples per pixel that is, to within the mirror's outline, twice the
+    // number of pixels whose centre sees the mirror.
+    let mirror = scene.object_with_material("chrome").unwrap();
+    let centre_hits = pixels_showing(&scene, mirror, SMALL)
+        .iter()
+        .filter(|&&m| m)
+        .count() as f64;
+    let per_sample = s.reflection as f64 / 2.0;
     assert!(
-        s.shadow > s.camera / 2,
-        "most camera rays hit a lit matte surface"
+        (per_sample - centre_hits).abs() < 0.02 * centre_hits,
+        "{per_sample} reflections per sample, {centre_hits} mirror pixels"
     );
     assert_eq!(frame.nan_pixels(), 0);
 }

@@ -9,12 +9,15 @@ use anyhow::{Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
-use crate::image_io::{OutputFormat, write_frame};
+use crate::image_io::{check_output_path, write_frame};
 use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
 use crate::scene_file::SceneError;
 use crate::window;
+
+/// The largest image a run may ask for: 8192 × 8192 pixels (about 900 MB of frame).
+pub const MAX_PIXELS: u64 = 8192 * 8192;
 
 /// Flags shared by every lesson.
 #[derive(clap::Args, Clone, Debug)]
@@ -23,16 +26,20 @@ pub struct CommonArgs {
     #[arg(long, value_name = "PATH")]
     pub scene: Option<PathBuf>,
     /// Image width in pixels
-    #[arg(long, default_value_t = 960, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    #[arg(long, default_value_t = 960, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub width: u32,
     /// Image height in pixels
-    #[arg(long, default_value_t = 540, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    #[arg(long, default_value_t = 540, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub height: u32,
     /// Samples per pixel (stratified, fixed seed: the same image every run)
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub spp: u32,
     /// Render threads [default: one per core]
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(long, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
     /// Write the image here (.png: sRGB, 8-bit; .exr: linear radiance) and open no window
     /// [default: out/<lesson>.png]
@@ -44,7 +51,8 @@ pub struct CommonArgs {
     /// Print one line of JSON on stdout when done: ray counts, time, rays per second
     #[arg(long)]
     pub stats: bool,
-    /// Paint pixels where a ray hit its own surface (acne) in magenta
+    /// Paint pixels where a ray hit its own surface (acne) in magenta (window and PNG; an EXR
+    /// keeps the radiance)
     #[arg(long)]
     pub show_acne: bool,
 }
@@ -130,22 +138,25 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(format!("{}.png", L::NAME)));
-    OutputFormat::from_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
+    check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
+    let pixels = common.width as u64 * common.height as u64;
+    if pixels > MAX_PIXELS {
+        return Err(BadInput(format!(
+            "--width x --height is {pixels} pixels; at most {MAX_PIXELS} (8192 x 8192)"
+        ))
+        .into());
+    }
     let renderer = Renderer::new(common.threads.map(|t| t as usize))?;
     let settings = RenderSettings {
         width: common.width,
         height: common.height,
         spp: common.spp,
     };
-    let out_dir = match out.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
     let context = RunContext {
         scene: &scene,
         settings,
         renderer: &renderer,
-        out_dir: &out_dir,
+        common: &common,
     };
     if let Some(result) = lesson.run_instead(&context) {
         return result;

@@ -43,6 +43,33 @@ impl OutputFormat {
     }
 }
 
+/// Checks, before any work is done, that `path` can be an output file: a `.png` or `.exr`
+/// name, not an existing folder, in a folder that is not a file. (Other failures, such as a
+/// full disk, only show when writing.)
+pub fn check_output_path(path: &Path) -> Result<OutputFormat> {
+    let format = OutputFormat::from_path(path)?;
+    if path.is_dir() {
+        bail!("cannot write {}: it is a folder", path.display());
+    }
+    let parent = parent_dir(path);
+    if parent.exists() && !parent.is_dir() {
+        bail!(
+            "cannot write {}: {} is a file, not a folder",
+            path.display(),
+            parent.display()
+        );
+    }
+    Ok(format)
+}
+
+/// The folder `path` is in (`.` for a bare file name).
+pub fn parent_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 /// Encodes a linear value in [0, 1] with the sRGB transfer curve, to 8 bits.
 pub fn srgb_encode(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
@@ -109,10 +136,7 @@ pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
 /// new ones: the bytes go to a temporary file beside it, which is then renamed over it.
 /// Creates the parent folder if needed.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let parent = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let parent = parent_dir(path);
     std::fs::create_dir_all(&parent)
         .with_context(|| format!("cannot create the folder {}", parent.display()))?;
     let name = path

@@ -9,6 +9,7 @@ use glam::Vec3;
 
 pub use minifb::Key;
 
+use crate::cli::CommonArgs;
 use crate::ray::Ray;
 use crate::render::{Frame, RayStats, RenderSettings, Renderer};
 use crate::scene::Scene;
@@ -86,8 +87,8 @@ pub struct RunContext<'a> {
     pub scene: &'a Scene,
     pub settings: RenderSettings,
     pub renderer: &'a Renderer,
-    /// Where outputs go (`out/` unless `--out` names another folder).
-    pub out_dir: &'a Path,
+    /// The shared flags as given (`--out`, `--stats`, ...).
+    pub common: &'a CommonArgs,
 }
 
 /// Renders `lesson` on `scene` as the lesson prepares it.

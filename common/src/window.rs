@@ -24,7 +24,7 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     KeyBinding {
         key: Key::P,
         label: "P",
-        action: "save the image shown to out/<lesson>.png",
+        action: "save the image shown (to out/, named after the lesson)",
     },
     KeyBinding {
         key: Key::Escape,

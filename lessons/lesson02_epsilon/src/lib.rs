@@ -61,17 +61,17 @@ pub struct Switches {
     pub reflections: Toggle,
     /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene units;
     /// 0 brings the acne back
-    #[arg(long, default_value_t = 1.0e-3, value_parser = non_negative)]
+    #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true, value_parser = non_negative)]
     pub epsilon: f32,
     /// `fixed`: move the origin by epsilon; `scaled`: by an amount relative to the size of
     /// the hit point's coordinates; `ulps`: Wächter and Binder's per-coordinate steps
     #[arg(long, value_enum, default_value_t = Offset::Fixed)]
     pub offset: Offset,
     /// Multiply the whole scene (camera and lights included) by this factor
-    #[arg(long, default_value_t = 1.0, value_parser = scale_factor)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = scale_factor)]
     pub scale: f32,
-    /// Instead of one render, sweep epsilon and scale: print a table and chart it
-    /// (out/lesson02_epsilon_sweep.png)
+    /// Instead of one render, sweep epsilon, offset and scale (so those flags do not apply):
+    /// print a table and chart it to --out or out/lesson02_epsilon_sweep.png
     #[arg(long)]
     pub sweep: bool,
 }

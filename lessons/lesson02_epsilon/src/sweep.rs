@@ -5,10 +5,13 @@
 //! also shadows that detach when epsilon is too large for the scene), and how far the origin
 //! moved relative to the scene's size. It prints a table and draws a chart.
 
+use std::path::Path;
+
 use anyhow::Result;
 use common::Vec3;
 use common::chart::{Axis, Chart, Series, save_charts};
-use common::image_io::to_rgb8;
+use common::cli::BadInput;
+use common::image_io::{OutputFormat, to_rgb8};
 use common::lesson::{Lesson, RunContext, display_path, render_lesson};
 use common::ray::{offset_fixed, offset_scaled, offset_ulps};
 use common::render::{RenderSettings, Renderer};
@@ -124,8 +127,26 @@ fn displacement(scene: &Scene, lesson: &Switches) -> f64 {
     ((moved - point).length() / lesson.scale) as f64
 }
 
-/// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart.
+/// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart to
+/// `--out` (a `.png`) or `out/lesson02_epsilon_sweep.png`.
 pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
+    let chart_path = match &context.common.out {
+        Some(path) if OutputFormat::from_path(path)? == OutputFormat::Png => path.clone(),
+        Some(path) => {
+            return Err(BadInput(format!(
+                "--out: the sweep draws a chart, so {} must end in .png",
+                path.display()
+            ))
+            .into());
+        }
+        None => Path::new("out").join(format!("{}_sweep.png", Switches::NAME)),
+    };
+    if context.common.stats {
+        return Err(BadInput(
+            "--stats does not go with --sweep, which prints its own table".to_string(),
+        )
+        .into());
+    }
     let rows = sweep(context.scene, context.settings, context.renderer, &SCALES);
     println!(
         "{:<12} {:>8} {:>10} {:>10} {:>14}",
@@ -141,9 +162,6 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
             row.displacement
         );
     }
-    let chart_path = context
-        .out_dir
-        .join(format!("{}_sweep.png", Switches::NAME));
     save_charts(&charts(&rows), &chart_path)?;
     eprintln!("{}: wrote {}", Switches::NAME, display_path(&chart_path));
     Ok(())
