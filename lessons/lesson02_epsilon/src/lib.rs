@@ -12,6 +12,7 @@
 //! point's coordinates, and holds at every scale. `--sweep` measures both.
 
 mod sweep;
+mod switches;
 
 use std::borrow::Cow;
 
@@ -43,16 +44,6 @@ pub enum Offset {
     Ulps,
 }
 
-impl std::fmt::Display for Offset {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Offset::Fixed => "fixed",
-            Offset::Scaled => "scaled",
-            Offset::Ulps => "ulps",
-        })
-    }
-}
-
 /// The switches of lesson 02.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Switches {
@@ -61,14 +52,14 @@ pub struct Switches {
     pub reflections: Toggle,
     /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene units;
     /// 0 brings the acne back
-    #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true, value_parser = non_negative)]
+    #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true, value_parser = switches::non_negative)]
     pub epsilon: f32,
     /// `fixed`: move the origin by epsilon; `scaled`: by an amount relative to the size of
     /// the hit point's coordinates; `ulps`: Wächter and Binder's per-coordinate steps
     #[arg(long, value_enum, default_value_t = Offset::Fixed)]
     pub offset: Offset,
     /// Multiply the whole scene (camera and lights included) by this factor
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = scale_factor)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = switches::scale_factor)]
     pub scale: f32,
     /// Instead of one render, sweep epsilon, offset and scale (so those flags do not apply):
     /// print a table and chart it to --out or out/lesson02_epsilon_sweep.png
@@ -87,23 +78,6 @@ impl Default for Switches {
         }
     }
 }
-
-fn non_negative(text: &str) -> Result<f32, String> {
-    match text.parse::<f32>() {
-        Ok(v) if v >= 0.0 && v.is_finite() => Ok(v),
-        _ => Err(format!("expected a finite number >= 0, found {text:?}")),
-    }
-}
-
-fn scale_factor(text: &str) -> Result<f32, String> {
-    match text.parse::<f32>() {
-        Ok(v) if (1.0e-6..=1.0e6).contains(&v) => Ok(v),
-        _ => Err(format!("expected a number in [1e-6, 1e6], found {text:?}")),
-    }
-}
-
-/// The epsilons the `E` key steps through, smallest first; after the largest comes 0.
-const EPSILON_STEPS: [f32; 7] = [1.0e-6, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2, 1.0e-1, 0.0];
 
 impl Lesson for Switches {
     const NAME: &'static str = "lesson02_epsilon";
@@ -135,7 +109,7 @@ impl Lesson for Switches {
 
     fn press(&mut self, key: Key, shift: bool) -> bool {
         match key {
-            Key::E => self.epsilon = step_epsilon(self.epsilon, shift),
+            Key::E => self.epsilon = switches::step_epsilon(self.epsilon, shift),
             Key::O => {
                 self.offset = match self.offset {
                     Offset::Fixed => Offset::Scaled,
@@ -234,42 +208,5 @@ impl Switches {
             }
         }
         radiance
-    }
-}
-
-/// The next epsilon up (or down, with Shift) in [`EPSILON_STEPS`], wrapping around.
-fn step_epsilon(epsilon: f32, down: bool) -> f32 {
-    let n = EPSILON_STEPS.len();
-    // The step nearest the current value (by ratio; 0 is its own step).
-    let current = EPSILON_STEPS
-        .iter()
-        .position(|&e| e == epsilon)
-        .or_else(|| {
-            (epsilon > 0.0).then(|| {
-                let log = epsilon.log10().round();
-                ((log + 6.0).clamp(0.0, 5.0)) as usize
-            })
-        })
-        .unwrap_or(n - 1);
-    let next = if down {
-        (current + n - 1) % n
-    } else {
-        (current + 1) % n
-    };
-    EPSILON_STEPS[next]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn epsilon_key_steps_by_ten_and_wraps_through_zero() {
-        assert_eq!(step_epsilon(1.0e-3, false), 1.0e-2);
-        assert_eq!(step_epsilon(1.0e-1, false), 0.0);
-        assert_eq!(step_epsilon(0.0, false), 1.0e-6);
-        assert_eq!(step_epsilon(1.0e-6, true), 0.0);
-        assert_eq!(step_epsilon(0.0, true), 1.0e-1);
-        assert_eq!(step_epsilon(3.0e-3, false), 1.0e-2);
     }
 }
