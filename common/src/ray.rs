@@ -79,7 +79,8 @@ pub fn offset_fixed(point: Vec3, normal: Vec3, dir: Vec3, epsilon: f32) -> Vec3 
 }
 
 /// How far [`offset_scaled`] moves a point, per unit of the magnitude of the numbers the point
-/// was computed from: 2^-15, i.e. 256 units in the last place of an `f32` of that magnitude.
+/// was computed from: 2^-15, which is 256 to 512 units in the last place of an `f32` of that
+/// magnitude (depending on where it lies between two powers of two).
 pub const SCALED_OFFSET: f32 = 1.0 / 32768.0;
 
 /// Moves `point` off its surface, to the side that `dir` leaves towards, by a distance
@@ -87,7 +88,7 @@ pub const SCALED_OFFSET: f32 = 1.0 / 32768.0;
 ///
 /// A hit point is computed as `ray_origin + t * ray_dir`, so its rounding error is a few units
 /// in the last place of the largest of `|ray_origin|` and `|point|` (per coordinate, largest
-/// coordinate). Moving by [`SCALED_OFFSET`] times that magnitude (~256 such units) always
+/// coordinate). Moving by [`SCALED_OFFSET`] times that magnitude (256 or more such units) always
 /// clears the error, and stays a tiny fraction of the scene at every scale, because the whole
 /// offset scales with the scene. This is the idea of Wächter and Binder, "A Fast and Robust
 /// Method for Avoiding Self-Intersection" (Ray Tracing Gems, ch. 6), applied to the numbers

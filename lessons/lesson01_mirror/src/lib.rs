@@ -4,9 +4,10 @@
 //! finds is what the mirror shows, multiplied by the mirror's tint and intensity.
 //!
 //! This lesson starts every new ray (reflected and shadow rays) *exactly* at the hit point.
-//! That looks right on paper and is wrong in floating point: the hit point is rounded, lands
-//! just inside the surface about half the time, and the new ray hits the surface it starts
-//! on. The speckles this makes ("acne") are the subject of lesson 02.
+//! That looks right on paper and is wrong in floating point: the hit point is rounded, often
+//! lands just inside the surface (on the mirror sphere, for about half of its pixels), and the
+//! new ray hits the surface it starts on. The speckles this makes ("acne") are the subject of
+//! lesson 02.
 
 use common::Vec3;
 use common::geometry::Hit;
@@ -24,8 +25,8 @@ pub const MAX_DEPTH: u32 = 8;
 /// The switches of lesson 01.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Switches {
-    /// Trace reflected rays; `off` shows each mirror as its flat tint, as if nothing were
-    /// reflected in it
+    /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+    /// were reflected in it
     #[arg(long, value_enum, default_value_t = Toggle::On)]
     pub reflections: Toggle,
 }
@@ -84,8 +85,8 @@ impl Lesson for Switches {
 
 impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: exactly at the
-    /// hit point. This is the mistake lesson 02 fixes: the rounded hit point lies just inside
-    /// the surface about half the time, and the new ray finds the surface it leaves.
+    /// hit point. This is the mistake lesson 02 fixes: the rounded hit point often lies just
+    /// inside the surface, and then the new ray finds the surface it leaves.
     fn offset_origin(&self, _ray: &Ray, hit: &Hit, _direction: Vec3) -> Vec3 {
         hit.point
     }

@@ -1,7 +1,7 @@
 //! Lesson 02: self-intersection "acne", and its fix.
 //!
-//! Lesson 01 started every new ray exactly at the hit point; rounding put about half of those
-//! points just inside the surface, and the new ray hit the surface it was leaving. The fix:
+//! Lesson 01 started every new ray exactly at the hit point; rounding often put that point just
+//! inside the surface, and the new ray hit the surface it was leaving. The fix:
 //! move the new ray's origin a little along the normal, to the side the new ray leaves
 //! towards.
 //!
@@ -47,7 +47,7 @@ pub enum Offset {
 /// The switches of lesson 02.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Switches {
-    /// Trace reflected rays; `off` shows each mirror as its flat tint
+    /// Trace reflected rays; `off` shows each mirror as flat tint x intensity
     #[arg(long, value_enum, default_value_t = Toggle::On)]
     pub reflections: Toggle,
     /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene units;
