@@ -54,8 +54,7 @@ pub struct Switches {
     /// 0 brings the acne back
     #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true, value_parser = switches::non_negative)]
     pub epsilon: f32,
-    /// `fixed`: move the origin by epsilon; `scaled`: by an amount relative to the size of
-    /// the hit point's coordinates; `ulps`: Wächter and Binder's per-coordinate steps
+    /// How to move a new ray's origin off the surface
     #[arg(long, value_enum, default_value_t = Offset::Fixed)]
     pub offset: Offset,
     /// Multiply the whole scene (camera and lights included) by this factor
