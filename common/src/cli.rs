@@ -113,7 +113,8 @@ where
     Cli::<L>::from_arg_matches(&matches)
 }
 
-/// A lesson's `main`: parse, run, and report an error on one line with the right exit code.
+/// A lesson's `main`: parse, run, and report an error as `error: ...` with the right exit
+/// code (no backtrace, whatever `RUST_BACKTRACE` says).
 pub fn main<L: Lesson>() -> ExitCode {
     let cli = match parse::<L, _, _>(std::env::args_os()) {
         Ok(cli) => cli,
@@ -163,16 +164,14 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     }
 
     if common.out.is_none() && !common.no_window {
-        match window::run(lesson.clone(), &scene, settings, &renderer, &common, &out) {
-            Ok(Some((frame, lesson))) => {
-                if common.stats {
-                    print_stats(&lesson, &frame, &scene_path, &renderer);
-                }
-                return Ok(());
+        let shown = window::run(lesson.clone(), &scene, settings, &renderer, &common, &out)?;
+        if let Some((frame, lesson)) = shown {
+            if common.stats {
+                print_stats(&lesson, &frame, &scene_path, &renderer);
             }
-            Ok(None) => {} // no display: fall through to a file
-            Err(err) => return Err(err),
+            return Ok(());
         }
+        // No display: render to a file instead.
     }
     let frame = render_lesson(&lesson, &scene, settings, &renderer);
     write_frame(&frame, &out, common.show_acne)?;
