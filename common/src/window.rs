@@ -114,8 +114,8 @@ pub fn run<L: Lesson>(
             if quit {
                 break;
             }
-            if job.as_ref().is_some_and(|job| job.is_finished()) {
-                shown = Some(finish(job.take())?);
+            if let Some(done) = job.take_if(|job| job.is_finished()) {
+                shown = Some(finish(done)?);
                 just_shown = true;
                 redraw = true;
             }
@@ -141,7 +141,7 @@ pub fn run<L: Lesson>(
         }
         // Closed during a render: that render is the last frame if nothing was shown yet.
         if let Some(job) = job {
-            let finished = finish(Some(job))?;
+            let finished = finish(job)?;
             shown.get_or_insert(finished);
         }
         Ok(shown)
@@ -149,10 +149,8 @@ pub fn run<L: Lesson>(
 }
 
 /// Waits for a render job and hands back its frame.
-fn finish<L>(job: Option<ScopedJoinHandle<'_, (Frame, L)>>) -> Result<(Frame, L)> {
-    job.ok_or_else(|| anyhow!("no render is running"))?
-        .join()
-        .map_err(|_| anyhow!("the render thread failed"))
+fn finish<L>(job: ScopedJoinHandle<'_, (Frame, L)>) -> Result<(Frame, L)> {
+    job.join().map_err(|_| anyhow!("the render thread failed"))
 }
 
 /// `P`: writes the frame on screen; a failure is reported and the class goes on.
