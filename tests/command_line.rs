@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use common::cli::{Cli, StatsReport, command, exit_code, parse, run};
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::render::{RenderSettings, Renderer};
+use common::switch::SwitchSet;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
 
@@ -275,9 +276,9 @@ fn help_lists_the_flags_and_the_keys() {
     ] {
         assert!(help.contains(flag), "{flag} missing from --help");
     }
-    for key in Epsilon::KEYS.iter().chain(common::window::COMMON_KEYS) {
+    for key in Epsilon::keys().iter().chain(common::window::COMMON_KEYS) {
         assert!(
-            help.contains(key.action),
+            help.contains(key.action.as_ref()),
             "key {} missing from --help",
             key.label
         );

@@ -5,11 +5,12 @@
 use common::Vec3;
 use common::geometry::ObjectId;
 use common::image_io::to_rgb8;
-use common::lesson::{Lesson, Toggle, default_scene, render_lesson};
+use common::lesson::{Lesson, default_scene, render_lesson};
 use common::optics::reflect;
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
+use common::switch::Toggle;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon, sweep};
 

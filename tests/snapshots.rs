@@ -34,7 +34,7 @@ fn lesson01_mirror() {
 #[test]
 fn lesson01_mirror_reflections_off() {
     let lesson = Mirror {
-        reflections: common::lesson::Toggle::Off,
+        reflections: common::switch::Toggle::Off,
     };
     snapshot("lesson01_mirror_reflections_off", &lesson, SMALL);
 }

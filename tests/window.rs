@@ -97,7 +97,7 @@ fn lesson02_scenario(report: &mut Report, display: &str, dir: &Path) {
         let first = w.first_shot.clone().context("no first screenshot")?;
         let line = w.press_for_render("o")?;
         ensure!(
-            line.contains("[offset scaled"),
+            line.contains("offset scaled,"),
             "expected offset scaled, got: {line}"
         );
         ensure!(

@@ -2,60 +2,24 @@
 
 use std::ffi::OsString;
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
+pub use crate::args::CommonArgs;
 use crate::image_io::{check_output_path, write_frame};
 use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
 use crate::scene_file::SceneError;
+use crate::stats::RayStats;
 use crate::window;
 
 /// The largest image a run may ask for: 8192 × 8192 pixels (about 900 MB of frame).
 pub const MAX_PIXELS: u64 = 8192 * 8192;
-
-/// Flags shared by every lesson.
-#[derive(clap::Args, Clone, Debug)]
-pub struct CommonArgs {
-    /// Scene file to render (TOML, see scenes/README.md) [default: the lesson's own scene]
-    #[arg(long, value_name = "PATH")]
-    pub scene: Option<PathBuf>,
-    /// Image width in pixels
-    #[arg(long, default_value_t = 960, allow_negative_numbers = true,
-          value_parser = clap::value_parser!(u32).range(1..=16384))]
-    pub width: u32,
-    /// Image height in pixels
-    #[arg(long, default_value_t = 540, allow_negative_numbers = true,
-          value_parser = clap::value_parser!(u32).range(1..=16384))]
-    pub height: u32,
-    /// Samples per pixel (stratified, fixed seed: the same image every run)
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true,
-          value_parser = clap::value_parser!(u32).range(1..=4096))]
-    pub spp: u32,
-    /// Render threads [default: one per core]
-    #[arg(long, allow_negative_numbers = true,
-          value_parser = clap::value_parser!(u32).range(1..=1024))]
-    pub threads: Option<u32>,
-    /// Write the image here (.png: sRGB, 8-bit; .exr: linear radiance) and open no window
-    /// [default: out/<lesson>.png]
-    #[arg(long, value_name = "FILE")]
-    pub out: Option<PathBuf>,
-    /// Render once to a file even when a display is available
-    #[arg(long)]
-    pub no_window: bool,
-    /// Print one line of JSON on stdout when done: ray counts, time, rays per second
-    #[arg(long)]
-    pub stats: bool,
-    /// Paint pixels where a ray hit its own surface (acne) in magenta (window and PNG; an EXR
-    /// keeps the radiance)
-    #[arg(long)]
-    pub show_acne: bool,
-}
 
 /// A lesson's whole command line: the shared flags plus the lesson's switches.
 #[derive(clap::Parser, Clone, Debug)]
@@ -90,7 +54,7 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
 /// The `clap` command for lesson `L`, with its name, title and keys.
 pub fn command<L: Lesson>() -> clap::Command {
     let mut keys = String::from("Keys in the window:\n");
-    for binding in L::KEYS {
+    for binding in L::keys() {
         keys += &format!("  {:<9} {}\n", binding.label, binding.action);
     }
     for binding in window::COMMON_KEYS {
@@ -164,7 +128,14 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     }
 
     if common.out.is_none() && !common.no_window {
-        let shown = window::run(lesson.clone(), &scene, settings, &renderer, &common, &out)?;
+        let shown = window::run(
+            lesson.clone(),
+            &scene,
+            settings,
+            &renderer,
+            common.show_acne,
+            &out,
+        )?;
         if let Some((frame, lesson)) = shown {
             if common.stats {
                 print_stats(&lesson, &frame, &scene_path, &renderer);
@@ -200,26 +171,19 @@ pub struct StatsReport {
     pub spp: u32,
     pub threads: usize,
     pub seconds: f64,
-    pub rays: RayCounts,
+    /// Rays cast, by kind, and `total`.
+    pub rays: RayStats,
+    /// Rays cast at each depth (index = depth: 0 for camera rays; a shadow ray counts one
+    /// deeper than the ray whose hit it leaves), up to the deepest one cast.
+    pub rays_by_depth: Vec<u64>,
     pub self_hits: u64,
     pub acne_pixels: usize,
     pub nan_pixels: usize,
     pub mrays_per_s: f64,
 }
 
-/// Rays cast, by kind.
-#[derive(Serialize, Debug)]
-pub struct RayCounts {
-    pub camera: u64,
-    pub reflection: u64,
-    pub refraction: u64,
-    pub shadow: u64,
-    pub total: u64,
-}
-
 impl StatsReport {
     pub fn new<L: Lesson>(lesson: &L, frame: &Frame, scene: &Path, renderer: &Renderer) -> Self {
-        let s = frame.stats;
         StatsReport {
             lesson: L::NAME.to_string(),
             switches: lesson.describe(),
@@ -229,14 +193,9 @@ impl StatsReport {
             spp: frame.spp,
             threads: renderer.threads(),
             seconds: frame.seconds,
-            rays: RayCounts {
-                camera: s.camera,
-                reflection: s.reflection,
-                refraction: s.refraction,
-                shadow: s.shadow,
-                total: s.total(),
-            },
-            self_hits: s.self_hits,
+            rays: frame.stats,
+            rays_by_depth: frame.stats.depths().to_vec(),
+            self_hits: frame.stats.self_hits,
             acne_pixels: frame.acne_pixels(),
             nan_pixels: frame.nan_pixels(),
             mrays_per_s: frame.mrays_per_second(),

@@ -6,16 +6,8 @@
 use glam::Vec3;
 
 use crate::material::MaterialId;
+pub use crate::ray::ObjectId;
 use crate::ray::Ray;
-
-/// Which object of a [`crate::scene::Scene`] a hit belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ObjectId {
-    /// Index into `Scene::spheres`.
-    Sphere(u32),
-    /// Index into `Scene::planes`.
-    Plane(u32),
-}
 
 /// A ray–surface intersection.
 #[derive(Clone, Copy, Debug)]

@@ -1,45 +1,32 @@
 //! What a lesson is to the rest of the workbook: a set of switches (parsed from the command
-//! line, toggled by keys in the window) and a tracer.
+//! line, changed by keys in the window) and a tracer.
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use anyhow::Result;
 use glam::Vec3;
 
-pub use minifb::Key;
-
-use crate::cli::CommonArgs;
+use crate::args::CommonArgs;
+use crate::material::Material;
 use crate::ray::Ray;
-use crate::render::{Frame, RayStats, RenderSettings, Renderer};
+use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
+use crate::stats::RayStats;
+use crate::switch::SwitchSet;
 
-/// A key the window reacts to, as shown in its title and in `--help`.
-#[derive(Clone, Copy, Debug)]
-pub struct KeyBinding {
-    pub key: Key,
-    /// How the key is written for people: "E", "Shift+S".
-    pub label: &'static str,
-    /// What it does: "epsilon ×10".
-    pub action: &'static str,
-}
-
-/// One lesson: its switches are the struct itself (parsed by clap), its concept is `trace`.
-pub trait Lesson: clap::Args + clap::FromArgMatches + Clone + Send + Sync + 'static {
+/// One lesson: its switches are the struct itself (declared with [`crate::switches!`], parsed
+/// by clap, changed by keys in the window), its concept is `trace`.
+pub trait Lesson:
+    SwitchSet + clap::Args + clap::FromArgMatches + Clone + Send + Sync + 'static
+{
     /// The package name, e.g. `lesson01_mirror`; also names the default output file.
     const NAME: &'static str;
     /// One line saying what the lesson shows.
     const TITLE: &'static str;
     /// The lesson's default scene, a file in `scenes/`.
     const SCENE_FILE: &'static str;
-    /// The lesson's own keys (the window adds A, P and Esc for every lesson).
-    const KEYS: &'static [KeyBinding];
-
-    /// Reacts to a key press; returns true when a switch changed and the image must be redrawn.
-    fn press(&mut self, key: Key, shift: bool) -> bool;
-
-    /// The switches' current values, for the window title and the log: "epsilon 0.001".
-    fn describe(&self) -> String;
 
     /// The scene as this lesson renders it (lesson 02 scales it); by default, unchanged.
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
@@ -56,29 +43,35 @@ pub trait Lesson: clap::Args + clap::FromArgMatches + Clone + Send + Sync + 'sta
     }
 }
 
-/// A switch that is on or off, written `on` / `off` on the command line.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Toggle {
-    On,
-    Off,
+/// What a lesson draws a material with that it does not teach yet: flat magenta, so that any
+/// scene renders in any lesson and the surfaces a later lesson is about stand out.
+pub const UNTAUGHT_COLOR: Vec3 = Vec3::new(1.0, 0.0, 1.0);
+
+/// The radiance of a surface whose material lesson `L` does not teach yet: [`UNTAUGHT_COLOR`].
+/// Says once per run and material kind, on stderr, which lesson introduces it.
+pub fn not_taught_yet<L: Lesson>(material: &Material) -> Vec3 {
+    if first_sighting(material.kind()) {
+        eprintln!(
+            "{}: {} surfaces are drawn flat magenta: {} introduces them",
+            L::NAME,
+            material.kind(),
+            material.introduced_in()
+        );
+    }
+    UNTAUGHT_COLOR
 }
 
-impl Toggle {
-    pub fn is_on(self) -> bool {
-        self == Toggle::On
-    }
-
-    pub fn flipped(self) -> Toggle {
-        match self {
-            Toggle::On => Toggle::Off,
-            Toggle::Off => Toggle::On,
-        }
-    }
-}
-
-impl std::fmt::Display for Toggle {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(if self.is_on() { "on" } else { "off" })
+/// True the first time it is called with `kind` in this process.
+fn first_sighting(kind: &'static str) -> bool {
+    static SEEN: Mutex<Vec<&str>> = Mutex::new(Vec::new());
+    let Ok(mut seen) = SEEN.lock() else {
+        return false;
+    };
+    if seen.contains(&kind) {
+        false
+    } else {
+        seen.push(kind);
+        true
     }
 }
 
@@ -129,5 +122,17 @@ pub fn display_path(path: &Path) -> String {
             Err(_) => absolute.display().to_string(),
         },
         Err(_) => path.display().to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_material_kind_is_announced_once() {
+        assert!(first_sighting("test-kind-a"));
+        assert!(!first_sighting("test-kind-a"));
+        assert!(first_sighting("test-kind-b"));
     }
 }

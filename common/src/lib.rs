@@ -3,6 +3,7 @@
 //! Geometry and rendering use `f32` (glam), as real-time and teaching ray tracers do, so the
 //! rounding error lesson 02 is about is real.
 
+pub mod args;
 pub mod camera;
 pub mod chart;
 pub mod cli;
@@ -16,6 +17,8 @@ pub mod render;
 pub mod scene;
 pub mod scene_file;
 pub mod snapshot;
+pub mod stats;
+pub mod switch;
 pub mod window;
 
 pub use glam::Vec3;

@@ -7,7 +7,12 @@ use glam::Vec3;
 pub struct MaterialId(pub u32);
 
 /// A surface material.
+///
+/// `#[non_exhaustive]`: each later lesson adds a kind, and a lesson outside this crate must
+/// match with a last arm for the kinds it does not teach yet
+/// ([`crate::lesson::not_taught_yet`]), so adding one never breaks an earlier lesson.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Material {
     /// Lit by the point lights (with shadow rays) plus the scene's ambient term.
     Diffuse(Diffuse),
@@ -36,6 +41,23 @@ pub struct Checker {
 pub struct Mirror {
     pub tint: Vec3,
     pub intensity: f32,
+}
+
+impl Material {
+    /// The kind's name, as a scene file writes it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Material::Diffuse(_) => "diffuse",
+            Material::Mirror(_) => "mirror",
+        }
+    }
+
+    /// The lesson that first renders this kind of material.
+    pub fn introduced_in(&self) -> &'static str {
+        match self {
+            Material::Diffuse(_) | Material::Mirror(_) => "lesson01_mirror",
+        }
+    }
 }
 
 impl Diffuse {

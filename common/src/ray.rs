@@ -5,7 +5,15 @@
 
 use glam::Vec3;
 
-use crate::geometry::ObjectId;
+/// Which object of a [`crate::scene::Scene`] a surface belongs to: what a ray leaves and what a
+/// hit finds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ObjectId {
+    /// Index into `Scene::spheres`.
+    Sphere(u32),
+    /// Index into `Scene::planes`.
+    Plane(u32),
+}
 
 /// Why a ray was cast. The renderer counts rays by kind (`--stats`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,6 +26,26 @@ pub enum RayKind {
     Refraction,
     /// Towards a light, to ask whether anything is in the way.
     Shadow,
+}
+
+impl RayKind {
+    /// Every kind, in the order `--stats` lists them.
+    pub const ALL: [RayKind; 4] = [
+        RayKind::Camera,
+        RayKind::Reflection,
+        RayKind::Refraction,
+        RayKind::Shadow,
+    ];
+
+    /// The kind's name in `--stats`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RayKind::Camera => "camera",
+            RayKind::Reflection => "reflection",
+            RayKind::Refraction => "refraction",
+            RayKind::Shadow => "shadow",
+        }
+    }
 }
 
 /// A ray: a half-line `origin + t * dir`, `t > 0`, plus what the renderer needs to know

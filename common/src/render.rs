@@ -6,48 +6,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use glam::Vec3;
 use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::camera::Camera;
-use crate::ray::{Ray, RayKind};
+use crate::ray::Ray;
 use crate::scene::Scene;
-
-/// Counts of rays cast, by kind, and of self-intersections found.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct RayStats {
-    pub camera: u64,
-    pub reflection: u64,
-    pub refraction: u64,
-    pub shadow: u64,
-    /// Rays that found, at a tiny distance, the surface they were leaving
-    /// ([`Scene::is_self_hit`]).
-    pub self_hits: u64,
-}
-
-impl RayStats {
-    pub fn count(&mut self, kind: RayKind) {
-        match kind {
-            RayKind::Camera => self.camera += 1,
-            RayKind::Reflection => self.reflection += 1,
-            RayKind::Refraction => self.refraction += 1,
-            RayKind::Shadow => self.shadow += 1,
-        }
-    }
-
-    /// Every ray cast, of any kind.
-    pub fn total(&self) -> u64 {
-        self.camera + self.reflection + self.refraction + self.shadow
-    }
-
-    fn add(mut self, other: RayStats) -> RayStats {
-        self.camera += other.camera;
-        self.reflection += other.reflection;
-        self.refraction += other.refraction;
-        self.shadow += other.shadow;
-        self.self_hits += other.self_hits;
-        self
-    }
-}
+use crate::stats::RayStats;
 
 /// Image size and samples per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -147,7 +110,7 @@ impl Renderer {
                     }
                     stats
                 })
-                .reduce(RayStats::default, RayStats::add)
+                .reduce(RayStats::default, RayStats::merge)
         });
         Frame {
             width,
@@ -163,15 +126,15 @@ impl Renderer {
 
 /// Where, inside pixel `(x, y)`, sample `sample` of `spp` lies, each coordinate in [0, 1).
 ///
-/// One sample sits at the centre. Several are stratified: the pixel is cut into a grid of
-/// `ceil(sqrt(spp))` columns, filled row by row, and each sample is jittered within its cell
-/// by a hash of `(x, y, sample)`.
+/// One sample sits at the centre. Several are stratified: the pixel is cut into exactly `spp`
+/// equal cells, [`strata`] columns by rows, filled row by row, and each sample is jittered within
+/// its cell by a hash of `(x, y, sample)`. Every part of the pixel is equally likely to be
+/// sampled, for any `spp`, so the pixel's mean is unbiased.
 pub fn sample_offset(x: u32, y: u32, sample: u32, spp: u32) -> (f32, f32) {
     if spp <= 1 {
         return (0.5, 0.5);
     }
-    let columns = (spp as f32).sqrt().ceil() as u32;
-    let rows = spp.div_ceil(columns);
+    let (columns, rows) = strata(spp);
     let (cell_x, cell_y) = (sample % columns, sample / columns);
     let seed = hash(hash(hash(x) ^ y) ^ sample);
     let jitter_x = unit_float(seed);
@@ -180,6 +143,19 @@ pub fn sample_offset(x: u32, y: u32, sample: u32, spp: u32) -> (f32, f32) {
         (cell_x as f32 + jitter_x) / columns as f32,
         (cell_y as f32 + jitter_y) / rows as f32,
     )
+}
+
+/// The grid of `spp` cells a pixel is cut into, `(columns, rows)` with `columns × rows = spp`
+/// exactly and the cells as near square as `spp` allows: 4 is 2 × 2, 6 is 3 × 2, and a prime
+/// such as 7 is 7 strips of 1. A grid with more cells than samples (3 samples on 2 × 2) would
+/// leave a cell, a part of the pixel, never sampled.
+pub fn strata(spp: u32) -> (u32, u32) {
+    let spp = spp.max(1);
+    let rows = (1..=spp.isqrt())
+        .rev()
+        .find(|rows| spp % rows == 0)
+        .unwrap_or(1);
+    (spp / rows, rows)
 }
 
 /// A 32-bit integer hash (the "lowbias32" mixer): deterministic, well spread.
@@ -207,15 +183,63 @@ mod tests {
     }
 
     #[test]
-    fn samples_are_stratified_inside_the_pixel() {
-        for spp in [2_u32, 4, 5, 9, 16] {
-            let columns = (spp as f32).sqrt().ceil() as u32;
-            let rows = spp.div_ceil(columns);
+    fn strata_multiply_to_the_sample_count_and_are_near_square() {
+        assert_eq!(strata(1), (1, 1));
+        assert_eq!(strata(2), (2, 1));
+        assert_eq!(strata(3), (3, 1));
+        assert_eq!(strata(4), (2, 2));
+        assert_eq!(strata(6), (3, 2));
+        assert_eq!(strata(7), (7, 1));
+        assert_eq!(strata(12), (4, 3));
+        assert_eq!(strata(16), (4, 4));
+        for spp in 1..=300 {
+            let (columns, rows) = strata(spp);
+            assert_eq!(columns * rows, spp);
+            assert!(columns >= rows, "spp {spp}");
+        }
+    }
+
+    /// Every cell of the pixel holds exactly one sample, for any number of samples: no part
+    /// of the pixel is left unsampled.
+    #[test]
+    fn samples_cover_the_pixel_evenly_for_any_count() {
+        for spp in 2..=64_u32 {
+            let (columns, rows) = strata(spp);
+            let mut cells = vec![0; spp as usize];
             for sample in 0..spp {
                 let (dx, dy) = sample_offset(7, 11, sample, spp);
                 assert!((0.0..1.0).contains(&dx) && (0.0..1.0).contains(&dy));
-                let cell = ((dx * columns as f32) as u32, (dy * rows as f32) as u32);
-                assert_eq!(cell, (sample % columns, sample / columns), "spp {spp}");
+                let cell = (dx * columns as f32) as u32 + columns * (dy * rows as f32) as u32;
+                cells[cell as usize] += 1;
+            }
+            assert!(cells.iter().all(|&n| n == 1), "spp {spp}: {cells:?}");
+        }
+    }
+
+    /// Over many pixels, the samples' mean position is the pixel centre and they spread
+    /// evenly in each quarter of the pixel (the old grid left a quarter empty at 3 spp).
+    #[test]
+    fn samples_are_unbiased_over_many_pixels() {
+        for spp in [2_u32, 3, 5, 7] {
+            let mut quarters = [0u32; 4];
+            let (mut sum_x, mut sum_y, mut n) = (0.0f64, 0.0f64, 0.0f64);
+            for (x, y) in (0..100).flat_map(|x| (0..40).map(move |y| (x, y))) {
+                for sample in 0..spp {
+                    let (dx, dy) = sample_offset(x, y, sample, spp);
+                    sum_x += dx as f64;
+                    sum_y += dy as f64;
+                    n += 1.0;
+                    quarters[(dx >= 0.5) as usize + 2 * (dy >= 0.5) as usize] += 1;
+                }
+            }
+            assert!((sum_x / n - 0.5).abs() < 0.02, "spp {spp}: x {}", sum_x / n);
+            assert!((sum_y / n - 0.5).abs() < 0.02, "spp {spp}: y {}", sum_y / n);
+            let expected = n / 4.0;
+            for q in quarters {
+                assert!(
+                    (q as f64 - expected).abs() < 0.1 * expected,
+                    "spp {spp}: {quarters:?}"
+                );
             }
         }
     }

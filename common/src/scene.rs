@@ -4,10 +4,10 @@
 use glam::Vec3;
 
 use crate::camera::CameraSpec;
-use crate::geometry::{Hit, ObjectId, Plane, Sphere};
+use crate::geometry::{Hit, Plane, Sphere};
 use crate::material::{Material, MaterialId};
-use crate::ray::Ray;
-use crate::render::RayStats;
+use crate::ray::{ObjectId, Ray};
+use crate::stats::RayStats;
 
 /// A point light. Its light does not fall off with distance: `intensity` is the radiance a
 /// white diffuse surface facing the light head-on reflects. This keeps images the same when a
@@ -29,7 +29,10 @@ impl PointLight {
 }
 
 /// What a ray that escapes the scene sees.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// Not `Copy`, and matched by reference: a kind that holds an image (an environment map)
+/// keeps it behind an `Arc`, so that copies of a scene (lesson 02 scales one) share it.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Background {
     Constant(Vec3),
     /// Blends from `bottom` (looking straight down) to `top` (straight up) by the height of
@@ -43,9 +46,9 @@ pub enum Background {
 impl Background {
     /// Radiance arriving along a ray travelling in unit direction `dir`.
     pub fn radiance(&self, dir: Vec3) -> Vec3 {
-        match *self {
-            Background::Constant(color) => color,
-            Background::Gradient { bottom, top } => bottom.lerp(top, 0.5 * (dir.y + 1.0)),
+        match self {
+            Background::Constant(color) => *color,
+            Background::Gradient { bottom, top } => bottom.lerp(*top, 0.5 * (dir.y + 1.0)),
         }
     }
 }
@@ -116,33 +119,72 @@ impl Scene {
         })
     }
 
-    /// Casts `ray`: counts it in `stats` by its kind, finds the nearest hit before `t_max`, and
-    /// counts a self-intersection when the ray finds the surface it is leaving.
+    /// Casts `ray`: counts it in `stats` by its kind and depth, finds the nearest hit before
+    /// `t_max`, and counts a self-intersection when the ray finds the surface it is leaving.
     pub fn cast(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
-        stats.count(ray.kind);
+        stats.count(ray);
         let hit = self.hit(ray, t_max);
         if let Some(hit) = &hit
-            && self.is_self_hit(ray, hit)
+            && self.is_self_hit(ray, hit.object, hit.t)
         {
             stats.self_hits += 1;
         }
         hit
     }
 
-    /// True when `hit` is `ray` finding again, by rounding error, the surface it leaves.
+    /// Casts a shadow ray: true when anything lies on `ray` with `0 < t < distance` (the
+    /// light's distance; anything beyond the light casts no shadow on this point).
+    ///
+    /// It asks "is anything in the way?", not "what is nearest?", so it builds no [`Hit`].
+    /// Every object is tested, without stopping at the first blocker: in measurements here
+    /// that loop was faster than one that returns early (the branch costs more than the few
+    /// tests it saves in scenes of a handful of objects). Counts the ray, and counts a
+    /// self-intersection when the surface the ray leaves is the only thing in its way: the
+    /// point is then wrongly in shadow, which is what the eye sees as acne.
+    pub fn occluded(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
+        stats.count(ray);
+        let mut blocked_by_other = false;
+        let mut blocked_by_self = false;
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            if let Some(t) = sphere.intersect(ray, 0.0, distance) {
+                let object = ObjectId::Sphere(i as u32);
+                if self.is_self_hit(ray, object, t) {
+                    blocked_by_self = true;
+                } else {
+                    blocked_by_other = true;
+                }
+            }
+        }
+        for (i, plane) in self.planes.iter().enumerate() {
+            if let Some(t) = plane.intersect(ray, 0.0, distance) {
+                let object = ObjectId::Plane(i as u32);
+                if self.is_self_hit(ray, object, t) {
+                    blocked_by_self = true;
+                } else {
+                    blocked_by_other = true;
+                }
+            }
+        }
+        if blocked_by_self && !blocked_by_other {
+            stats.self_hits += 1;
+        }
+        blocked_by_self || blocked_by_other
+    }
+
+    /// True when a hit of `object` at `t` is `ray` finding again, by rounding error, the surface it leaves.
     ///
     /// A straight ray cannot meet a plane twice, so any hit of the plane it left is spurious;
     /// a sphere it left can only be met again a chord's length away, which is never tiny
     /// unless the ray grazes.
-    pub fn is_self_hit(&self, ray: &Ray, hit: &Hit) -> bool {
-        if ray.from != Some(hit.object) {
+    pub fn is_self_hit(&self, ray: &Ray, object: ObjectId, t: f32) -> bool {
+        if ray.from != Some(object) {
             return false;
         }
-        match hit.object {
+        match object {
             ObjectId::Plane(_) => true,
             ObjectId::Sphere(i) => {
                 let radius = self.spheres[i as usize].radius;
-                hit.t * ray.dir.length() < SELF_HIT_FRACTION * radius
+                t * ray.dir.length() < SELF_HIT_FRACTION * radius
             }
         }
     }

@@ -1,5 +1,6 @@
 //! The lesson window: shows the render, redraws when a switch's key is pressed.
 
+use std::borrow::Cow;
 use std::collections::HashSet;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
@@ -8,28 +9,28 @@ use std::thread::ScopedJoinHandle;
 use anyhow::{Result, anyhow};
 use minifb::{InputCallback, Window, WindowOptions};
 
-use crate::cli::CommonArgs;
 use crate::image_io::{to_rgb8, write_frame};
-use crate::lesson::{Key, KeyBinding, Lesson, display_path, render_lesson};
+use crate::lesson::{Lesson, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
+use crate::switch::{Key, KeyBinding};
 
 /// Keys every lesson's window has, after the lesson's own.
 pub const COMMON_KEYS: &[KeyBinding] = &[
     KeyBinding {
         key: Key::A,
-        label: "A",
-        action: "highlight acne (self-intersection) in magenta, on/off",
+        label: Cow::Borrowed("A"),
+        action: Cow::Borrowed("highlight acne (self-intersection) in magenta, on/off"),
     },
     KeyBinding {
         key: Key::P,
-        label: "P",
-        action: "save the image shown (to out/, named after the lesson)",
+        label: Cow::Borrowed("P"),
+        action: Cow::Borrowed("save the image shown (to out/, named after the lesson)"),
     },
     KeyBinding {
         key: Key::Escape,
-        label: "Esc",
-        action: "close the window",
+        label: Cow::Borrowed("Esc"),
+        action: Cow::Borrowed("close the window"),
     },
 ];
 
@@ -44,7 +45,7 @@ pub fn run<L: Lesson>(
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
-    common: &CommonArgs,
+    show_acne: bool,
     save_path: &Path,
 ) -> Result<Option<(Frame, L)>> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
@@ -69,7 +70,7 @@ pub fn run<L: Lesson>(
     let presses = KeyPresses::default();
     window.set_input_callback(Box::new(presses.clone()));
 
-    let mut show_acne = common.show_acne;
+    let mut show_acne = show_acne;
     std::thread::scope(|scope| {
         let start = |switches: L| {
             scope.spawn(move || {
@@ -224,7 +225,7 @@ fn log_frame<L: Lesson>(switches: &L, frame: &Frame) {
 
 /// The title: the lesson, its switches now, whether a render is running, and the keys.
 fn title<L: Lesson>(lesson: &L, show_acne: bool, rendering: bool) -> String {
-    let keys: Vec<String> = L::KEYS
+    let keys: Vec<String> = L::keys()
         .iter()
         .map(|binding| format!("{} {}", binding.label, binding.action))
         .collect();

@@ -11,31 +11,26 @@
 
 use common::Vec3;
 use common::geometry::Hit;
-use common::lesson::{Key, KeyBinding, Lesson, Toggle};
+use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Diffuse, Material};
 use common::optics::reflect;
 use common::ray::{Ray, RayKind};
-use common::render::RayStats;
 use common::scene::Scene;
+use common::stats::RayStats;
+use common::switch::{Flip, Toggle};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
 pub const MAX_DEPTH: u32 = 8;
 
-/// The switches of lesson 01.
-#[derive(clap::Args, Clone, Debug)]
-pub struct Switches {
-    /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
-    /// were reflected in it
-    #[arg(long, value_enum, default_value_t = Toggle::On)]
-    pub reflections: Toggle,
-}
-
-impl Default for Switches {
-    fn default() -> Self {
-        Switches {
-            reflections: Toggle::On,
-        }
+common::switches! {
+    /// The switches of lesson 01.
+    #[derive(clap::Args, Clone, Debug)]
+    pub struct Switches {
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+        /// were reflected in it
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub reflections: Toggle => key(R, Flip),
     }
 }
 
@@ -43,23 +38,6 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson01_mirror";
     const TITLE: &'static str = "Lesson 01: perfect specular reflection, r = d - 2(d.n)n";
     const SCENE_FILE: &'static str = "lesson01_mirror.toml";
-    const KEYS: &'static [KeyBinding] = &[KeyBinding {
-        key: Key::R,
-        label: "R",
-        action: "reflections on/off",
-    }];
-
-    fn press(&mut self, key: Key, _shift: bool) -> bool {
-        match key {
-            Key::R => self.reflections = self.reflections.flipped(),
-            _ => return false,
-        }
-        true
-    }
-
-    fn describe(&self) -> String {
-        format!("reflections {}", self.reflections)
-    }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
@@ -79,6 +57,7 @@ impl Lesson for Switches {
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
                 mirror.reflectance() * self.trace(scene, &reflected, stats)
             }
+            untaught => not_taught_yet::<Self>(untaught),
         }
     }
 }
@@ -113,7 +92,7 @@ impl Switches {
             }
             let origin = self.offset_origin(ray, hit, to_light);
             let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
-            if scene.cast(&shadow, distance, stats).is_none() {
+            if !scene.occluded(&shadow, distance, stats) {
                 radiance += albedo * light.intensity * cosine;
             }
         }

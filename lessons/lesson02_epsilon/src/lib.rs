@@ -18,12 +18,13 @@ use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::Hit;
-use common::lesson::{Key, KeyBinding, Lesson, RunContext, Toggle};
+use common::lesson::{Lesson, RunContext, not_taught_yet};
 use common::material::{Diffuse, Material};
 use common::optics::reflect;
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
-use common::render::RayStats;
 use common::scene::Scene;
+use common::stats::RayStats;
+use common::switch::{Cycle, Decades, Flip, Toggle};
 
 pub use sweep::{SweepRow, run_sweep, sweep};
 
@@ -44,37 +45,29 @@ pub enum Offset {
     Ulps,
 }
 
-/// The switches of lesson 02.
-#[derive(clap::Args, Clone, Debug)]
-pub struct Switches {
-    /// Trace reflected rays; `off` shows each mirror as flat tint x intensity
-    #[arg(long, value_enum, default_value_t = Toggle::On)]
-    pub reflections: Toggle,
-    /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene units;
-    /// 0 brings the acne back
-    #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true, value_parser = switches::non_negative)]
-    pub epsilon: f32,
-    /// How to move a new ray's origin off the surface
-    #[arg(long, value_enum, default_value_t = Offset::Fixed)]
-    pub offset: Offset,
-    /// Multiply the whole scene (camera and lights included) by this factor
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = switches::scale_factor)]
-    pub scale: f32,
-    /// Instead of one render, sweep epsilon, offset and scale (so those flags do not apply):
-    /// print a table and chart it to --out or out/lesson02_epsilon_sweep.png
-    #[arg(long)]
-    pub sweep: bool,
-}
-
-impl Default for Switches {
-    fn default() -> Self {
-        Switches {
-            reflections: Toggle::On,
-            epsilon: 1.0e-3,
-            offset: Offset::Fixed,
-            scale: 1.0,
-            sweep: false,
-        }
+common::switches! {
+    /// The switches of lesson 02.
+    #[derive(clap::Args, Clone, Debug)]
+    pub struct Switches {
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub reflections: Toggle => key(R, Flip),
+        /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene
+        /// units; 0 brings the acne back
+        #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true,
+              value_parser = switches::non_negative)]
+        pub epsilon: f32 => key(E, Decades { min: 1.0e-6, max: 0.1, zero: true }),
+        /// How to move a new ray's origin off the surface
+        #[arg(long, value_enum, default_value_t = Offset::Fixed)]
+        pub offset: Offset => key(O, Cycle),
+        /// Multiply the whole scene (camera and lights included) by this factor
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true,
+              value_parser = switches::scale_factor)]
+        pub scale: f32 => key(S, Decades { min: 1.0e-6, max: 1.0e6, zero: false }),
+        /// Instead of one render, sweep epsilon, offset and scale (so those flags do not
+        /// apply): print a table and chart it to --out or out/lesson02_epsilon_sweep.png
+        #[arg(long)]
+        pub sweep: bool,
     }
 }
 
@@ -83,57 +76,6 @@ impl Lesson for Switches {
     const TITLE: &'static str =
         "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
     const SCENE_FILE: &'static str = "lesson02_epsilon.toml";
-    const KEYS: &'static [KeyBinding] = &[
-        KeyBinding {
-            key: Key::E,
-            label: "E",
-            action: "epsilon x10 (after 0.1 comes 0; Shift+E: /10)",
-        },
-        KeyBinding {
-            key: Key::O,
-            label: "O",
-            action: "offset fixed/scaled/ulps",
-        },
-        KeyBinding {
-            key: Key::S,
-            label: "S",
-            action: "scene scale x10 (Shift+S: /10)",
-        },
-        KeyBinding {
-            key: Key::R,
-            label: "R",
-            action: "reflections on/off",
-        },
-    ];
-
-    fn press(&mut self, key: Key, shift: bool) -> bool {
-        match key {
-            Key::E => self.epsilon = switches::step_epsilon(self.epsilon, shift),
-            Key::O => {
-                self.offset = match self.offset {
-                    Offset::Fixed => Offset::Scaled,
-                    Offset::Scaled => Offset::Ulps,
-                    Offset::Ulps => Offset::Fixed,
-                }
-            }
-            Key::S if shift => self.scale = (self.scale / 10.0).max(1.0e-6),
-            Key::S => self.scale = (self.scale * 10.0).min(1.0e6),
-            Key::R => self.reflections = self.reflections.flipped(),
-            _ => return false,
-        }
-        true
-    }
-
-    fn describe(&self) -> String {
-        let offset = match self.offset {
-            Offset::Fixed => format!("offset fixed, epsilon {:e}", self.epsilon),
-            other => format!("offset {other}"),
-        };
-        format!(
-            "{offset}, scale {:e}, reflections {}",
-            self.scale, self.reflections
-        )
-    }
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         if self.scale == 1.0 {
@@ -161,6 +103,7 @@ impl Lesson for Switches {
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
                 mirror.reflectance() * self.trace(scene, &reflected, stats)
             }
+            untaught => not_taught_yet::<Self>(untaught),
         }
     }
 
@@ -202,7 +145,7 @@ impl Switches {
             }
             let origin = self.offset_origin(ray, hit, to_light);
             let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
-            if scene.cast(&shadow, distance, stats).is_none() {
+            if !scene.occluded(&shadow, distance, stats) {
                 radiance += albedo * light.intensity * cosine;
             }
         }

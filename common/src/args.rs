@@ -1,0 +1,41 @@
+//! The flags every lesson shares.
+
+use std::path::PathBuf;
+
+/// Flags shared by every lesson.
+#[derive(clap::Args, Clone, Debug)]
+pub struct CommonArgs {
+    /// Scene file to render (TOML, see scenes/README.md) [default: the lesson's own scene]
+    #[arg(long, value_name = "PATH")]
+    pub scene: Option<PathBuf>,
+    /// Image width in pixels
+    #[arg(long, default_value_t = 960, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    /// Image height in pixels
+    #[arg(long, default_value_t = 540, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    /// Samples per pixel (stratified, fixed seed: the same image every run)
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub spp: u32,
+    /// Render threads [default: one per core]
+    #[arg(long, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+    /// Write the image here (.png: sRGB, 8-bit; .exr: linear radiance) and open no window
+    /// [default: out/<lesson>.png]
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Render once to a file even when a display is available
+    #[arg(long)]
+    pub no_window: bool,
+    /// Print one line of JSON on stdout when done: ray counts, time, rays per second
+    #[arg(long)]
+    pub stats: bool,
+    /// Paint pixels where a ray hit its own surface (acne) in magenta (window and PNG; an EXR
+    /// keeps the radiance)
+    #[arg(long)]
+    pub show_acne: bool,
+}

@@ -1,0 +1,180 @@
+//! Counts of the rays a render casts, by kind and by depth, and of self-intersections.
+
+use serde::ser::{Serialize, SerializeMap, Serializer};
+
+use crate::ray::{Ray, RayKind};
+
+/// How many depths [`RayStats`] tells apart: rays at depth `DEPTHS - 1` or deeper are counted
+/// together in the last entry. Enough for every depth limit the lessons use.
+pub const DEPTHS: usize = 64;
+
+/// Counts of rays cast, by kind and by depth, and of self-intersections found.
+///
+/// Depth is [`Ray::depth`]: 0 for camera rays, and one more than the ray whose hit spawned it
+/// for every other ray. A shadow ray therefore counts at the same depth as a reflected ray
+/// leaving the same hit: a shadow ray towards a light from a surface that a camera ray found
+/// is at depth 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RayStats {
+    pub camera: u64,
+    pub reflection: u64,
+    pub refraction: u64,
+    pub shadow: u64,
+    /// `by_depth[d]`: rays of every kind cast at depth `d` (the last entry: that deep or more).
+    pub by_depth: [u64; DEPTHS],
+    /// Rays that found again, by rounding error, the surface they were leaving
+    /// ([`crate::scene::Scene::is_self_hit`]).
+    pub self_hits: u64,
+}
+
+impl Default for RayStats {
+    fn default() -> Self {
+        RayStats {
+            camera: 0,
+            reflection: 0,
+            refraction: 0,
+            shadow: 0,
+            by_depth: [0; DEPTHS],
+            self_hits: 0,
+        }
+    }
+}
+
+impl RayStats {
+    /// Counts one ray cast, by its kind and depth.
+    pub fn count(&mut self, ray: &Ray) {
+        *self.of_kind_mut(ray.kind) += 1;
+        self.by_depth[(ray.depth as usize).min(DEPTHS - 1)] += 1;
+    }
+
+    /// Rays cast of `kind`.
+    pub fn of_kind(&self, kind: RayKind) -> u64 {
+        match kind {
+            RayKind::Camera => self.camera,
+            RayKind::Reflection => self.reflection,
+            RayKind::Refraction => self.refraction,
+            RayKind::Shadow => self.shadow,
+        }
+    }
+
+    fn of_kind_mut(&mut self, kind: RayKind) -> &mut u64 {
+        match kind {
+            RayKind::Camera => &mut self.camera,
+            RayKind::Reflection => &mut self.reflection,
+            RayKind::Refraction => &mut self.refraction,
+            RayKind::Shadow => &mut self.shadow,
+        }
+    }
+
+    /// Every ray cast, of any kind.
+    pub fn total(&self) -> u64 {
+        RayKind::ALL.iter().map(|&kind| self.of_kind(kind)).sum()
+    }
+
+    /// Rays by depth, up to the deepest depth at which any ray was cast (empty if none was).
+    pub fn depths(&self) -> &[u64] {
+        let deepest = self.by_depth.iter().rposition(|&n| n > 0);
+        &self.by_depth[..deepest.map_or(0, |d| d + 1)]
+    }
+
+    /// Adds `other`'s counts to these (the counts of two parts of one render).
+    pub fn merge(mut self, other: RayStats) -> RayStats {
+        for kind in RayKind::ALL {
+            *self.of_kind_mut(kind) += other.of_kind(kind);
+        }
+        for (mine, theirs) in self.by_depth.iter_mut().zip(other.by_depth) {
+            *mine += theirs;
+        }
+        self.self_hits += other.self_hits;
+        self
+    }
+}
+
+/// The `rays` object of `--stats`: one count per kind, by the kind's name, and `total`.
+impl Serialize for RayStats {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(RayKind::ALL.len() + 1))?;
+        for kind in RayKind::ALL {
+            map.serialize_entry(kind.name(), &self.of_kind(kind))?;
+        }
+        map.serialize_entry("total", &self.total())?;
+        map.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn ray(kind: RayKind, depth: u32) -> Ray {
+        Ray {
+            kind,
+            depth,
+            ..Ray::camera(Vec3::ZERO, Vec3::Z)
+        }
+    }
+
+    #[test]
+    fn counts_by_kind_and_by_depth() {
+        let mut stats = RayStats::default();
+        stats.count(&ray(RayKind::Camera, 0));
+        stats.count(&ray(RayKind::Shadow, 1));
+        stats.count(&ray(RayKind::Shadow, 1));
+        stats.count(&ray(RayKind::Reflection, 1));
+        stats.count(&ray(RayKind::Refraction, 3));
+        assert_eq!(
+            (
+                stats.camera,
+                stats.reflection,
+                stats.refraction,
+                stats.shadow
+            ),
+            (1, 1, 1, 2)
+        );
+        assert_eq!(stats.total(), 5);
+        assert_eq!(stats.depths(), [1, 3, 0, 1]);
+        assert_eq!(RayStats::default().depths(), [] as [u64; 0]);
+    }
+
+    #[test]
+    fn very_deep_rays_share_the_last_depth() {
+        let mut stats = RayStats::default();
+        stats.count(&ray(RayKind::Reflection, DEPTHS as u32 - 1));
+        stats.count(&ray(RayKind::Reflection, 10_000));
+        assert_eq!(stats.by_depth[DEPTHS - 1], 2);
+        assert_eq!(stats.depths().len(), DEPTHS);
+    }
+
+    #[test]
+    fn merge_adds_every_count() {
+        let mut a = RayStats::default();
+        a.count(&ray(RayKind::Camera, 0));
+        a.count(&ray(RayKind::Shadow, 1));
+        a.self_hits = 2;
+        let mut b = RayStats::default();
+        b.count(&ray(RayKind::Reflection, 1));
+        b.count(&ray(RayKind::Refraction, 2));
+        b.count(&ray(RayKind::Shadow, 2));
+        b.self_hits = 5;
+        let sum = a.merge(b);
+        assert_eq!(
+            (sum.camera, sum.reflection, sum.refraction, sum.shadow),
+            (1, 1, 1, 2)
+        );
+        assert_eq!(sum.depths(), [1, 2, 2]);
+        assert_eq!(sum.self_hits, 7);
+    }
+
+    #[test]
+    fn serialises_as_counts_by_kind_name_and_total() {
+        let mut stats = RayStats::default();
+        stats.count(&ray(RayKind::Camera, 0));
+        stats.count(&ray(RayKind::Shadow, 1));
+        let json = serde_json::to_string(&stats).unwrap();
+        assert_eq!(
+            json,
+            r#"{"camera":1,"reflection":0,"refraction":0,"shadow":1,"total":2}"#
+        );
+    }
+}
