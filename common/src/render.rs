@@ -153,7 +153,7 @@ pub fn strata(spp: u32) -> (u32, u32) {
     let spp = spp.max(1);
     let rows = (1..=spp.isqrt())
         .rev()
-        .find(|rows| spp % rows == 0)
+        .find(|&rows| spp.is_multiple_of(rows))
         .unwrap_or(1);
     (spp / rows, rows)
 }

@@ -1,9 +1,12 @@
 //! A scene in memory: camera, lights, background, objects and their materials, and the
 //! brute-force ray cast over all objects (a handful of spheres and planes needs no BVH).
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
 use crate::camera::CameraSpec;
+use crate::environment::EnvironmentMap;
 use crate::geometry::{Hit, Plane, Sphere};
 use crate::material::{Material, MaterialId};
 use crate::ray::{ObjectId, Ray};
@@ -41,6 +44,12 @@ pub enum Background {
         bottom: Vec3,
         top: Vec3,
     },
+    /// An image of the radiance from every direction, times `intensity`; shared, not copied,
+    /// between copies of a scene.
+    Environment {
+        map: Arc<EnvironmentMap>,
+        intensity: f32,
+    },
 }
 
 impl Background {
@@ -49,6 +58,7 @@ impl Background {
         match self {
             Background::Constant(color) => *color,
             Background::Gradient { bottom, top } => bottom.lerp(*top, 0.5 * (dir.y + 1.0)),
+            Background::Environment { map, intensity } => *intensity * map.radiance(dir),
         }
     }
 }
@@ -136,11 +146,15 @@ impl Scene {
     /// light's distance; anything beyond the light casts no shadow on this point).
     ///
     /// It asks "is anything in the way?", not "what is nearest?", so it builds no [`Hit`].
-    /// Every object is tested, without stopping at the first blocker: in measurements here
-    /// that loop was faster than one that returns early (the branch costs more than the few
-    /// tests it saves in scenes of a handful of objects). Counts the ray, and counts a
-    /// self-intersection when the surface the ray leaves is the only thing in its way: the
-    /// point is then wrongly in shadow, which is what the eye sees as acne.
+    /// Every object is tested, without stopping at the first blocker, so that it can tell
+    /// whether the surface the ray leaves was the *only* thing in its way: the point is then
+    /// wrongly in shadow, which the eye sees as acne, and that is counted as a
+    /// self-intersection.
+    ///
+    /// Measured on lesson 02's default scene, 1920 × 1080 on one thread (8 runs each, the
+    /// fastest): this loop 0.387 s; returning at the first blocker 0.385 s (4 % fewer
+    /// instructions under callgrind, but no faster: the exit is a hard-to-predict branch);
+    /// the nearest-hit search that builds a `Hit` 0.429 s.
     pub fn occluded(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
         stats.count(ray);
         let mut blocked_by_other = false;

@@ -254,9 +254,8 @@ macro_rules! switches {
 
         impl $crate::switch::SwitchSet for $name {
             fn keys() -> ::std::vec::Vec<$crate::switch::KeyBinding> {
-                let mut keys = ::std::vec::Vec::new();
-                $( $(
-                    keys.push($crate::switch::KeyBinding {
+                ::std::vec![ $( $(
+                    $crate::switch::KeyBinding {
                         key: $crate::switch::Key::$key,
                         label: stringify!($key).into(),
                         action: $crate::switch::Press::<$ty>::action(
@@ -265,9 +264,8 @@ macro_rules! switches {
                             stringify!($key),
                         )
                         .into(),
-                    });
-                )? )*
-                keys
+                    },
+                )? )* ]
             }
 
             fn press(&mut self, key: $crate::switch::Key, shift: bool) -> bool {

@@ -11,6 +11,7 @@ mod error;
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::Vec3;
 use serde::Deserialize;
@@ -20,6 +21,7 @@ pub use checks::{MAX_LENGTH, MAX_RADIANCE, MIN_LENGTH};
 pub use error::SceneError;
 
 use crate::camera::CameraSpec;
+use crate::environment::EnvironmentMap;
 use crate::geometry::{Plane, Sphere};
 use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
 use crate::scene::{Background, PointLight, Scene};
@@ -35,11 +37,19 @@ impl Scene {
         let source = String::from_utf8(bytes).map_err(|err| {
             SceneError::whole_file(&name, format!("the scene file is not UTF-8 text ({err})"))
         })?;
-        Scene::from_toml(&source, &name)
+        let folder = path.parent().unwrap_or(Path::new(""));
+        Scene::from_toml_in(&source, &name, folder)
     }
 
-    /// Parses and validates scene text; `name` is what errors call the file.
+    /// Parses and validates scene text; `name` is what errors call the file. Paths in it
+    /// (an environment map's) are relative to the current folder.
     pub fn from_toml(source: &str, name: &str) -> Result<Scene, SceneError> {
+        Scene::from_toml_in(source, name, Path::new(""))
+    }
+
+    /// Parses and validates scene text read from a file in `folder`, which the paths it
+    /// names are relative to.
+    pub fn from_toml_in(source: &str, name: &str, folder: &Path) -> Result<Scene, SceneError> {
         let file: SceneFile = toml::from_str(source).map_err(|err| {
             let mut message = err.message().trim_end().to_string();
             if message.contains("unknown field `ambient`") {
@@ -51,7 +61,7 @@ impl Scene {
                 None => SceneError::whole_file(name, message),
             }
         })?;
-        file.validate()
+        file.validate(folder)
             .map_err(|invalid| SceneError::at(name, source, invalid.span, invalid.message))
     }
 }
@@ -88,6 +98,8 @@ struct BackgroundFile {
     color: Option<Spanned<[f64; 3]>>,
     bottom: Option<Spanned<[f64; 3]>>,
     top: Option<Spanned<[f64; 3]>>,
+    path: Option<Spanned<String>>,
+    intensity: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -133,13 +145,13 @@ struct CheckerFile {
 }
 
 const MATERIAL_KINDS: &str = "\"diffuse\" or \"mirror\"";
-const BACKGROUND_KINDS: &str = "\"constant\" or \"gradient\"";
+const BACKGROUND_KINDS: &str = "\"constant\", \"gradient\" or \"envmap\"";
 
 impl SceneFile {
-    fn validate(self) -> Checked<Scene> {
+    fn validate(self, folder: &Path) -> Checked<Scene> {
         let camera = self.camera.into_inner().validate()?;
         let background = match self.background {
-            Some(background) => background.validate()?,
+            Some(background) => background.validate(folder)?,
             None => Background::Gradient {
                 bottom: Vec3::ONE,
                 top: Vec3::new(0.5, 0.7, 1.0),
@@ -272,7 +284,7 @@ impl CameraFile {
 }
 
 impl BackgroundFile {
-    fn validate(self) -> Checked<Background> {
+    fn validate(self, folder: &Path) -> Checked<Background> {
         let required = |field: &Option<Spanned<[f64; 3]>>, name: &str| -> Checked<Vec3> {
             match field {
                 Some(value) => color(value, &format!("background: {name}"), MAX_RADIANCE),
@@ -297,6 +309,7 @@ impl BackgroundFile {
                 },
                 &["bottom", "top"],
             ),
+            "envmap" => (self.environment(folder)?, &["path", "intensity"]),
             other => {
                 return invalid(
                     self.kind.span(),
@@ -308,9 +321,53 @@ impl BackgroundFile {
             ("color", span_of(&self.color)),
             ("bottom", span_of(&self.bottom)),
             ("top", span_of(&self.top)),
+            ("path", span_of(&self.path)),
+            ("intensity", span_of(&self.intensity)),
         ];
         refuse_other_fields("background", self.kind.get_ref(), &fields, allowed)?;
         Ok(background)
+    }
+
+    /// `kind = "envmap"`: the image at `path`, relative to the scene file's folder, times
+    /// `intensity` (default 1).
+    fn environment(&self, folder: &Path) -> Checked<Background> {
+        let Some(path) = &self.path else {
+            return invalid(
+                self.kind.span(),
+                "background: kind \"envmap\" needs `path`".to_string(),
+            );
+        };
+        let intensity = match &self.intensity {
+            Some(value) => {
+                let intensity = *value.get_ref();
+                if !(0.0..=MAX_RADIANCE).contains(&intensity) {
+                    return invalid(
+                        value.span(),
+                        format!(
+                            "background: intensity must be a number from 0 to {}, found {}",
+                            number(MAX_RADIANCE),
+                            number(intensity)
+                        ),
+                    );
+                }
+                intensity as f32
+            }
+            None => 1.0,
+        };
+        let file = folder.join(path.get_ref());
+        match EnvironmentMap::load(&file) {
+            Ok(map) => Ok(Background::Environment {
+                map: Arc::new(map),
+                intensity,
+            }),
+            Err(err) => invalid(
+                path.span(),
+                format!(
+                    "background: path: cannot use {} as an environment map: {err:#}",
+                    file.display()
+                ),
+            ),
+        }
     }
 }
 

@@ -1,0 +1,220 @@
+//! An environment map: the radiance arriving from every direction, stored as an
+//! equirectangular (latitude–longitude) image, for glass and mirrors to bend and reflect.
+//!
+//! Mapping (+Y up, the one the common renderers use): for a unit direction `d`,
+//! `u = atan2(d.x, −d.z) / 2π`, wrapped into [0, 1), and `v = acos(d.y) / π`. So the image's
+//! top row is straight up and its bottom row straight down; going right from its left edge the
+//! columns look along −Z, +X (a quarter across), +Z (the centre), −X (three quarters) and back
+//! to −Z at the right edge. Texel `(i, j)` is centred at `((i + ½)/W, (j + ½)/H)`,
+//! and lookups filter bilinearly, wrapping around in `u` and clamping in `v`.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use glam::Vec3;
+use image::{DynamicImage, ImageReader};
+
+/// The largest environment map accepted, in texels (16384 × 8192, about 1.6 GB as floats).
+pub const MAX_TEXELS: u64 = 16384 * 8192;
+
+/// A latitude–longitude image of linear RGB radiance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentMap {
+    width: u32,
+    height: u32,
+    /// Row-major, top row (straight up) first; linear radiance.
+    texels: Vec<Vec3>,
+}
+
+impl EnvironmentMap {
+    /// A map from linear texels, row-major, top row first.
+    ///
+    /// # Errors
+    /// When the size is zero or does not match the texels.
+    pub fn new(width: u32, height: u32, texels: Vec<Vec3>) -> Result<Self> {
+        if width == 0 || height == 0 || texels.len() as u64 != width as u64 * height as u64 {
+            bail!(
+                "an environment map needs width x height texels, got {} for {width} x {height}",
+                texels.len()
+            );
+        }
+        Ok(EnvironmentMap {
+            width,
+            height,
+            texels,
+        })
+    }
+
+    /// Reads an image file: OpenEXR and Radiance HDR hold linear radiance; PNG holds sRGB,
+    /// which is decoded to linear.
+    pub fn load(path: &Path) -> Result<Self> {
+        let metadata = std::fs::metadata(path).context("cannot read it")?;
+        if !metadata.is_file() {
+            bail!("it is not a regular file");
+        }
+        let reader = ImageReader::open(path)
+            .context("cannot open it")?
+            .with_guessed_format()
+            .context("cannot read it")?;
+        let (width, height) = reader
+            .into_dimensions()
+            .context("not an image in a format the workbook reads (EXR, HDR or PNG)")?;
+        if width as u64 * height as u64 > MAX_TEXELS {
+            bail!("it is {width} x {height} texels; at most {MAX_TEXELS} (16384 x 8192)");
+        }
+        let image = ImageReader::open(path)
+            .context("cannot open it")?
+            .with_guessed_format()
+            .context("cannot read it")?
+            .decode()
+            .context("cannot decode it (EXR, HDR or PNG expected)")?;
+        let srgb = !matches!(
+            image,
+            DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_)
+        );
+        let rgb = image.into_rgb32f();
+        let texels = rgb
+            .pixels()
+            .map(|p| {
+                let c = Vec3::from_array(p.0);
+                if srgb {
+                    Vec3::new(srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z))
+                } else {
+                    c
+                }
+            })
+            .collect();
+        EnvironmentMap::new(rgb.width(), rgb.height(), texels)
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The image coordinates `(u, v)` of unit direction `dir`, each in [0, 1].
+    pub fn uv(dir: Vec3) -> (f32, f32) {
+        let u = dir.x.atan2(-dir.z) / std::f32::consts::TAU;
+        let u = if u < 0.0 { u + 1.0 } else { u };
+        // `u` can round up to exactly 1 just below zero; 1 and 0 are the same meridian.
+        let u = if u >= 1.0 { 0.0 } else { u };
+        let v = dir.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI;
+        (u, v)
+    }
+
+    /// Radiance arriving along a ray travelling in unit direction `dir`, filtered bilinearly.
+    pub fn radiance(&self, dir: Vec3) -> Vec3 {
+        let (u, v) = Self::uv(dir);
+        if !(u.is_finite() && v.is_finite()) {
+            return Vec3::ZERO; // a NaN direction sees nothing, rather than a texel at random
+        }
+        // Continuous texel coordinates, with texel centres at integers.
+        let x = u * self.width as f32 - 0.5;
+        let y = (v * self.height as f32 - 0.5).clamp(0.0, (self.height - 1) as f32);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let w = self.width as i64;
+        let column = |i: i64| i.rem_euclid(w) as u32;
+        let row = |j: f32| (j as u32).min(self.height - 1);
+        let (c0, c1) = (column(x0 as i64), column(x0 as i64 + 1));
+        let (r0, r1) = (row(y0), row(y0 + 1.0));
+        let top = self.texel(c0, r0).lerp(self.texel(c1, r0), fx);
+        let bottom = self.texel(c0, r1).lerp(self.texel(c1, r1), fx);
+        top.lerp(bottom, fy)
+    }
+
+    fn texel(&self, column: u32, row: u32) -> Vec3 {
+        self.texels[(row * self.width + column) as usize]
+    }
+}
+
+/// The sRGB transfer curve, inverted: an encoded value in [0, 1] to linear.
+pub fn srgb_decode(encoded: f32) -> f32 {
+    if encoded <= 0.04045 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn directions_map_to_the_documented_places() {
+        let close =
+            |a: (f32, f32), b: (f32, f32)| (a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6;
+        assert!(close(EnvironmentMap::uv(-Vec3::Z), (0.0, 0.5)));
+        assert!(close(EnvironmentMap::uv(Vec3::X), (0.25, 0.5)));
+        assert!(close(EnvironmentMap::uv(Vec3::Z), (0.5, 0.5)));
+        assert!(close(EnvironmentMap::uv(-Vec3::X), (0.75, 0.5)));
+        assert_eq!(EnvironmentMap::uv(Vec3::Y).1, 0.0);
+        assert_eq!(EnvironmentMap::uv(-Vec3::Y).1, 1.0);
+        // Just to the -X side of -Z wraps to just below 1, never to 1 itself.
+        let (u, _) = EnvironmentMap::uv(Vec3::new(-1.0e-7, 0.0, -1.0).normalize());
+        assert!((0.0..1.0).contains(&u), "{u}");
+    }
+
+    /// A 4 × 2 map: each texel its own value, so each lookup can be checked by hand.
+    fn map() -> EnvironmentMap {
+        let texels = (0..8).map(|i| Vec3::splat(i as f32)).collect();
+        EnvironmentMap::new(4, 2, texels).unwrap()
+    }
+
+    fn direction(u: f32, v: f32) -> Vec3 {
+        // The inverse of `uv`.
+        let (phi, theta) = (u * std::f32::consts::TAU, v * std::f32::consts::PI);
+        Vec3::new(
+            theta.sin() * phi.sin(),
+            theta.cos(),
+            -theta.sin() * phi.cos(),
+        )
+    }
+
+    #[test]
+    fn texel_centres_give_the_texel_and_midpoints_blend() {
+        let map = map();
+        // Texel (1, 0) is centred at u = 1.5/4, v = 0.5/2.
+        let centre = map.radiance(direction(1.5 / 4.0, 0.25));
+        assert!((centre.x - 1.0).abs() < 1e-4, "{centre}");
+        // Half way between texels (1, 0) and (2, 0).
+        let between = map.radiance(direction(2.0 / 4.0, 0.25));
+        assert!((between.x - 1.5).abs() < 1e-4, "{between}");
+        // Half way between rows: texels (1, 0) = 1 and (1, 1) = 5.
+        let rows = map.radiance(direction(1.5 / 4.0, 0.5));
+        assert!((rows.x - 3.0).abs() < 1e-4, "{rows}");
+    }
+
+    #[test]
+    fn lookups_wrap_around_in_u_and_clamp_in_v() {
+        let map = map();
+        // u = 0 is half way between the last column (3) and the first (0).
+        let seam = map.radiance(direction(0.0, 0.25));
+        assert!((seam.x - 1.5).abs() < 1e-4, "{seam}");
+        // Straight up is the top row, averaged along its seam position.
+        let up = map.radiance(Vec3::Y);
+        assert!((0.0..=3.0).contains(&up.x), "{up}");
+        let down = map.radiance(-Vec3::Y);
+        assert!((4.0..=7.0).contains(&down.x), "{down}");
+        assert_eq!(map.radiance(Vec3::NAN), Vec3::ZERO);
+    }
+
+    #[test]
+    fn wrong_sizes_are_refused() {
+        assert!(EnvironmentMap::new(0, 1, vec![]).is_err());
+        assert!(EnvironmentMap::new(2, 2, vec![Vec3::ONE; 3]).is_err());
+    }
+
+    #[test]
+    fn srgb_decoding_inverts_the_encoding() {
+        assert_eq!(srgb_decode(0.0), 0.0);
+        assert!((srgb_decode(1.0) - 1.0).abs() < 1e-6);
+        // sRGB 128/255 is linear 0.2159.
+        assert!((srgb_decode(128.0 / 255.0) - 0.2159).abs() < 1e-4);
+        assert!((srgb_decode(0.04) - 0.04 / 12.92).abs() < 1e-9);
+    }
+}

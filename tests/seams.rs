@@ -1,0 +1,296 @@
+//! The seams every lesson stands on, tested through the lessons: exact ray counts by kind and
+//! by depth on a scene small enough to count by hand, shadow rays that stop at their light,
+//! keys that do not collide, and materials a lesson does not teach yet.
+
+use common::Vec3;
+use common::cli::StatsReport;
+use common::lesson::{Lesson, render_lesson};
+use common::render::{RenderSettings, Renderer};
+use common::scene::Scene;
+use common::switch::{KeyBinding, SwitchSet};
+use common::window::COMMON_KEYS;
+use lesson01_mirror::Switches as Mirror;
+use lesson02_epsilon::Switches as Epsilon;
+
+/// A camera between two facing planes: a mirror in front of it (z = -5) and a white diffuse
+/// wall behind it (z = +5), one light between them and one behind the mirror.
+///
+/// Every camera ray (depth 0) meets the mirror; its reflection (depth 1) meets the wall; there
+/// two shadow rays leave (depth 2): one reaches the light at z = 2, the other is stopped by the
+/// mirror on its way to the light at z = -10. Nothing else is cast, so a `W × H` image casts
+/// exactly `W·H` camera, `W·H` reflected and `2·W·H` shadow rays.
+const COUNTABLE: &str = r#"
+    ambient = [0.0, 0.0, 0.0]
+    [camera]
+    position = [0.0, 0.0, 0.0]
+    look_at  = [0.0, 0.0, -1.0]
+    vfov     = 20.0
+    [[light]]
+    position  = [0.0, 0.0, 2.0]
+    intensity = [0.5, 0.5, 0.5]
+    [[light]]
+    position  = [0.0, 0.0, -10.0]
+    intensity = [1.0, 1.0, 1.0]
+    [[plane]]
+    point    = [0.0, 0.0, -5.0]
+    normal   = [0.0, 0.0, 1.0]
+    material = "mirror"
+    [[plane]]
+    point    = [0.0, 0.0, 5.0]
+    normal   = [0.0, 0.0, -1.0]
+    material = "wall"
+    [materials.mirror]
+    kind      = "mirror"
+    intensity = 0.5
+    [materials.wall]
+    kind  = "diffuse"
+    color = [0.8, 0.8, 0.8]
+"#;
+
+#[test]
+fn ray_counts_by_kind_and_depth_are_exact_on_a_scene_counted_by_hand() {
+    let scene = Scene::from_toml(COUNTABLE, "countable.toml").unwrap();
+    for (width, height, spp, threads) in [(1, 1, 1, 1), (4, 3, 1, 2), (5, 7, 3, 3)] {
+        let settings = RenderSettings { width, height, spp };
+        let renderer = Renderer::new(Some(threads)).unwrap();
+        let frame = render_lesson(&Epsilon::default(), &scene, settings, &renderer);
+        let n = (width * height * spp) as u64;
+        let s = frame.stats;
+        assert_eq!(
+            (s.camera, s.reflection, s.refraction, s.shadow),
+            (n, n, 0, 2 * n),
+            "{width}x{height}, {spp} spp, {threads} threads"
+        );
+        assert_eq!(s.total(), 4 * n);
+        // A shadow ray counts one deeper than the ray whose hit it leaves.
+        assert_eq!(s.depths(), [n, n, 2 * n]);
+        assert_eq!(s.self_hits, 0);
+        assert_eq!(frame.acne_pixels(), 0);
+
+        let report = StatsReport::new(
+            &Epsilon::default(),
+            &frame,
+            std::path::Path::new("countable.toml"),
+            &renderer,
+        );
+        let json = serde_json::to_value(&report).unwrap();
+        assert_eq!(json["rays"]["camera"], n);
+        assert_eq!(json["rays"]["reflection"], n);
+        assert_eq!(json["rays"]["refraction"], 0);
+        assert_eq!(json["rays"]["shadow"], 2 * n);
+        assert_eq!(json["rays"]["total"], 4 * n);
+        assert_eq!(json["rays_by_depth"], serde_json::json!([n, n, 2 * n]));
+    }
+}
+
+/// The same scene, by value: only the light in front of the wall lights it, the one behind the
+/// mirror is blocked. Lambert: albedo × intensity × cos, seen through the mirror's 0.5.
+#[test]
+fn a_blocked_light_adds_nothing_and_an_open_one_adds_lambert() {
+    let scene = Scene::from_toml(COUNTABLE, "countable.toml").unwrap();
+    let settings = RenderSettings {
+        width: 1,
+        height: 1,
+        spp: 1,
+    };
+    let frame = render_lesson(
+        &Epsilon::default(),
+        &scene,
+        settings,
+        &Renderer::new(Some(1)).unwrap(),
+    );
+    // The centre ray meets the wall head-on at (0, 0, 5): the open light is straight ahead.
+    let expected = 0.5 * 0.8 * 0.5;
+    let pixel = frame.pixels[0];
+    assert!(
+        (pixel - Vec3::splat(expected)).abs().max_element() < 1e-6,
+        "{pixel}"
+    );
+}
+
+/// An object beyond the light, on the line from the surface through the light, casts no
+/// shadow: a shadow ray asks about the segment up to the light only.
+#[test]
+fn an_occluder_beyond_the_light_casts_no_shadow() {
+    let scene_with = |sphere_z: f32| {
+        let source = format!(
+            r#"
+            ambient = [0.0, 0.0, 0.0]
+            [camera]
+            position = [0.0, 1.0, 0.0]
+            look_at  = [0.0, 0.0, 0.0]
+            up       = [0.0, 0.0, -1.0]
+            vfov     = 10.0
+            [[light]]
+            position  = [0.0, 2.0, 0.0]
+            intensity = [1.0, 1.0, 1.0]
+            [[sphere]]
+            center   = [0.0, {sphere_z}, 0.0]
+            radius   = 0.3
+            material = "white"
+            [[plane]]
+            point    = [0.0, 0.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "white"
+            [materials.white]
+            kind  = "diffuse"
+            color = [1.0, 1.0, 1.0]
+        "#
+        );
+        Scene::from_toml(&source, "beyond.toml").unwrap()
+    };
+    let settings = RenderSettings {
+        width: 1,
+        height: 1,
+        spp: 1,
+    };
+    let renderer = Renderer::new(Some(1)).unwrap();
+    // The camera at y = 1 looks down at the floor; the light is above it at y = 2.
+    // A sphere at y = 4 is beyond the light: the floor under the camera is lit.
+    let beyond = render_lesson(&Epsilon::default(), &scene_with(4.0), settings, &renderer);
+    assert_eq!(beyond.stats.shadow, 1);
+    assert!(
+        (beyond.pixels[0] - Vec3::ONE).abs().max_element() < 1e-6,
+        "{}",
+        beyond.pixels[0]
+    );
+    // Between the camera and the light (y = 1.5), it shadows the floor.
+    let between = render_lesson(&Epsilon::default(), &scene_with(1.5), settings, &renderer);
+    assert_eq!(between.pixels[0], Vec3::ZERO);
+}
+
+fn assert_keys_are_distinct(lesson: &str, keys: &[KeyBinding]) {
+    for (i, binding) in keys.iter().enumerate() {
+        for other in &keys[i + 1..] {
+            assert_ne!(
+                binding.key, other.key,
+                "{lesson}: {} and {} share a key",
+                binding.action, other.action
+            );
+        }
+        for common in COMMON_KEYS {
+            assert_ne!(
+                binding.key, common.key,
+                "{lesson}: key {} ({}) is also the window's {}",
+                binding.label, binding.action, common.action
+            );
+        }
+    }
+}
+
+/// Every lesson's keys are distinct from each other and from the keys every window has.
+#[test]
+fn no_lesson_key_collides_with_another_key() {
+    assert_keys_are_distinct(Mirror::NAME, &Mirror::keys());
+    assert_keys_are_distinct(Epsilon::NAME, &Epsilon::keys());
+    assert!(Epsilon::keys().len() >= 4);
+}
+
+#[test]
+fn collisions_are_caught() {
+    let taken = vec![COMMON_KEYS[0].clone()];
+    let result = std::panic::catch_unwind(|| assert_keys_are_distinct("test", &taken));
+    assert!(
+        result.is_err(),
+        "a lesson key equal to a common key must fail"
+    );
+    let twice = vec![Mirror::keys()[0].clone(), Mirror::keys()[0].clone()];
+    let result = std::panic::catch_unwind(|| assert_keys_are_distinct("test", &twice));
+    assert!(result.is_err(), "two switches on one key must fail");
+}
+
+/// A lesson's switches as the window shows them, derived from their one declaration.
+#[test]
+fn lessons_describe_their_switches_from_the_declaration() {
+    assert_eq!(Mirror::default().describe(), "reflections on");
+    assert_eq!(
+        Epsilon::default().describe(),
+        "reflections on, epsilon 1e-3, offset fixed, scale 1e0"
+    );
+    let mut lesson = Epsilon::default();
+    assert!(lesson.press(common::switch::Key::S, false));
+    assert!(lesson.press(common::switch::Key::O, false));
+    assert!(lesson.press(common::switch::Key::E, true));
+    assert_eq!(
+        lesson.describe(),
+        "reflections on, epsilon 1e-4, offset scaled, scale 1e1"
+    );
+}
+
+/// A fresh, empty folder for one test's files.
+fn scratch(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-seams-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const ENVMAP_SCENE: &str = r#"
+[camera]
+position = [0.0, 0.0, 0.0]
+look_at  = [0.0, 0.0, -1.0]
+vfov     = 40.0
+[background]
+kind      = "envmap"
+path      = "maps/sky.png"
+intensity = 2.0
+"#;
+
+/// An environment map's path is relative to the scene file, its PNG texels are decoded from
+/// sRGB, and a scaled copy of the scene shares the image instead of copying it.
+#[test]
+fn an_environment_map_loads_relative_to_its_scene_and_is_shared() {
+    let dir = scratch("envmap");
+    std::fs::create_dir_all(dir.join("maps")).unwrap();
+    // 2 x 1 texels: the left one (around +X) black, the right one (around -X) white.
+    let image = image::RgbImage::from_fn(2, 1, |x, _| image::Rgb([255 * x as u8; 3]));
+    image.save(dir.join("maps/sky.png")).unwrap();
+    let scene_path = dir.join("scene.toml");
+    std::fs::write(&scene_path, ENVMAP_SCENE).unwrap();
+
+    // Loaded from another working folder: the path must still resolve next to the scene.
+    let scene = Scene::load(&scene_path).unwrap();
+    let towards_x = scene.background.radiance(Vec3::X);
+    let towards_minus_x = scene.background.radiance(-Vec3::X);
+    assert!(towards_x.abs().max_element() < 1e-6, "{towards_x}");
+    assert!(
+        (towards_minus_x - Vec3::splat(2.0)).abs().max_element() < 1e-6,
+        "{towards_minus_x}"
+    );
+
+    let scaled = scene.scaled(1.0e3);
+    match (&scene.background, &scaled.background) {
+        (
+            common::scene::Background::Environment { map: a, .. },
+            common::scene::Background::Environment { map: b, .. },
+        ) => assert!(std::sync::Arc::ptr_eq(a, b), "the image was copied"),
+        other => panic!("not an environment map: {other:?}"),
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A missing, unreadable or malformed image is a scene error at the `path` field, exit 2.
+#[test]
+fn a_bad_environment_map_is_a_scene_error_at_its_path() {
+    let dir = scratch("envmap-bad");
+    std::fs::create_dir_all(dir.join("maps")).unwrap();
+    std::fs::write(dir.join("maps/sky.png"), b"not a png at all").unwrap();
+    let scene_path = dir.join("scene.toml");
+    for (case, setup) in [
+        ("missing", None),
+        ("malformed", Some("maps/sky.png")),
+        ("folder", Some("maps")),
+    ] {
+        let source = match setup {
+            None => ENVMAP_SCENE.replace("maps/sky.png", "maps/none.png"),
+            Some(path) => ENVMAP_SCENE.replace("maps/sky.png", path),
+        };
+        std::fs::write(&scene_path, source).unwrap();
+        let err = common::cli::load_scene(&scene_path).unwrap_err();
+        let message = format!("{err:#}");
+        assert_eq!(common::cli::exit_code(&err), 2, "{case}: {message}");
+        assert!(message.contains("scene.toml:8:13"), "{case}: {message}");
+        assert!(message.contains("background: path"), "{case}: {message}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
