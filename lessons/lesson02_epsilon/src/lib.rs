@@ -49,7 +49,8 @@ common::switches! {
     /// The switches of lesson 02.
     #[derive(clap::Args, Clone, Debug)]
     pub struct Switches {
-        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+        /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
         /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene
