@@ -6,7 +6,6 @@ use common::Vec3;
 use common::geometry::ObjectId;
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, Toggle, default_scene, render_lesson};
-use common::optics::reflect;
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
@@ -84,6 +83,12 @@ fn lesson01_reflections_off_casts_no_reflected_rays() {
     assert_eq!(on.stats.camera, off.stats.camera);
 }
 
+/// The test scene's sky (bottom black, top white), written out from the gradient's
+/// definition: grey `0.5 (1 + y)` for a ray travelling with unit-direction height `y`.
+fn gradient_sky(y: f32) -> Vec3 {
+    Vec3::splat(0.5 * (1.0 + y))
+}
+
 /// A tinted, dimmed mirror floor under a gradient sky: every pixel must be exactly the sky in
 /// the mirror direction times tint times intensity, except where lesson 01's acne strikes.
 #[test]
@@ -126,12 +131,14 @@ fn lesson01_reflection_is_tinted_and_scaled() {
                 continue; // the reflected ray found the mirror itself: lesson 02's subject
             }
             let pixel = frame.pixels[index];
-            let expected = if ray.dir.y < 0.0 {
+            let d = ray.dir;
+            let expected = if d.y < 0.0 {
                 mirrored += 1;
-                let sky = scene.background.radiance(reflect(ray.dir, Vec3::Y));
-                Vec3::new(1.0, 0.5, 0.25) * 0.8 * sky
+                // Written out, not computed with `reflect`: the mirror at y = 0 sends d to
+                // (d.x, −d.y, d.z), where the sky is 0.5 (1 + (−d.y)).
+                Vec3::new(1.0, 0.5, 0.25) * 0.8 * gradient_sky(-d.y)
             } else {
-                scene.background.radiance(ray.dir)
+                gradient_sky(d.y)
             };
             assert!(
                 (pixel - expected).abs().max_element() < 1e-3,
