@@ -1,7 +1,8 @@
 //! Each lesson's default scene, rendered small, against a committed reference picture.
 //!
 //! Tolerance: [`common::snapshot::DEFAULT_TOLERANCE`] (a pixel differs when a channel is off by
-//! more than 2 levels; at most 0.1 % of pixels may differ). On failure the actual image, the
+//! more than 2 levels; at most 0.1 % of pixels may differ, and none by more than 64 levels in
+//! any channel). On failure the actual image, the
 //! reference and a diff heat-map are written to `target/snapshots/<name>/`. Regenerate the
 //! references with `UPDATE_SNAPSHOTS=1 cargo test --release --test snapshots`.
 
@@ -119,4 +120,48 @@ fn a_changed_picture_fails_and_leaves_actual_and_diff_images() {
         &image::Rgb([0, 0, 0]),
         "others are black"
     );
+}
+
+#[test]
+fn one_pixel_far_off_fails_and_leaves_actual_and_diff_images() {
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let frame = render_lesson(
+        &Mirror::default(),
+        &scene,
+        SMALL,
+        &Renderer::new(None).unwrap(),
+    );
+    let original = to_rgb8(&frame, false);
+    let failures = failure_dir("self_test_one_pixel_far_off");
+    let reference = failures.join("reference.png");
+    common::image_io::write_png(&original, &reference).unwrap();
+    // One pixel of 14,400 (0.007 %, under the 0.1 % allowed) turned to its opposite colour:
+    // every channel at least 100 levels from where it was.
+    let mut image = original.clone();
+    let p = image.get_pixel(80, 45).0;
+    let opposite = p.map(|c| if c < 128 { 255 } else { 0 });
+    image.put_pixel(80, 45, image::Rgb(opposite));
+    let comparison = compare(&image, &original, DEFAULT_TOLERANCE.max_channel_diff).unwrap();
+    assert_eq!(comparison.differing_pixels, 1);
+    assert!(comparison.differing_fraction() <= DEFAULT_TOLERANCE.max_differing_fraction);
+    let message = check_files(
+        "self-test",
+        &image,
+        DEFAULT_TOLERANCE,
+        &reference,
+        &failures,
+        false,
+    )
+    .expect_err("one pixel far off must fail");
+    assert!(message.contains("1 of 14400 pixels"), "{message}");
+    assert!(message.contains("(allowed: 64)"), "{message}");
+    for file in ["actual.png", "expected.png", "diff.png"] {
+        let path = failures.join(file);
+        assert!(message.contains(&path.display().to_string()), "{message}");
+    }
+    let actual = image::open(failures.join("actual.png")).unwrap().to_rgb8();
+    assert_eq!(actual, image, "actual.png is the picture that failed");
+    let diff = image::open(failures.join("diff.png")).unwrap().to_rgb8();
+    assert_ne!(diff.get_pixel(80, 45), &image::Rgb([0, 0, 0]));
+    assert_eq!(diff.get_pixel(79, 45), &image::Rgb([0, 0, 0]));
 }

@@ -17,13 +17,24 @@ pub struct Tolerance {
     pub max_channel_diff: u8,
     /// The images match when at most this fraction of pixels differ.
     pub max_differing_fraction: f64,
+    /// ... and no pixel differs by more than this many levels in any channel, however few
+    /// differ: the fraction alone would let a few pixels be arbitrarily wrong.
+    pub max_pixel_diff: u8,
 }
 
 /// Renders are deterministic, so only rounding in the last bit of some library call should
-/// ever differ: two levels, on at most one pixel in a thousand.
+/// ever differ: two levels, on at most one pixel in a thousand (14 of the 14,400 pixels of a
+/// 160x90 snapshot).
+///
+/// Those few pixels may differ by more than two levels, but by at most 64 (a quarter of the
+/// 8-bit range): enough for a rounding change to tip one sample of a 4-sample pixel at an
+/// edge, not enough for a pixel to show something else altogether. A pixel that turns from
+/// sky (about 230) to floor shadow (about 40), to acne magenta or to NaN green differs by 150
+/// or more, and that is a change of the picture for a person to look at, not rounding.
 pub const DEFAULT_TOLERANCE: Tolerance = Tolerance {
     max_channel_diff: 2,
     max_differing_fraction: 0.001,
+    max_pixel_diff: 64,
 };
 
 /// How two same-sized images differ.
@@ -40,8 +51,25 @@ impl Comparison {
         self.differing_pixels as f64 / self.total_pixels.max(1) as f64
     }
 
+    /// True when few enough pixels differ and none by more than the ceiling.
     pub fn within(&self, tolerance: Tolerance) -> bool {
         self.differing_fraction() <= tolerance.max_differing_fraction
+            && self.max_channel_diff <= tolerance.max_pixel_diff
+    }
+
+    /// What is wrong, in words, when the comparison is not [`within`](Self::within) `tolerance`.
+    pub fn describe(&self, tolerance: Tolerance) -> String {
+        format!(
+            "{} of {} pixels ({:.3}%) differ by more than {} levels (allowed: {:.3}%); \
+             largest difference {} levels (allowed: {})",
+            self.differing_pixels,
+            self.total_pixels,
+            100.0 * self.differing_fraction(),
+            tolerance.max_channel_diff,
+            100.0 * tolerance.max_differing_fraction,
+            self.max_channel_diff,
+            tolerance.max_pixel_diff
+        )
     }
 }
 
@@ -171,16 +199,7 @@ pub fn check_files(
     };
     let comparison = match compare(actual, &expected, tolerance.max_channel_diff) {
         Ok(comparison) if comparison.within(tolerance) => return Ok(()),
-        Ok(comparison) => format!(
-            "{} of {} pixels ({:.3}%) differ by more than {} levels (allowed: {:.3}%), \
-             largest difference {}",
-            comparison.differing_pixels,
-            comparison.total_pixels,
-            100.0 * comparison.differing_fraction(),
-            tolerance.max_channel_diff,
-            100.0 * tolerance.max_differing_fraction,
-            comparison.max_channel_diff
-        ),
+        Ok(comparison) => comparison.describe(tolerance),
         Err(size) => size,
     };
     let actual_path = keep("actual.png", actual);
@@ -210,6 +229,48 @@ mod tests {
         assert_eq!((c.differing_pixels, c.max_channel_diff), (1, 3));
         assert!(!c.within(DEFAULT_TOLERANCE));
         assert!(compare(&a, &RgbImage::new(5, 5), 2).is_err());
+    }
+
+    #[test]
+    fn one_wildly_wrong_pixel_fails_though_the_fraction_would_pass() {
+        // 100x100: one pixel is 0.01 % of the image, well under the 0.1 % allowed.
+        let a = RgbImage::from_pixel(100, 100, Rgb([100, 100, 100]));
+        let with_pixel = |value: u8| {
+            let mut b = a.clone();
+            b.put_pixel(7, 9, Rgb([100, value, 100]));
+            compare(&b, &a, DEFAULT_TOLERANCE.max_channel_diff).unwrap()
+        };
+        let at_ceiling = with_pixel(100 + DEFAULT_TOLERANCE.max_pixel_diff);
+        assert_eq!(at_ceiling.differing_pixels, 1);
+        assert!(at_ceiling.differing_fraction() <= DEFAULT_TOLERANCE.max_differing_fraction);
+        assert!(at_ceiling.within(DEFAULT_TOLERANCE), "{at_ceiling:?}");
+        let over = with_pixel(101 + DEFAULT_TOLERANCE.max_pixel_diff);
+        assert_eq!(over.differing_pixels, 1);
+        assert!(!over.within(DEFAULT_TOLERANCE), "{over:?}");
+        let wild = with_pixel(0);
+        assert_eq!(wild.max_channel_diff, 100);
+        assert!(!wild.within(DEFAULT_TOLERANCE), "{wild:?}");
+        let message = wild.describe(DEFAULT_TOLERANCE);
+        assert!(
+            message.contains("largest difference 100 levels (allowed: 64)"),
+            "{message}"
+        );
+        assert!(message.contains("1 of 10000 pixels (0.010%)"), "{message}");
+    }
+
+    #[test]
+    fn too_many_slightly_wrong_pixels_fail_though_none_is_far_off() {
+        // 11 of 10,000 pixels (0.11 %) off by 3 levels: over the fraction, under the ceiling.
+        let a = RgbImage::from_pixel(100, 100, Rgb([100, 100, 100]));
+        let mut b = a.clone();
+        for x in 0..10 {
+            b.put_pixel(x, 0, Rgb([103, 100, 100]));
+        }
+        assert!(compare(&b, &a, 2).unwrap().within(DEFAULT_TOLERANCE));
+        b.put_pixel(10, 0, Rgb([97, 100, 100]));
+        let c = compare(&b, &a, 2).unwrap();
+        assert_eq!((c.differing_pixels, c.max_channel_diff), (11, 3));
+        assert!(!c.within(DEFAULT_TOLERANCE), "{c:?}");
     }
 
     #[test]
