@@ -307,12 +307,24 @@ fn stats_report_has_the_documented_fields() {
     assert_eq!(json["spp"], 2);
     assert_eq!(json["threads"], 2);
     assert_eq!(json["rays"]["camera"], 48 * 27 * 2);
+    // The exact counts are checked on a scene counted by hand (below); here, that the report's
+    // total is the sum of its parts and its rate is rays over time, from the report alone.
     let rays = &json["rays"];
-    assert_eq!(rays["reflection"], frame.stats.reflection);
-    assert_eq!(rays["shadow"], frame.stats.shadow);
-    assert_eq!(rays["total"], frame.stats.total());
-    assert!(json["seconds"].as_f64().unwrap() > 0.0);
-    assert!(json["mrays_per_s"].as_f64().unwrap() > 0.0);
+    let count = |kind: &str| rays[kind].as_u64().unwrap();
+    assert!(count("reflection") > 0, "the mirror reflects: {rays}");
+    assert!(count("shadow") > count("reflection"), "two lights: {rays}");
+    assert_eq!(
+        count("total"),
+        count("camera") + count("reflection") + count("refraction") + count("shadow")
+    );
+    let seconds = json["seconds"].as_f64().unwrap();
+    assert!(seconds > 0.0);
+    let rate = count("total") as f64 / seconds / 1e6;
+    let reported = json["mrays_per_s"].as_f64().unwrap();
+    assert!(
+        (reported - rate).abs() <= 1e-9 * rate,
+        "{reported} Mrays/s reported, {rate} from the report's own numbers"
+    );
     assert_eq!(json["nan_pixels"], 0);
     assert!(
         json["acne_pixels"].as_u64().unwrap() > 0,
@@ -353,4 +365,118 @@ fn sweep_refuses_flags_it_cannot_honour() {
         assert_eq!(exit_code(&err), 2, "{args:?}: {err:#}");
     }
     assert!(files_in(&dir).is_empty());
+}
+
+/// A room counted by hand: the camera looks straight down at a mirror floor (y = 0) under a
+/// diffuse ceiling (y = 2), with two lights between them (y = 1.5). Every camera ray hits the
+/// floor, every reflection goes up and hits the ceiling, and every ceiling point sees both
+/// lights (they are below it, and nothing lies between): per sample 1 camera ray, 1 reflected
+/// ray and 2 shadow rays, whatever the thread count.
+const COUNTED_ROOM: &str = r#"
+[camera]
+position = [0.0, 1.0, 0.0]
+look_at  = [0.0, 0.0, 0.0]
+up       = [0.0, 0.0, -1.0]
+vfov     = 60.0
+
+[background]
+kind  = "constant"
+color = [0.2, 0.3, 0.4]
+
+[[light]]
+position  = [-0.5, 1.5, 0.0]
+intensity = [0.5, 0.5, 0.5]
+
+[[light]]
+position  = [0.5, 1.5, 0.0]
+intensity = [0.5, 0.5, 0.5]
+
+[[plane]]
+point    = [0.0, 0.0, 0.0]
+normal   = [0.0, 1.0, 0.0]
+material = "mirror"
+
+[[plane]]
+point    = [0.0, 2.0, 0.0]
+normal   = [0.0, -1.0, 0.0]
+material = "ceiling"
+
+[materials.mirror]
+kind      = "mirror"
+tint      = [1.0, 1.0, 1.0]
+intensity = 0.9
+
+[materials.ceiling]
+kind  = "diffuse"
+color = [0.8, 0.8, 0.8]
+"#;
+
+#[test]
+fn stats_count_every_ray_of_a_scene_counted_by_hand() {
+    let dir = scratch("counted");
+    let scene_path = dir.join("room.toml");
+    std::fs::write(&scene_path, COUNTED_ROOM).unwrap();
+    let scene = common::cli::load_scene(&scene_path).unwrap();
+    let settings = RenderSettings {
+        width: 8,
+        height: 6,
+        spp: 3,
+    };
+    let samples = 8 * 6 * 3;
+    for threads in [1, 2] {
+        let renderer = Renderer::new(Some(threads)).unwrap();
+        // Lesson 02's offset keeps every new ray off the surface it leaves; lesson 01's rays
+        // may find the floor again (its acne), which adds reflections.
+        let lesson = Epsilon::default();
+        let frame = render_lesson(&lesson, &scene, settings, &renderer);
+        assert_eq!(frame.acne_pixels(), 0);
+        let report = StatsReport::new(&lesson, &frame, &scene_path, &renderer);
+        let json = serde_json::to_value(&report).unwrap();
+        let rays = &json["rays"];
+        let context = format!("{threads} threads: {json}");
+        assert_eq!(rays["camera"], samples, "{context}");
+        assert_eq!(rays["reflection"], samples, "{context}");
+        assert_eq!(rays["refraction"], 0, "{context}");
+        assert_eq!(rays["shadow"], 2 * samples, "{context}");
+        assert_eq!(rays["total"], 4 * samples, "{context}");
+        assert_eq!(json["threads"], threads, "{context}");
+    }
+}
+
+#[test]
+fn stats_report_counts_the_pixels_and_the_rate_of_a_known_frame() {
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let settings = RenderSettings {
+        width: 4,
+        height: 2,
+        spp: 1,
+    };
+    let renderer = Renderer::new(Some(1)).unwrap();
+    let mut frame = render_lesson(&Mirror::default(), &scene, settings, &renderer);
+    // Made known: two pixels that are not finite, three with acne, 12 rays in 3 s.
+    frame.pixels.fill(common::Vec3::splat(0.5));
+    frame.pixels[1] = common::Vec3::new(0.5, f32::NAN, 0.5);
+    frame.pixels[6] = common::Vec3::new(f32::INFINITY, 0.5, 0.5);
+    frame.acne.fill(false);
+    for i in [0, 3, 7] {
+        frame.acne[i] = true;
+    }
+    frame.stats = common::render::RayStats {
+        camera: 8,
+        reflection: 1,
+        shadow: 3,
+        self_hits: 5,
+        ..Default::default()
+    };
+    frame.seconds = 3.0;
+    let report = StatsReport::new(&Mirror::default(), &frame, Path::new("x.toml"), &renderer);
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["nan_pixels"], 2, "{json}");
+    assert_eq!(json["acne_pixels"], 3, "{json}");
+    assert_eq!(json["self_hits"], 5, "{json}");
+    assert_eq!(json["rays"]["total"], 12, "{json}");
+    assert_eq!(json["seconds"], 3.0, "{json}");
+    // 12 rays in 3 s: 4 rays/s, 4e-6 Mrays/s.
+    let rate = json["mrays_per_s"].as_f64().unwrap();
+    assert!((rate - 4.0e-6).abs() < 1e-18, "{json}");
 }
