@@ -1,5 +1,6 @@
 //! Drives a real lesson window on its own virtual X display (Xvfb): the window must show
-//! exactly the headless render, react to the lesson's keys, and close on Esc.
+//! exactly the headless render, react to the lesson's keys and the common ones (A shows acne
+//! in magenta and hides it again, P saves the image shown), and close on Esc.
 //!
 //! The test binary is also the lesson: with `WORKBOOK_WINDOW_CHILD` set it runs that lesson's
 //! `main`, so the window under test is the real lesson code without building its binary.
@@ -14,7 +15,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail, ensure};
 use common::lesson::{Lesson, default_scene, render_lesson};
-use common::render::{RenderSettings, Renderer};
+use common::render::{Frame, RenderSettings, Renderer};
+use common::snapshot::DEFAULT_TOLERANCE;
 use image::RgbImage;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
@@ -26,9 +28,8 @@ const SETTINGS: RenderSettings = RenderSettings {
     height: 90,
     spp: 1,
 };
-/// The window's buffer is the render, so only rounding should differ (as for snapshots).
-const MAX_CHANNEL_DIFF: u8 = 2;
-const MAX_DIFFERING_FRACTION: f64 = 0.001;
+/// Where P saves, relative to the lesson's working folder (the `--out` default).
+const SAVED_PATH: &str = "out/lesson01_mirror.png";
 
 fn main() -> ExitCode {
     match std::env::var(CHILD_VAR).as_deref() {
@@ -126,13 +127,104 @@ fn lesson02_scenario(report: &mut Report, display: &str, dir: &Path) {
 }
 
 fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let reflections_off = Mirror {
+        reflections: common::lesson::Toggle::Off,
+    };
     let opens = |w: &mut LessonWindow| {
         let line = w.first_render()?;
         ensure!(
             line.contains("[reflections on]"),
             "unexpected first render: {line}"
         );
-        w.find_window()
+        w.find_window()?;
+        let shot = w.shoot_matching("1-opens", &headless(&Mirror::default())?)?;
+        ensure!(
+            magenta_pixels(&shot) == 0,
+            "acne is shown before A is pressed"
+        );
+        Ok(())
+    };
+    let acne_on = |w: &mut LessonWindow| {
+        let frame = headless_frame(&Mirror::default())?;
+        // Lesson 01's mirror has acne on about half its pixels: A must paint them magenta.
+        ensure!(
+            frame.acne_pixels() > 1000,
+            "the headless render has only {} acne pixels",
+            frame.acne_pixels()
+        );
+        let title = w.press_until_title("a", |t| t.contains(", acne shown]"))?;
+        ensure!(title.contains("[reflections on, acne shown]"), "{title}");
+        let shot = w.shoot_matching("2-acne-shown", &common::image_io::to_rgb8(&frame, true))?;
+        let magenta = magenta_pixels(&shot);
+        ensure!(
+            magenta == frame.acne_pixels(),
+            "{magenta} magenta pixels on screen, {} acne pixels in the render",
+            frame.acne_pixels()
+        );
+        w.first_shot = Some(shot);
+        Ok(())
+    };
+    let save_key = |w: &mut LessonWindow| {
+        let shown = w.first_shot.clone().context("no screenshot of the acne")?;
+        let line = w.press_for_line("p", ": wrote ")?;
+        let logged = line
+            .split_once(": wrote ")
+            .map(|(_, path)| path)
+            .context("no path in the line")?;
+        ensure!(
+            logged == SAVED_PATH,
+            "P wrote {logged:?}, expected {SAVED_PATH:?}"
+        );
+        let saved = w.cwd.join(logged);
+        let bytes = std::fs::read(&saved).with_context(|| {
+            format!(
+                "the log says {logged}, but {} cannot be read",
+                saved.display()
+            )
+        })?;
+        ensure!(
+            bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{} is not a PNG file",
+            saved.display()
+        );
+        let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .with_context(|| format!("{} does not decode as PNG", saved.display()))?
+            .to_rgb8();
+        ensure!(
+            image.dimensions() == (SETTINGS.width, SETTINGS.height),
+            "{} is {:?}, the window {}x{}",
+            saved.display(),
+            image.dimensions(),
+            SETTINGS.width,
+            SETTINGS.height
+        );
+        let cmp = common::snapshot::compare(&image, &shown, 0).map_err(|e| anyhow!(e))?;
+        ensure!(
+            cmp.differing_pixels == 0,
+            "{} is not the frame shown (acne in magenta): {}",
+            saved.display(),
+            cmp.describe(DEFAULT_TOLERANCE)
+        );
+        let out_dir = w.cwd.join("out");
+        let files: Vec<_> = std::fs::read_dir(&out_dir)?
+            .map(|e| e.map(|e| e.file_name()))
+            .collect::<Result<_, _>>()?;
+        ensure!(
+            files == ["lesson01_mirror.png"],
+            "{} holds {files:?}",
+            out_dir.display()
+        );
+        Ok(())
+    };
+    let acne_off = |w: &mut LessonWindow| {
+        let title = w.press_until_title("a", |t| !t.contains("acne shown"))?;
+        ensure!(title.contains("[reflections on]"), "{title}");
+        let shot = w.shoot_matching("3-acne-hidden", &headless(&Mirror::default())?)?;
+        ensure!(
+            magenta_pixels(&shot) == 0,
+            "magenta left after the second A"
+        );
+        Ok(())
     };
     let r_key = |w: &mut LessonWindow| {
         let line = w.press_for_render("r")?;
@@ -140,11 +232,24 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
             line.contains("[reflections off]"),
             "expected reflections off, got: {line}"
         );
+        w.shoot_matching("4-reflections-off", &headless(&reflections_off)?)?;
         Ok(())
     };
-    let steps: [Step; 3] = [
-        ("opens and renders", &opens),
-        ("R turns reflections off", &r_key),
+    let steps: [Step; 6] = [
+        ("opens and matches the headless render", &opens),
+        (
+            "A shows acne in magenta on the mirror, as the headless render does",
+            &acne_on,
+        ),
+        (
+            "P saves the frame shown as a PNG where its log line says",
+            &save_key,
+        ),
+        ("A again hides the acne", &acne_off),
+        (
+            "R turns reflections off: matches the headless render",
+            &r_key,
+        ),
         ("Esc closes it with exit status 0", &|w| {
             w.close_with_escape()
         }),
@@ -152,10 +257,26 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
     run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
 }
 
+/// Pixels of exactly the acne highlight's colour.
+fn magenta_pixels(image: &RgbImage) -> usize {
+    image
+        .pixels()
+        .filter(|p| p.0 == common::image_io::ACNE_COLOR)
+        .count()
+}
+
 fn headless<L: Lesson>(lesson: &L) -> Result<RgbImage> {
+    Ok(common::image_io::to_rgb8(&headless_frame(lesson)?, false))
+}
+
+fn headless_frame<L: Lesson>(lesson: &L) -> Result<Frame> {
     let scene = common::cli::load_scene(&default_scene::<L>())?;
-    let frame = render_lesson(lesson, &scene, SETTINGS, &Renderer::new(None)?);
-    Ok(common::image_io::to_rgb8(&frame, false))
+    Ok(render_lesson(
+        lesson,
+        &scene,
+        SETTINGS,
+        &Renderer::new(None)?,
+    ))
 }
 
 type Step<'a> = (&'a str, &'a dyn Fn(&mut LessonWindow) -> Result<()>);
@@ -218,17 +339,23 @@ struct LessonWindow {
     child: Child,
     display: String,
     dir: PathBuf,
+    /// The lesson's working folder, where P saves (`out/` in it).
+    cwd: PathBuf,
     stderr: Receiver<String>,
     log: Vec<String>,
     window: Option<String>,
-    /// The first screenshot, for a later step to compare with.
+    /// A screenshot a step keeps for a later step to compare with.
     first_shot: Option<RgbImage>,
 }
 
 impl LessonWindow {
     fn spawn(name: &'static str, display: &str, args: &[&str], dir: &Path) -> Result<Self> {
+        // Its own empty folder, so that P saves there and not in the workbook.
+        let cwd = dir.join(format!("{name}-cwd"));
+        std::fs::create_dir_all(&cwd)?;
         let mut child = Command::new(std::env::current_exe()?)
             .args(args)
+            .current_dir(&cwd)
             .env(CHILD_VAR, name)
             .env("DISPLAY", display)
             // minifb tries Wayland before X11: keep the child off a desktop's compositor.
@@ -256,6 +383,7 @@ impl LessonWindow {
             child,
             display,
             dir,
+            cwd,
             stderr,
             log: Vec::new(),
             window: None,
@@ -266,13 +394,19 @@ impl LessonWindow {
     /// The next "rendered" line on stderr (the window logs one per render), or `None` if
     /// none comes within `timeout`.
     fn next_render(&mut self, timeout: Duration) -> Result<Option<String>> {
+        self.next_line_containing("] rendered ", timeout)
+    }
+
+    /// The next line on stderr that contains `needle`, or `None` if none comes within
+    /// `timeout`.
+    fn next_line_containing(&mut self, needle: &str, timeout: Duration) -> Result<Option<String>> {
         let deadline = Instant::now() + timeout;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.stderr.recv_timeout(left) {
                 Ok(line) => {
                     self.log.push(line.clone());
-                    if line.contains("] rendered ") {
+                    if line.contains(needle) {
                         return Ok(Some(line));
                     }
                 }
@@ -328,6 +462,51 @@ impl LessonWindow {
         bail!("no render after pressing {key} 3 times")
     }
 
+    /// Presses `key` and returns the stderr line containing `needle` that it causes, pressing
+    /// again when none follows (for keys whose effect does not depend on how often they are
+    /// pressed, such as P).
+    fn press_for_line(&mut self, key: &str, needle: &str) -> Result<String> {
+        for _ in 0..3 {
+            self.press(key)?;
+            if let Some(line) = self.next_line_containing(needle, Duration::from_secs(5))? {
+                return Ok(line);
+            }
+            eprintln!(
+                "window: {}: {key} seems missed, pressing it again",
+                self.name
+            );
+        }
+        bail!("no line with {needle:?} after pressing {key} 3 times")
+    }
+
+    /// Presses `key` until the window's title satisfies `wanted`, and returns the title. The
+    /// title shows the state (A logs nothing), so a retry only follows a press that was missed.
+    fn press_until_title(&mut self, key: &str, wanted: impl Fn(&str) -> bool) -> Result<String> {
+        let mut title = self.title()?;
+        for _ in 0..3 {
+            self.press(key)?;
+            let deadline = Instant::now() + Duration::from_secs(5);
+            while Instant::now() < deadline {
+                title = self.title()?;
+                if wanted(&title) {
+                    return Ok(title);
+                }
+                sleep(Duration::from_millis(50));
+            }
+            eprintln!(
+                "window: {}: {key} seems missed, pressing it again",
+                self.name
+            );
+        }
+        bail!("after pressing {key} 3 times the title is still {title:?}")
+    }
+
+    fn title(&self) -> Result<String> {
+        let id = self.window.as_deref().context("window not found yet")?;
+        let name = tool(&self.display, "xdotool", &["getwindowname", id])?;
+        Ok(name.trim_end().to_string())
+    }
+
     fn press(&self, key: &str) -> Result<()> {
         let id = self.window.as_deref().context("window not found yet")?;
         // There is no window manager: the pointer on the window (80, 45 is the middle of
@@ -376,9 +555,12 @@ impl LessonWindow {
             } else {
                 // Anything beyond the top-left render size would be a border, not the buffer.
                 let shot = image::imageops::crop_imm(&shot, 0, 0, w, h).to_image();
-                let cmp = common::snapshot::compare(&shot, expected, MAX_CHANNEL_DIFF)
-                    .map_err(|e| anyhow!(e))?;
-                if cmp.differing_fraction() <= MAX_DIFFERING_FRACTION {
+                let cmp =
+                    common::snapshot::compare(&shot, expected, DEFAULT_TOLERANCE.max_channel_diff)
+                        .map_err(|e| anyhow!(e))?;
+                // The window's buffer is the render, so only rounding may differ, as for
+                // snapshots.
+                if cmp.within(DEFAULT_TOLERANCE) {
                     return Ok(shot);
                 }
                 let diff_path = path("diff");
@@ -387,10 +569,8 @@ impl LessonWindow {
                     &diff_path,
                 )?;
                 format!(
-                    "{} of {} pixels differ by more than {MAX_CHANNEL_DIFF} levels (largest {}); diff: {}",
-                    cmp.differing_pixels,
-                    cmp.total_pixels,
-                    cmp.max_channel_diff,
+                    "{}; diff: {}",
+                    cmp.describe(DEFAULT_TOLERANCE),
                     diff_path.display()
                 )
             };
