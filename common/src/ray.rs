@@ -224,6 +224,53 @@ mod tests {
         assert_eq!(moved, Vec3::new(0.0, -1.0 / 65536.0, 0.0));
     }
 
+    /// Each coordinate steps by `256 × its normal component` ulps (truncated), so a normal
+    /// off the axes moves each coordinate by its own share.
+    #[test]
+    fn ulps_offset_steps_each_coordinate_by_its_share_of_the_normal() {
+        let p = Vec3::new(3.0, -5.0, 7.0);
+        let n = Vec3::new(0.6, 0.8, 0.0);
+        let ulps = |from: f32, to: f32| to.to_bits() as i64 - from.to_bits() as i64;
+        let out = offset_ulps(p, n, n);
+        // +x grows 3.0 by 153 ulps; y = -5 moves towards +y, towards zero: its bits shrink.
+        assert_eq!(ulps(p.x, out.x), 153);
+        assert_eq!(ulps(p.y, out.y), -204);
+        assert_eq!(out.z, p.z);
+        let back = offset_ulps(p, n, -n);
+        assert_eq!(ulps(p.x, back.x), -153);
+        assert_eq!(ulps(p.y, back.y), 204);
+        // Near the origin the step is absolute: 1/65536 times the normal.
+        let near = offset_ulps(Vec3::new(0.01, -0.01, 0.0), n, n);
+        assert_eq!(
+            near,
+            Vec3::new(0.01 + 0.6 / 65536.0, -0.01 + 0.8 / 65536.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn ray_kinds_are_named_as_stats_lists_them() {
+        let names: Vec<&str> = RayKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(names, ["camera", "reflection", "refraction", "shadow"]);
+    }
+
+    #[test]
+    fn spawned_rays_are_one_deeper_and_remember_their_surface() {
+        let camera = Ray::camera(Vec3::ZERO, Vec3::Z);
+        assert_eq!(
+            (camera.depth, camera.from, camera.kind),
+            (0, None, RayKind::Camera)
+        );
+        let object = ObjectId::Sphere(3);
+        let child = camera.spawn(RayKind::Reflection, Vec3::ONE, Vec3::X, object);
+        let grandchild = child.spawn(RayKind::Shadow, Vec3::ONE, Vec3::Y, object);
+        assert_eq!(
+            (child.depth, child.from, child.kind),
+            (1, Some(object), RayKind::Reflection)
+        );
+        assert_eq!((grandchild.depth, grandchild.dir), (2, Vec3::Y));
+        assert_eq!(child.at(2.0), Vec3::new(3.0, 1.0, 1.0));
+    }
+
     #[test]
     fn ulps_offset_handles_negative_coordinates() {
         let p = Vec3::new(-500.0, -500.0, -500.0);

@@ -245,3 +245,97 @@ impl Scene {
         Some(ObjectId::Plane(i as u32))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 0.0]
+            look_at  = [0.0, 0.0, -1.0]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [5.0, 1.0, -10.0]
+            radius   = 2.0
+            material = "a"
+            [[plane]]
+            point    = [3.0, -2.0, 4.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "b"
+            [materials.a]
+            kind  = "diffuse"
+            color = [1.0, 1.0, 1.0]
+            [materials.b]
+            kind  = "mirror"
+        "#;
+        Scene::from_toml(source, "local.toml").unwrap()
+    }
+
+    /// Texture coordinates are relative to the object, not to the world origin.
+    #[test]
+    fn hits_report_points_relative_to_their_object() {
+        let scene = scene();
+        let at_sphere = Ray::camera(Vec3::new(5.0, 1.0, 0.0), -Vec3::Z);
+        let hit = scene.hit(&at_sphere, f32::INFINITY).unwrap();
+        assert_eq!(hit.object, ObjectId::Sphere(0));
+        assert_eq!(hit.material, MaterialId(0));
+        assert_eq!((hit.t, hit.point), (8.0, Vec3::new(5.0, 1.0, -8.0)));
+        assert_eq!(hit.local, Vec3::new(0.0, 0.0, 2.0));
+        assert_eq!(hit.normal, Vec3::Z);
+
+        let at_plane = Ray::camera(Vec3::new(1.0, 0.0, 1.0), -Vec3::Y);
+        let hit = scene.hit(&at_plane, f32::INFINITY).unwrap();
+        assert_eq!(hit.object, ObjectId::Plane(0));
+        assert_eq!(hit.material, MaterialId(1));
+        assert_eq!((hit.t, hit.point), (2.0, Vec3::new(1.0, -2.0, 1.0)));
+        assert_eq!(hit.local, Vec3::new(-2.0, 0.0, -3.0));
+        assert_eq!(hit.normal, Vec3::Y);
+        assert!(scene.hit(&at_plane, 2.0).is_none(), "t_max is exclusive");
+    }
+
+    #[test]
+    fn the_nearest_of_several_hits_wins() {
+        let scene = scene();
+        // Straight down through the sphere's top onto the plane below it.
+        let down = Ray::camera(Vec3::new(5.0, 10.0, -10.0), -Vec3::Y);
+        let hit = scene.hit(&down, f32::INFINITY).unwrap();
+        assert_eq!((hit.object, hit.t), (ObjectId::Sphere(0), 7.0));
+        // Starting below the sphere, the plane is all there is.
+        let below = Ray::camera(Vec3::new(5.0, -1.5, -10.0), -Vec3::Y);
+        assert_eq!(
+            scene.hit(&below, f32::INFINITY).unwrap().object,
+            ObjectId::Plane(0)
+        );
+    }
+
+    #[test]
+    fn lights_give_direction_and_distance_except_at_themselves() {
+        let light = PointLight {
+            position: Vec3::new(0.0, 3.0, 4.0),
+            intensity: Vec3::ONE,
+        };
+        assert_eq!(
+            light.direction_from(Vec3::ZERO),
+            Some((Vec3::new(0.0, 0.6, 0.8), 5.0))
+        );
+        assert_eq!(light.direction_from(light.position), None);
+        assert_eq!(light.direction_from(Vec3::splat(f32::MAX)), None);
+    }
+
+    #[test]
+    fn scaling_scales_every_length_and_keeps_the_rest() {
+        let scene = scene();
+        let big = scene.scaled(10.0);
+        assert_eq!(big.spheres[0].center, Vec3::new(50.0, 10.0, -100.0));
+        assert_eq!(big.spheres[0].radius, 20.0);
+        assert_eq!(big.planes[0].point, Vec3::new(30.0, -20.0, 40.0));
+        assert_eq!(big.planes[0].normal, Vec3::Y);
+        assert_eq!(big.camera.look_at, Vec3::new(0.0, 0.0, -10.0));
+        assert_eq!(big.materials, scene.materials, "no checker here to scale");
+        assert_eq!(scene.object_with_material("b"), Some(ObjectId::Plane(0)));
+        assert_eq!(scene.object_with_material("a"), Some(ObjectId::Sphere(0)));
+        assert_eq!(scene.object_with_material("c"), None);
+    }
+}
