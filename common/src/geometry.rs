@@ -58,12 +58,74 @@ pub struct Sphere {
     pub material: MaterialId,
 }
 
+/// How [`Sphere::intersect`] solves its quadratic. Both work in `f32`; they differ in where
+/// the rounding error goes.
+///
+/// Write `oc = origin − centre`, `d` the ray direction, `b = oc·d`, `c = |oc|² − r²`.
+///
+/// **Textbook** takes the discriminant as `b² − |d|²c`. Both terms are about `|oc|²` while their
+/// difference is at most `r²`, so the discriminant carries an absolute error of a few
+/// `ulp(|oc|²) ≈ |oc|² · 2⁻²³`, and its square root moves the hit by about
+/// `ulp(|oc|²) / r`: relative to the radius, the error grows like `2⁻²³ (|oc|/r)²`. An offset
+/// that scales with the coordinates (`2⁻¹⁵ |oc|` for `offset_scaled`) is outgrown once
+/// `|oc|/r` passes `2⁸`–`2⁹`, a few hundred: a small object far from the ray origin, the
+/// telephoto case of lesson 02, gets hit points buried inside it and shadow rays that find it
+/// again. Around `|oc|/r ≈ 10⁴` (`r² ≈ ulp(|oc|²)`), `c` and the discriminant are pure noise
+/// and most rays of the frame hit or miss the sphere at random.
+///
+/// **Stable** is Ray Tracing Gems ch. 7 (Haines, Günther, Akenine-Möller, "Precision
+/// Improvements for Ray/Sphere Intersection"): the discriminant is computed from the
+/// perpendicular distance of the centre to the ray, `|d|²(r² − |oc − (b/|d|²) d|²)`, whose terms
+/// are about `r²`, so its error is `ulp(r²)` whatever the distance; the near-zero root is
+/// `c/q` with `q = −b − sign(b)·√discriminant`, which never subtracts two nearly equal numbers
+/// (the far root is `q/|d|²`); and [`crate::scene::Scene::hit`] puts the hit point back onto the
+/// surface (`centre + r · unit(point − centre)`), which removes the `ulp(|oc|)`-sized error of
+/// `origin + t·dir` along the normal, leaving about `ulp(|centre|) + ulp(r)`.
+///
+/// Cost: about 6 % more render time on lesson 02's scene (measured in its README).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SphereIntersection {
+    /// `b² − ac` and `(−b ± √)/a`: fine while `|oc|/r` stays under a few hundred.
+    Textbook,
+    /// Discriminant from the perpendicular distance, roots without cancellation, hit point
+    /// refined onto the surface: holds for `|oc|/r` up to 10⁵ and beyond.
+    #[default]
+    Stable,
+}
+
+impl std::fmt::Display for SphereIntersection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SphereIntersection::Textbook => "textbook",
+            SphereIntersection::Stable => "stable",
+        })
+    }
+}
+
 impl Sphere {
-    /// The nearest intersection with `t_min < t < t_max`, if any.
-    ///
-    /// The textbook quadratic: `|o + t d - c|² = r²`. Its rounding error is what makes a ray
-    /// that starts exactly on the surface find the surface again at a tiny `t` (acne).
-    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<f32> {
+    /// The nearest intersection with `t_min < t < t_max`, if any, solved by `method`.
+    pub fn intersect(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        method: SphereIntersection,
+    ) -> Option<f32> {
+        let (near, far) = match method {
+            SphereIntersection::Textbook => self.roots_textbook(ray)?,
+            SphereIntersection::Stable => self.roots_stable(ray)?,
+        };
+        if near > t_min && near < t_max {
+            return Some(near);
+        }
+        (far > t_min && far < t_max).then_some(far)
+    }
+
+    /// The two roots of the textbook quadratic `|o + t d − c|² = r²`, nearest first, or `None`
+    /// when the ray misses. Its rounding error is what makes a ray that starts exactly on the
+    /// surface find the surface again at a tiny `t` (acne), and what loses small, distant
+    /// spheres (see [`SphereIntersection`]).
+    pub fn roots_textbook(&self, ray: &Ray) -> Option<(f32, f32)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
         let half_b = oc.dot(ray.dir);
@@ -73,12 +135,43 @@ impl Sphere {
             return None;
         }
         let root = discriminant.sqrt();
-        let near = (-half_b - root) / a;
-        if near > t_min && near < t_max {
-            return Some(near);
+        Some(((-half_b - root) / a, (-half_b + root) / a))
+    }
+
+    /// The two roots by Ray Tracing Gems ch. 7, nearest first, or `None` when the ray misses
+    /// (see [`SphereIntersection`] for why each step is there).
+    pub fn roots_stable(&self, ray: &Ray) -> Option<(f32, f32)> {
+        let oc = ray.origin - self.center;
+        let a = ray.dir.length_squared();
+        let half_b = oc.dot(ray.dir);
+        // The centre's offset from the ray's line: its length is the perpendicular distance.
+        let perpendicular = oc - (half_b / a) * ray.dir;
+        let r2 = self.radius * self.radius;
+        let discriminant = a * (r2 - perpendicular.length_squared());
+        if discriminant < 0.0 {
+            return None;
         }
-        let far = (-half_b + root) / a;
-        (far > t_min && far < t_max).then_some(far)
+        let c = oc.length_squared() - r2;
+        // `−b` and `−sign(b)√` have the same sign: no cancellation. q is 0 only for a ray
+        // that starts at a tangent point along the tangent (b = 0, discriminant 0, c = 0):
+        // then `c/q` is NaN, `min`/`max` keep `q/a = 0`, and `t > t_min ≥ 0` refuses it.
+        let q = -half_b - half_b.signum() * discriminant.sqrt();
+        let (t0, t1) = (c / q, q / a);
+        Some((t0.min(t1), t0.max(t1)))
+    }
+
+    /// `point` moved along the line from the centre onto the surface: `centre + r · unit(point −
+    /// centre)`. A hit point computed as `origin + t·dir` is off the surface by about
+    /// `ulp(|origin|)` plus the error of `t`; after this it is off by about `ulp(|centre|) +
+    /// ulp(r)`, however far the ray came from. The centre itself stays where it is.
+    pub fn onto_surface(&self, point: Vec3) -> Vec3 {
+        let from_center = point - self.center;
+        let length = from_center.length();
+        if length > 0.0 && length.is_finite() {
+            self.center + from_center * (self.radius / length)
+        } else {
+            point
+        }
     }
 
     /// The unit outward normal at a point on the surface.
@@ -118,6 +211,9 @@ impl Plane {
 mod tests {
     use super::*;
 
+    const METHODS: [SphereIntersection; 2] =
+        [SphereIntersection::Textbook, SphereIntersection::Stable];
+
     fn sphere() -> Sphere {
         Sphere {
             center: Vec3::new(0.0, 0.0, -5.0),
@@ -128,14 +224,140 @@ mod tests {
 
     #[test]
     fn sphere_nearest_hit_from_outside_and_far_hit_from_inside() {
+        for method in METHODS {
+            let s = sphere();
+            let outside = Ray::camera(Vec3::ZERO, -Vec3::Z);
+            assert_eq!(s.intersect(&outside, 0.0, f32::INFINITY, method), Some(4.0));
+            let inside = Ray::camera(s.center, -Vec3::Z);
+            assert_eq!(s.intersect(&inside, 0.0, f32::INFINITY, method), Some(1.0));
+            assert_eq!(s.intersect(&outside, 0.0, 3.9, method), None);
+            let miss = Ray::camera(Vec3::ZERO, Vec3::Y);
+            assert_eq!(s.intersect(&miss, 0.0, f32::INFINITY, method), None);
+        }
+    }
+
+    #[test]
+    fn sphere_hits_exactly_at_t_max_or_t_min_are_excluded() {
         let s = sphere();
-        let outside = Ray::camera(Vec3::ZERO, -Vec3::Z);
-        assert_eq!(s.intersect(&outside, 0.0, f32::INFINITY), Some(4.0));
-        let inside = Ray::camera(s.center, -Vec3::Z);
-        assert_eq!(s.intersect(&inside, 0.0, f32::INFINITY), Some(1.0));
-        assert_eq!(s.intersect(&outside, 0.0, 3.9), None);
-        let miss = Ray::camera(Vec3::ZERO, Vec3::Y);
-        assert_eq!(s.intersect(&miss, 0.0, f32::INFINITY), None);
+        let ray = Ray::camera(Vec3::ZERO, -Vec3::Z);
+        for method in METHODS {
+            // The near hit is at exactly 4, the far one at exactly 6 (both forms round to them).
+            assert_eq!(s.intersect(&ray, 0.0, 4.0, method), None, "{method}");
+            assert_eq!(s.intersect(&ray, 4.0, 7.0, method), Some(6.0), "{method}");
+            assert_eq!(s.intersect(&ray, 6.0, 7.0, method), None, "{method}");
+            assert_eq!(s.intersect(&ray, 3.9, 4.1, method), Some(4.0), "{method}");
+        }
+    }
+
+    #[test]
+    fn sphere_from_inside_off_centre_meets_the_far_side() {
+        let s = sphere();
+        let ray = Ray::camera(Vec3::new(0.0, 0.5, -5.0), Vec3::X);
+        let expected = 0.75_f32.sqrt();
+        for method in METHODS {
+            let t = s.intersect(&ray, 0.0, f32::INFINITY, method).unwrap();
+            assert!((t - expected).abs() < 1e-6, "{method}: {t}");
+            // Looking back, the other side.
+            let back = Ray::camera(ray.origin, -Vec3::X);
+            let t = s.intersect(&back, 0.0, f32::INFINITY, method).unwrap();
+            assert!((t - expected).abs() < 1e-6, "{method}: {t}");
+        }
+    }
+
+    #[test]
+    fn sphere_tangent_ray_touches_and_one_ulp_outside_misses_when_stable() {
+        let s = sphere();
+        let tangent = Ray::camera(Vec3::new(1.0, 0.0, 0.0), -Vec3::Z);
+        for method in METHODS {
+            assert_eq!(
+                s.intersect(&tangent, 0.0, f32::INFINITY, method),
+                Some(5.0),
+                "{method}"
+            );
+        }
+        // One ulp outside the tangent: |oc|² = 26 + 2.4e-7 rounds to 26, so the textbook
+        // form cannot tell it from the tangent; the perpendicular distance can.
+        let outside = Ray::camera(Vec3::new(1.0_f32.next_up(), 0.0, 0.0), -Vec3::Z);
+        let stable = s.intersect(&outside, 0.0, f32::INFINITY, SphereIntersection::Stable);
+        assert_eq!(stable, None);
+        let textbook = s.intersect(&outside, 0.0, f32::INFINITY, SphereIntersection::Textbook);
+        assert_eq!(textbook, Some(5.0));
+        // A ray starting at the tangent point along the tangent touches at t = 0: no hit.
+        let grazing = Ray::camera(Vec3::new(1.0, 0.0, -5.0), -Vec3::Z);
+        for method in METHODS {
+            assert_eq!(
+                s.intersect(&grazing, 0.0, f32::INFINITY, method),
+                None,
+                "{method}"
+            );
+        }
+    }
+
+    /// How far `point` is from the surface of `sphere`, in f64, in units of `ulp(|centre|)`.
+    fn off_surface_ulps(sphere: &Sphere, point: Vec3) -> f64 {
+        let d = point.as_dvec3() - sphere.center.as_dvec3();
+        let ulp = (sphere.center.length().next_up() - sphere.center.length()) as f64;
+        (d.length() - sphere.radius as f64).abs() / ulp
+    }
+
+    /// A small sphere 6 units from the ray origin, hit half a radius off its centre: how far
+    /// from the surface does each form put the hit point, as the sphere shrinks?
+    fn hit_point_error(ratio: f32, method: SphereIntersection) -> Option<f64> {
+        let center = Vec3::new(0.3, 0.4, -6.0);
+        let radius = center.length() / ratio;
+        let s = Sphere {
+            center,
+            radius,
+            material: MaterialId(0),
+        };
+        let origin = Vec3::new(0.0, 0.0, 0.0);
+        let aim = center + Vec3::new(0.5 * radius, 0.3 * radius, 0.0);
+        let ray = Ray::camera(origin, (aim - origin).normalize());
+        let t = s.intersect(&ray, 0.0, f32::INFINITY, method)?;
+        let point = match method {
+            SphereIntersection::Textbook => ray.at(t),
+            SphereIntersection::Stable => s.onto_surface(ray.at(t)),
+        };
+        Some(off_surface_ulps(&s, point))
+    }
+
+    #[test]
+    fn stable_hit_points_stay_on_small_distant_spheres() {
+        for ratio in [10.0, 1.0e2, 1.0e3, 1.0e4, 1.0e5] {
+            let error = hit_point_error(ratio, SphereIntersection::Stable);
+            assert!(
+                error.is_some_and(|e| e <= 2.0),
+                "|oc|/r = {ratio:e}: {error:?} ulps off the surface"
+            );
+        }
+    }
+
+    #[test]
+    fn textbook_hit_points_sink_into_small_distant_spheres() {
+        // Close by, the textbook form is off by a few ulps (9 here) ...
+        let near = hit_point_error(10.0, SphereIntersection::Textbook);
+        assert!(near.is_some_and(|e| e <= 20.0), "{near:?}");
+        // ... but relative to the radius its error grows like (|oc|/r)²: about 200 ulps at
+        // 10³ (1.5 % of the radius), and at 10⁴ more than the radius; from 3·10⁴ on, the ray
+        // aimed at the sphere misses it.
+        for ratio in [1.0e3, 1.0e4, 1.0e5] {
+            let error = hit_point_error(ratio, SphereIntersection::Textbook);
+            assert!(
+                error.is_none_or(|e| e > 100.0),
+                "|oc|/r = {ratio:e}: only {error:?} ulps off the surface"
+            );
+        }
+    }
+
+    #[test]
+    fn onto_surface_keeps_the_direction_from_the_centre() {
+        let s = sphere();
+        let moved = s.onto_surface(Vec3::new(0.0, 3.0, -5.0));
+        assert_eq!(moved, Vec3::new(0.0, 1.0, -5.0));
+        let moved = s.onto_surface(Vec3::new(0.0, 0.0, -5.5));
+        assert_eq!(moved, Vec3::new(0.0, 0.0, -6.0));
+        // The centre itself has no direction: left where it is.
+        assert_eq!(s.onto_surface(s.center), s.center);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use crate::camera::CameraSpec;
-use crate::geometry::{Hit, ObjectId, Plane, Sphere};
+use crate::geometry::{Hit, ObjectId, Plane, Sphere, SphereIntersection};
 use crate::material::{Material, MaterialId};
 use crate::ray::Ray;
 use crate::render::RayStats;
@@ -64,12 +64,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// `materials[i]` was called `material_names[i]` in the scene file.
     pub material_names: Vec<String>,
+    /// How rays meet spheres; the scene loader sets [`SphereIntersection::Stable`], lesson 02
+    /// switches it.
+    pub sphere_intersection: SphereIntersection,
 }
-
-/// How close to its own surface a ray must hit the object it left for the hit to count as
-/// self-intersection, as a fraction of the sphere's radius. A real second hit of a sphere this
-/// close would need a ray within about a thousandth of a radian of grazing.
-const SELF_HIT_FRACTION: f32 = 1.0e-3;
 
 impl Scene {
     /// The nearest hit with `0 < t < t_max`, over every object.
@@ -77,7 +75,7 @@ impl Scene {
         let mut nearest: Option<(f32, ObjectId)> = None;
         let mut t_max = t_max;
         for (i, sphere) in self.spheres.iter().enumerate() {
-            if let Some(t) = sphere.intersect(ray, 0.0, t_max) {
+            if let Some(t) = sphere.intersect(ray, 0.0, t_max, self.sphere_intersection) {
                 t_max = t;
                 nearest = Some((t, ObjectId::Sphere(i as u32)));
             }
@@ -93,6 +91,10 @@ impl Scene {
         Some(match object {
             ObjectId::Sphere(i) => {
                 let sphere = &self.spheres[i as usize];
+                let point = match self.sphere_intersection {
+                    SphereIntersection::Textbook => point,
+                    SphereIntersection::Stable => sphere.onto_surface(point),
+                };
                 Hit {
                     t,
                     point,
@@ -131,9 +133,14 @@ impl Scene {
 
     /// True when `hit` is `ray` finding again, by rounding error, the surface it leaves.
     ///
-    /// A straight ray cannot meet a plane twice, so any hit of the plane it left is spurious;
-    /// a sphere it left can only be met again a chord's length away, which is never tiny
-    /// unless the ray grazes.
+    /// Exact for the shapes the workbook has, whatever the distance of the hit:
+    /// - a straight ray meets a plane once, so a ray that left a plane and hits it again is
+    ///   always a self-hit;
+    /// - a ray that leaves a sphere outwards (`dir · (origin − centre) ≥ 0`) moves away from
+    ///   the centre for ever after, so it can never meet that sphere again;
+    /// - a ray that leaves a sphere inwards (into it: refraction, from lesson 03 on) meets it
+    ///   once more, at the far side, from inside (a back-face hit); a front-face hit of that
+    ///   sphere is the near side found again.
     pub fn is_self_hit(&self, ray: &Ray, hit: &Hit) -> bool {
         if ray.from != Some(hit.object) {
             return false;
@@ -141,8 +148,9 @@ impl Scene {
         match hit.object {
             ObjectId::Plane(_) => true,
             ObjectId::Sphere(i) => {
-                let radius = self.spheres[i as usize].radius;
-                hit.t * ray.dir.length() < SELF_HIT_FRACTION * radius
+                let center = self.spheres[i as usize].center;
+                let outwards = ray.dir.dot(ray.origin - center) >= 0.0;
+                outwards || hit.front_face(ray.dir)
             }
         }
     }
@@ -187,5 +195,98 @@ impl Scene {
         }
         let i = self.planes.iter().position(|p| p.material == id)?;
         Some(ObjectId::Plane(i as u32))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ray::RayKind;
+
+    /// A sphere of radius 1 at the origin and the floor under it.
+    fn scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 5.0]
+            look_at  = [0.0, 0.0, 0.0]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [0.0, 0.0, 0.0]
+            radius   = 1.0
+            material = "m"
+            [[plane]]
+            point    = [0.0, -1.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "m"
+            [materials.m]
+            kind  = "diffuse"
+            color = [0.5, 0.5, 0.5]
+        "#;
+        Scene::from_toml(source, "self_hit.toml").unwrap()
+    }
+
+    const SPHERE: ObjectId = ObjectId::Sphere(0);
+    const FLOOR: ObjectId = ObjectId::Plane(0);
+
+    /// A shadow ray from `origin` along `dir`, leaving `from`.
+    fn leaving(from: ObjectId, origin: Vec3, dir: Vec3) -> Ray {
+        Ray::camera(Vec3::ZERO, Vec3::Z).spawn(RayKind::Shadow, origin, dir.normalize(), from)
+    }
+
+    /// A hit of `object` at `point` with outward `normal`, `t` along the ray.
+    fn hit(object: ObjectId, t: f32, point: Vec3, normal: Vec3) -> Hit {
+        Hit {
+            t,
+            point,
+            normal,
+            local: Vec3::ZERO,
+            object,
+            material: MaterialId(0),
+        }
+    }
+
+    #[test]
+    fn a_hit_of_another_object_or_from_the_camera_is_never_a_self_hit() {
+        let scene = scene();
+        let on_top = hit(SPHERE, 1.0, Vec3::Y, Vec3::Y);
+        let camera = Ray::camera(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y);
+        assert!(!scene.is_self_hit(&camera, &on_top));
+        let from_floor = leaving(FLOOR, Vec3::new(0.0, -1.0, 0.0), Vec3::Y);
+        assert!(!scene.is_self_hit(&from_floor, &on_top));
+    }
+
+    #[test]
+    fn any_hit_of_the_plane_a_ray_left_is_a_self_hit() {
+        let scene = scene();
+        let up = leaving(FLOOR, Vec3::new(0.0, -1.0, 3.0), Vec3::new(0.0, 1.0, 1.0));
+        let far = hit(FLOOR, 100.0, Vec3::new(0.0, -1.0, 50.0), Vec3::Y);
+        assert!(scene.is_self_hit(&up, &far));
+    }
+
+    #[test]
+    fn a_ray_leaving_a_sphere_outwards_never_meets_it_again() {
+        let scene = scene();
+        // Leaving the top, tilted outwards: any hit of the sphere, however far, is spurious,
+        // back face (the origin rounded inside) or front face.
+        let out = leaving(SPHERE, Vec3::Y, Vec3::new(1.0, 1.0, 0.0));
+        assert!(scene.is_self_hit(&out, &hit(SPHERE, 1e-7, Vec3::Y, Vec3::Y)));
+        assert!(scene.is_self_hit(&out, &hit(SPHERE, 0.5, Vec3::Y, -Vec3::Y)));
+        // Grazing: dir · (origin − centre) = 0 still leaves.
+        let tangent = leaving(SPHERE, Vec3::Y, Vec3::X);
+        assert!(scene.is_self_hit(&tangent, &hit(SPHERE, 1e-7, Vec3::Y, Vec3::Y)));
+    }
+
+    #[test]
+    fn a_ray_entering_a_sphere_meets_only_its_far_side() {
+        let scene = scene();
+        // Leaving the top inwards (refraction): the far side, seen from inside, is legitimate.
+        let into = leaving(SPHERE, Vec3::Y, -Vec3::Y);
+        let far_side = hit(SPHERE, 2.0, -Vec3::Y, -Vec3::Y);
+        assert!(!far_side.front_face(into.dir));
+        assert!(!scene.is_self_hit(&into, &far_side));
+        // The near side again, seen from outside (the origin rounded outside), is not.
+        let near_side = hit(SPHERE, 1e-7, Vec3::Y, Vec3::Y);
+        assert!(near_side.front_face(into.dir));
+        assert!(scene.is_self_hit(&into, &near_side));
     }
 }

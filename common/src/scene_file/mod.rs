@@ -20,7 +20,7 @@ pub use checks::{MAX_LENGTH, MAX_RADIANCE, MIN_LENGTH};
 pub use error::SceneError;
 
 use crate::camera::CameraSpec;
-use crate::geometry::{Plane, Sphere};
+use crate::geometry::{Plane, Sphere, SphereIntersection};
 use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
 use crate::scene::{Background, PointLight, Scene};
 use checks::{Checked, color, direction, invalid, length, number, point, triple};
@@ -213,6 +213,7 @@ impl SceneFile {
             planes,
             materials,
             material_names,
+            sphere_intersection: SphereIntersection::default(),
         })
     }
 }

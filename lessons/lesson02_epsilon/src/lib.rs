@@ -17,7 +17,7 @@ mod switches;
 use std::borrow::Cow;
 
 use common::Vec3;
-use common::geometry::Hit;
+use common::geometry::{Hit, SphereIntersection};
 use common::lesson::{Key, KeyBinding, Lesson, RunContext, Toggle};
 use common::material::{Diffuse, Material};
 use common::optics::reflect;
@@ -60,6 +60,9 @@ pub struct Switches {
     /// Multiply the whole scene (camera and lights included) by this factor
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = switches::scale_factor)]
     pub scale: f32,
+    /// How rays meet spheres: `textbook` loses small spheres far from the ray's origin
+    #[arg(long, value_enum, default_value_t = SphereIntersection::Stable)]
+    pub intersection: SphereIntersection,
     /// Instead of one render, sweep epsilon, offset and scale (so those flags do not apply):
     /// print a table and chart it to --out or out/lesson02_epsilon_sweep.png
     #[arg(long)]
@@ -73,6 +76,7 @@ impl Default for Switches {
             epsilon: 1.0e-3,
             offset: Offset::Fixed,
             scale: 1.0,
+            intersection: SphereIntersection::Stable,
             sweep: false,
         }
     }
@@ -104,6 +108,11 @@ impl Lesson for Switches {
             label: "R",
             action: "reflections on/off",
         },
+        KeyBinding {
+            key: Key::I,
+            label: "I",
+            action: "sphere intersection textbook/stable",
+        },
     ];
 
     fn press(&mut self, key: Key, shift: bool) -> bool {
@@ -119,6 +128,12 @@ impl Lesson for Switches {
             Key::S if shift => self.scale = (self.scale / 10.0).max(1.0e-6),
             Key::S => self.scale = (self.scale * 10.0).min(1.0e6),
             Key::R => self.reflections = self.reflections.flipped(),
+            Key::I => {
+                self.intersection = match self.intersection {
+                    SphereIntersection::Textbook => SphereIntersection::Stable,
+                    SphereIntersection::Stable => SphereIntersection::Textbook,
+                }
+            }
             _ => return false,
         }
         true
@@ -130,17 +145,18 @@ impl Lesson for Switches {
             other => format!("offset {other}"),
         };
         format!(
-            "{offset}, scale {:e}, reflections {}",
-            self.scale, self.reflections
+            "{offset}, scale {:e}, reflections {}, intersection {}",
+            self.scale, self.reflections, self.intersection
         )
     }
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
-        if self.scale == 1.0 {
-            Cow::Borrowed(scene)
-        } else {
-            Cow::Owned(scene.scaled(self.scale))
+        if self.scale == 1.0 && scene.sphere_intersection == self.intersection {
+            return Cow::Borrowed(scene);
         }
+        let mut scene = scene.scaled(self.scale);
+        scene.sphere_intersection = self.intersection;
+        Cow::Owned(scene)
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
