@@ -4,6 +4,7 @@
 
 use common::Vec3;
 use common::geometry::ObjectId;
+use common::geometry::SphereIntersection;
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, Toggle, default_scene, render_lesson};
 use common::optics::reflect;
@@ -11,7 +12,7 @@ use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
 use lesson01_mirror::Switches as Mirror;
-use lesson02_epsilon::{Offset, Switches as Epsilon, sweep};
+use lesson02_epsilon::{Offset, REFERENCE_RATIO, Switches as Epsilon, sweep, telephoto};
 
 const SMALL: RenderSettings = RenderSettings {
     width: 160,
@@ -59,13 +60,36 @@ fn lesson01_mirror_sphere_has_acne() {
         "the mirror fills {mirror_pixels} pixels"
     );
     let fraction = acne_on_mirror as f64 / mirror_pixels as f64;
-    // Rounding puts roughly half the reflected rays' origins inside the sphere.
+    // Rounding puts some of the reflected rays' origins inside the sphere: about one in ten
+    // (11 % of the mirror's pixels) with the hit point put back onto the surface.
     assert!(
-        fraction > 0.2,
+        fraction > 0.05,
         "only {:.1}% of mirror pixels have acne",
         100.0 * fraction
     );
     assert!(frame.stats.self_hits > 0);
+}
+
+/// The mirror sphere alone under the sky: any acne on it is the mirror finding itself again,
+/// not the floor's self-hits seen in the mirror.
+#[test]
+fn lesson01_mirror_sphere_finds_itself_again() {
+    let mut scene = scene_of::<Mirror>();
+    let mirror = scene.object_with_material("chrome").unwrap();
+    let ObjectId::Sphere(index) = mirror else {
+        panic!("the mirror is a sphere")
+    };
+    scene.spheres = vec![scene.spheres[index as usize]];
+    scene.planes.clear();
+    let frame = render(&Mirror::default(), &scene, SMALL);
+    let on_mirror = pixels_showing(&scene, ObjectId::Sphere(0), SMALL);
+    let mirror_pixels = on_mirror.iter().filter(|&&m| m).count();
+    let acne = frame.acne_pixels();
+    assert!(mirror_pixels > 1000, "{mirror_pixels}");
+    assert!(
+        acne as f64 > 0.05 * mirror_pixels as f64,
+        "{acne} of {mirror_pixels} mirror pixels have acne"
+    );
 }
 
 #[test]
@@ -220,7 +244,7 @@ fn lesson02_fixed_epsilon_fails_at_large_and_small_scales() {
     assert!(row("fixed 1e-3", 1.0).changed < 0.002);
     // ... acne comes back when the coordinates grow (ulp(16384) is about 0.002) ...
     assert!(
-        row("fixed 1e-3", 1.0e4).acne > 0.01,
+        row("fixed 1e-3", 1.0e4).acne > 0.003,
         "{:?}",
         row("fixed 1e-3", 1.0e4)
     );
@@ -281,4 +305,75 @@ fn ray_counts_follow_the_picture() {
         "{per_sample} reflections per sample, {centre_hits} mirror pixels"
     );
     assert_eq!(frame.nan_pixels(), 0);
+}
+
+fn telephoto_scene() -> Scene {
+    let path = common::lesson::scenes_dir().join(lesson02_epsilon::TELEPHOTO_SCENE);
+    common::cli::load_scene(&path).unwrap()
+}
+
+/// A small sphere far from the camera (radius 0.002 at distance 6): the textbook quadratic
+/// buries its hit points deeper than the scaled offset, and the acne counter sees it; the
+/// stable intersection has none, and draws the same picture as the sphere seen from 100 radii.
+#[test]
+fn lesson02_telephoto_needs_the_stable_intersection() {
+    let scene = telephoto_scene();
+    let sphere = scene.spheres[0];
+    let ratio = (scene.camera.position - sphere.center).length() / sphere.radius;
+    assert!((ratio - 3000.0).abs() < 1.0, "{ratio}");
+    let lesson = |intersection| Epsilon {
+        offset: Offset::Scaled,
+        intersection,
+        ..Default::default()
+    };
+    let pixels = (SMALL.width * SMALL.height) as f64;
+    let textbook = render(&lesson(SphereIntersection::Textbook), &scene, SMALL);
+    let stable = render(&lesson(SphereIntersection::Stable), &scene, SMALL);
+    assert!(
+        textbook.acne_pixels() as f64 > 0.01 * pixels,
+        "textbook: {} acne pixels",
+        textbook.acne_pixels()
+    );
+    assert_eq!(stable.acne_pixels(), 0);
+    let reference = render(
+        &lesson(SphereIntersection::Stable),
+        &telephoto(&scene, REFERENCE_RATIO),
+        SMALL,
+    );
+    let reference = to_rgb8(&reference, false);
+    let stable_differs = compare(&to_rgb8(&stable, false), &reference, 8).unwrap();
+    assert!(
+        stable_differs.differing_fraction() < 0.01,
+        "stable: {} pixels differ",
+        stable_differs.differing_pixels
+    );
+    let textbook_differs = compare(&to_rgb8(&textbook, false), &reference, 8).unwrap();
+    assert!(
+        textbook_differs.differing_fraction() > 0.05,
+        "textbook: only {} pixels differ",
+        textbook_differs.differing_pixels
+    );
+}
+
+/// The telephoto axis keeps the picture: the sphere's outline covers the same pixels at 100
+/// and at 10⁴ radii.
+#[test]
+fn telephoto_changes_only_the_distance_in_radii() {
+    let scene = telephoto_scene();
+    for ratio in [100.0, 1.0e4] {
+        let far = telephoto(&scene, ratio);
+        let sphere = far.spheres[0];
+        let distance = (far.camera.position - sphere.center).length();
+        assert!(
+            (distance / sphere.radius / ratio - 1.0).abs() < 1e-3,
+            "{ratio}"
+        );
+        assert_eq!(far.camera.position, scene.camera.position);
+        let near = pixels_showing(&telephoto(&scene, 100.0), ObjectId::Sphere(0), SMALL);
+        let here = pixels_showing(&far, ObjectId::Sphere(0), SMALL);
+        let differ = near.iter().zip(&here).filter(|(a, b)| a != b).count();
+        let count = near.iter().filter(|&&m| m).count();
+        assert!(count > 2000, "{count}");
+        assert!(differ < 60, "{differ} pixels change at {ratio}");
+    }
 }

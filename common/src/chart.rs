@@ -29,6 +29,45 @@ pub enum Axis {
     Linear,
     /// Powers of ten; points with a value <= 0 on this axis are left out of the line.
     Log,
+    /// Powers of ten down to `10^zero_at`, where the axis stops and reads "0": values at or
+    /// below it (zero included) are drawn there. For fractions of pixels, pick `zero_at` below
+    /// one pixel's fraction, and every measured value keeps its true height, while on a linear
+    /// axis 0.01 % and 0 lie on the same line. (A symmetric-log axis without negative values.)
+    LogOrZero {
+        zero_at: i32,
+    },
+}
+
+/// Where `v` goes on `axis`, in the drawing's coordinates (`log10` for the log axes); `None`
+/// when it cannot be drawn there.
+pub fn axis_position(axis: Axis, v: f64) -> Option<f64> {
+    match axis {
+        Axis::Linear => Some(v),
+        Axis::Log if v > 0.0 => Some(v.log10()),
+        Axis::Log => None,
+        Axis::LogOrZero { .. } if v.is_nan() => None,
+        Axis::LogOrZero { zero_at } => Some(v.log10().max(zero_at as f64)),
+    }
+}
+
+/// The tick label at drawing coordinate `v` of `axis`.
+pub fn axis_label(axis: Axis, v: f64) -> String {
+    let power = |v: f64| {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("1e{v:.0}")
+        } else {
+            format!("{:.1e}", 10f64.powf(v))
+        }
+    };
+    match axis {
+        Axis::Linear => format!("{v:.3}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string(),
+        Axis::Log => power(v),
+        Axis::LogOrZero { zero_at } if v <= zero_at as f64 + 1e-9 => "0".to_string(),
+        Axis::LogOrZero { .. } => power(v),
+    }
 }
 
 /// A chart: a title, two labelled axes and some lines.
@@ -58,19 +97,28 @@ const COLORS: [RGBColor; 8] = [
 
 /// Draws `charts` side by side and writes them to `path` as a PNG, atomically.
 pub fn save_charts(charts: &[Chart], path: &Path) -> Result<()> {
+    save_chart_rows(&[charts.to_vec()], path)
+}
+
+/// Draws each row of `rows` side by side, the rows one under the other (a row with fewer
+/// charts leaves its right end blank), and writes them to `path` as a PNG, atomically.
+pub fn save_chart_rows(rows: &[Vec<Chart>], path: &Path) -> Result<()> {
     static REGISTER: Once = Once::new();
     REGISTER.call_once(|| {
         // The embedded font is known good; a failure here would show as missing text only.
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     });
-    let (width, height) = (PANEL.0 * charts.len().max(1) as u32, PANEL.1);
+    let columns = rows.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let (width, height) = (PANEL.0 * columns as u32, PANEL.1 * rows.len().max(1) as u32);
     let mut pixels = vec![255u8; (width * height * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
-        let panels = root.split_evenly((1, charts.len().max(1)));
-        for (chart, panel) in charts.iter().zip(&panels) {
-            draw(chart, panel)
-                .map_err(|err| anyhow!("cannot draw chart {:?}: {err}", chart.title))?;
+        let panels = root.split_evenly((rows.len().max(1), columns));
+        for (row, charts) in rows.iter().enumerate() {
+            for (chart, panel) in charts.iter().zip(&panels[row * columns..]) {
+                draw(chart, panel)
+                    .map_err(|err| anyhow!("cannot draw chart {:?}: {err}", chart.title))?;
+            }
         }
         root.present()
             .map_err(|err| anyhow!("cannot draw charts: {err}"))?;
@@ -87,11 +135,7 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let map = |axis: Axis, v: f64| match axis {
-        Axis::Linear => Some(v),
-        Axis::Log if v > 0.0 => Some(v.log10()),
-        Axis::Log => None,
-    };
+    let map = axis_position;
     let lines: Vec<(String, Vec<(f64, f64)>)> = chart
         .series
         .iter()
@@ -132,15 +176,7 @@ where
         .x_label_area_size(44)
         .y_label_area_size(64)
         .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)?;
-    let label = |axis: Axis| {
-        move |v: &f64| match axis {
-            Axis::Linear => format!("{v:.3}")
-                .trim_end_matches('0')
-                .trim_end_matches('.')
-                .to_string(),
-            Axis::Log => format!("1e{v:.0}"),
-        }
-    };
+    let label = |axis: Axis| move |v: &f64| axis_label(axis, *v);
     let x_format = label(chart.x_axis);
     let y_format = label(chart.y_axis);
     ctx.configure_mesh()

@@ -25,7 +25,10 @@ use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::render::RayStats;
 use common::scene::Scene;
 
-pub use sweep::{SweepRow, run_sweep, sweep};
+pub use sweep::{
+    REFERENCE_RATIO, SweepRow, TELEPHOTO_SCENE, TelephotoRow, run_sweep, sweep, telephoto,
+    telephoto_sweep,
+};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
