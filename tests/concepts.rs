@@ -90,6 +90,17 @@ fn lesson01_mirror_sphere_finds_itself_again() {
         acne as f64 > 0.05 * mirror_pixels as f64,
         "{acne} of {mirror_pixels} mirror pixels have acne"
     );
+    // A reflected ray that starts inside the mirror finds it again from inside; the ray
+    // reflected there goes inwards and either meets the far side legitimately or, when its
+    // origin rounded outside, the near side again. About 2 self-hits per acne pixel (215 in
+    // 108 here); never fewer than one, never near the depth limit of 8. (Which hits count is
+    // tested case by case in `common::scene`'s unit tests: an inverted sphere rule gives 244
+    // here, too close to tell apart at this level.)
+    let self_hits = frame.stats.self_hits;
+    assert!(
+        (acne as u64..4 * acne as u64).contains(&self_hits),
+        "{self_hits} self-hits in {acne} pixels"
+    );
 }
 
 #[test]
