@@ -8,8 +8,16 @@
 //! How far? A fixed `epsilon` works at one scene scale only: the rounding error of a hit
 //! point grows with its coordinates, so `--scale 1e4` brings the acne back, while at small
 //! scales the same epsilon is larger than the scene's details and shadows detach from what
-//! casts them. `--offset scaled` moves the origin by an amount that grows with the hit
-//! point's coordinates, and holds at every scale. `--sweep` measures both.
+//! casts them (the floor is shaded as if it were epsilon higher). `--offset scaled` moves the
+//! origin by an amount that grows with the hit point's coordinates, and holds at every scale
+//! of the whole scene.
+//!
+//! Precision fails a second way: a small object far from the ray origin (a telephoto view of
+//! a sphere thousands of radii away). The textbook quadratic's hit point error grows like
+//! `ulp · |oc|² / r`, and from a few hundred radii on it outgrows any offset; scaling the
+//! scene keeps `|oc|/r`, so only a telephoto view shows it. `--intersection stable` (the
+//! default) is the numerically stable form (see `common::geometry::SphereIntersection`).
+//! `--sweep` measures both failures.
 
 mod sweep;
 mod switches;
