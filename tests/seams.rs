@@ -205,16 +205,19 @@ fn lessons_describe_their_switches_from_the_declaration() {
     assert_eq!(Mirror::default().describe(), "reflections on");
     assert_eq!(
         Epsilon::default().describe(),
-        "reflections on, epsilon 1e-3, offset fixed, scale 1e0"
+        "reflections on, epsilon 1e-3, offset fixed, scale 1e0, intersection stable"
     );
     let mut lesson = Epsilon::default();
     assert!(lesson.press(common::switch::Key::S, false));
     assert!(lesson.press(common::switch::Key::O, false));
     assert!(lesson.press(common::switch::Key::E, true));
+    assert!(lesson.press(common::switch::Key::I, false));
+    assert!(lesson.press(common::switch::Key::R, false));
     assert_eq!(
         lesson.describe(),
-        "reflections on, epsilon 1e-4, offset scaled, scale 1e1"
+        "reflections off, epsilon 1e-4, offset scaled, scale 1e1, intersection textbook"
     );
+    assert!(!lesson.press(common::switch::Key::Q, false));
 }
 
 /// A fresh, empty folder for one test's files.

@@ -7,7 +7,7 @@ use glam::Vec3;
 
 use crate::camera::CameraSpec;
 use crate::environment::EnvironmentMap;
-use crate::geometry::{Hit, Plane, Sphere};
+use crate::geometry::{Hit, Plane, Sphere, SphereIntersection};
 use crate::material::{Material, MaterialId};
 use crate::ray::{ObjectId, Ray};
 use crate::stats::RayStats;
@@ -77,12 +77,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     /// `materials[i]` was called `material_names[i]` in the scene file.
     pub material_names: Vec<String>,
+    /// How rays meet spheres; the scene loader sets [`SphereIntersection::Stable`], lesson 02
+    /// switches it.
+    pub sphere_intersection: SphereIntersection,
 }
-
-/// How close to its own surface a ray must hit the object it left for the hit to count as
-/// self-intersection, as a fraction of the sphere's radius. A real second hit of a sphere this
-/// close would need a ray within about a thousandth of a radian of grazing.
-const SELF_HIT_FRACTION: f32 = 1.0e-3;
 
 impl Scene {
     /// The nearest hit with `0 < t < t_max`, over every object.
@@ -90,7 +88,7 @@ impl Scene {
         let mut nearest: Option<(f32, ObjectId)> = None;
         let mut t_max = t_max;
         for (i, sphere) in self.spheres.iter().enumerate() {
-            if let Some(t) = sphere.intersect(ray, 0.0, t_max) {
+            if let Some(t) = sphere.intersect(ray, 0.0, t_max, self.sphere_intersection) {
                 t_max = t;
                 nearest = Some((t, ObjectId::Sphere(i as u32)));
             }
@@ -106,6 +104,10 @@ impl Scene {
         Some(match object {
             ObjectId::Sphere(i) => {
                 let sphere = &self.spheres[i as usize];
+                let point = match self.sphere_intersection {
+                    SphereIntersection::Textbook => point,
+                    SphereIntersection::Stable => sphere.onto_surface(point),
+                };
                 Hit {
                     t,
                     point,
@@ -160,7 +162,7 @@ impl Scene {
         let mut blocked_by_other = false;
         let mut blocked_by_self = false;
         for (i, sphere) in self.spheres.iter().enumerate() {
-            if let Some(t) = sphere.intersect(ray, 0.0, distance) {
+            if let Some(t) = sphere.intersect(ray, 0.0, distance, self.sphere_intersection) {
                 let object = ObjectId::Sphere(i as u32);
                 if self.is_self_hit(ray, object, t) {
                     blocked_by_self = true;
@@ -187,9 +189,14 @@ impl Scene {
 
     /// True when a hit of `object` at `t` is `ray` finding again, by rounding error, the surface it leaves.
     ///
-    /// A straight ray cannot meet a plane twice, so any hit of the plane it left is spurious;
-    /// a sphere it left can only be met again a chord's length away, which is never tiny
-    /// unless the ray grazes.
+    /// Exact for the shapes the workbook has, whatever the distance of the hit:
+    /// - a straight ray meets a plane once, so a ray that left a plane and hits it again is
+    ///   always a self-hit;
+    /// - a ray that leaves a sphere outwards (`dir · (origin − centre) ≥ 0`) moves away from
+    ///   the centre for ever after, so it can never meet that sphere again;
+    /// - a ray that leaves a sphere inwards (into it: refraction, from lesson 03 on) meets it
+    ///   once more, at the far side, from inside (a back-face hit); a front-face hit of that
+    ///   sphere (`dir · (point − centre) < 0`) is the near side found again.
     pub fn is_self_hit(&self, ray: &Ray, object: ObjectId, t: f32) -> bool {
         if ray.from != Some(object) {
             return false;
@@ -197,8 +204,9 @@ impl Scene {
         match object {
             ObjectId::Plane(_) => true,
             ObjectId::Sphere(i) => {
-                let radius = self.spheres[i as usize].radius;
-                t * ray.dir.length() < SELF_HIT_FRACTION * radius
+                let center = self.spheres[i as usize].center;
+                let outwards = ray.dir.dot(ray.origin - center) >= 0.0;
+                outwards || ray.dir.dot(ray.at(t) - center) < 0.0
             }
         }
     }
@@ -249,8 +257,82 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ray::RayKind;
 
+    /// A sphere of radius 1 at the origin and the floor under it.
     fn scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 5.0]
+            look_at  = [0.0, 0.0, 0.0]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [0.0, 0.0, 0.0]
+            radius   = 1.0
+            material = "m"
+            [[plane]]
+            point    = [0.0, -1.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "m"
+            [materials.m]
+            kind  = "diffuse"
+            color = [0.5, 0.5, 0.5]
+        "#;
+        Scene::from_toml(source, "self_hit.toml").unwrap()
+    }
+
+    const SPHERE: ObjectId = ObjectId::Sphere(0);
+    const FLOOR: ObjectId = ObjectId::Plane(0);
+
+    /// A shadow ray from `origin` along `dir`, leaving `from`.
+    fn leaving(from: ObjectId, origin: Vec3, dir: Vec3) -> Ray {
+        Ray::camera(Vec3::ZERO, Vec3::Z).spawn(RayKind::Shadow, origin, dir.normalize(), from)
+    }
+
+    #[test]
+    fn a_hit_of_another_object_or_from_the_camera_is_never_a_self_hit() {
+        let scene = scene();
+        let camera = Ray::camera(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y);
+        assert!(!scene.is_self_hit(&camera, SPHERE, 1.0));
+        let from_floor = leaving(FLOOR, Vec3::new(0.0, -1.0, 0.0), Vec3::Y);
+        assert!(!scene.is_self_hit(&from_floor, SPHERE, 1.0));
+    }
+
+    #[test]
+    fn any_hit_of_the_plane_a_ray_left_is_a_self_hit() {
+        let scene = scene();
+        let up = leaving(FLOOR, Vec3::new(0.0, -1.0, 3.0), Vec3::new(0.0, 1.0, 1.0));
+        assert!(scene.is_self_hit(&up, FLOOR, 100.0));
+        assert!(scene.is_self_hit(&up, FLOOR, 1e-7));
+    }
+
+    #[test]
+    fn a_ray_leaving_a_sphere_outwards_never_meets_it_again() {
+        let scene = scene();
+        // Leaving the top, tilted outwards: any hit of the sphere, however far, is spurious,
+        // back face (the origin rounded inside) or front face.
+        let out = leaving(SPHERE, Vec3::Y, Vec3::new(1.0, 1.0, 0.0));
+        assert!(scene.is_self_hit(&out, SPHERE, 1e-7));
+        assert!(scene.is_self_hit(&out, SPHERE, 0.5));
+        // Grazing: dir · (origin − centre) = 0 still leaves.
+        let tangent = leaving(SPHERE, Vec3::Y, Vec3::X);
+        assert!(scene.is_self_hit(&tangent, SPHERE, 1e-7));
+    }
+
+    #[test]
+    fn a_ray_entering_a_sphere_meets_only_its_far_side() {
+        let scene = scene();
+        // Leaving the top inwards (refraction): the far side, seen from inside, is legitimate.
+        let into = leaving(SPHERE, Vec3::Y, -Vec3::Y);
+        assert!(!scene.is_self_hit(&into, SPHERE, 2.0));
+        // The near side again, seen from outside (the origin rounded outside), is not.
+        assert!(scene.is_self_hit(&into, SPHERE, 1e-7));
+        // Entering off-centre: the far side of the chord is still legitimate.
+        let slanted = leaving(SPHERE, Vec3::Y, Vec3::new(0.6, -0.8, 0.0));
+        assert!(!scene.is_self_hit(&slanted, SPHERE, 1.6));
+    }
+
+    fn offset_scene() -> Scene {
         let source = r#"
             [camera]
             position = [0.0, 0.0, 0.0]
@@ -276,7 +358,7 @@ mod tests {
     /// Texture coordinates are relative to the object, not to the world origin.
     #[test]
     fn hits_report_points_relative_to_their_object() {
-        let scene = scene();
+        let scene = offset_scene();
         let at_sphere = Ray::camera(Vec3::new(5.0, 1.0, 0.0), -Vec3::Z);
         let hit = scene.hit(&at_sphere, f32::INFINITY).unwrap();
         assert_eq!(hit.object, ObjectId::Sphere(0));
@@ -297,7 +379,7 @@ mod tests {
 
     #[test]
     fn the_nearest_of_several_hits_wins() {
-        let scene = scene();
+        let scene = offset_scene();
         // Straight down through the sphere's top onto the plane below it.
         let down = Ray::camera(Vec3::new(5.0, 10.0, -10.0), -Vec3::Y);
         let hit = scene.hit(&down, f32::INFINITY).unwrap();
@@ -326,7 +408,7 @@ mod tests {
 
     #[test]
     fn scaling_scales_every_length_and_keeps_the_rest() {
-        let scene = scene();
+        let scene = offset_scene();
         let big = scene.scaled(10.0);
         assert_eq!(big.spheres[0].center, Vec3::new(50.0, 10.0, -100.0));
         assert_eq!(big.spheres[0].radius, 20.0);

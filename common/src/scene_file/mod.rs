@@ -22,7 +22,7 @@ pub use error::SceneError;
 
 use crate::camera::CameraSpec;
 use crate::environment::EnvironmentMap;
-use crate::geometry::{Plane, Sphere};
+use crate::geometry::{Plane, Sphere, SphereIntersection};
 use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
 use crate::scene::{Background, PointLight, Scene};
 use checks::{Checked, color, direction, invalid, length, number, point, triple};
@@ -225,6 +225,7 @@ impl SceneFile {
             planes,
             materials,
             material_names,
+            sphere_intersection: SphereIntersection::default(),
         })
     }
 }

@@ -8,8 +8,16 @@
 //! How far? A fixed `epsilon` works at one scene scale only: the rounding error of a hit
 //! point grows with its coordinates, so `--scale 1e4` brings the acne back, while at small
 //! scales the same epsilon is larger than the scene's details and shadows detach from what
-//! casts them. `--offset scaled` moves the origin by an amount that grows with the hit
-//! point's coordinates, and holds at every scale. `--sweep` measures both.
+//! casts them (the floor is shaded as if it were epsilon higher). `--offset scaled` moves the
+//! origin by an amount that grows with the hit point's coordinates, and holds at every scale
+//! of the whole scene.
+//!
+//! Precision fails a second way: a small object far from the ray origin (a telephoto view of
+//! a sphere thousands of radii away). The textbook quadratic's hit point error grows like
+//! `ulp · |oc|² / r`, and from a few hundred radii on it outgrows any offset; scaling the
+//! scene keeps `|oc|/r`, so only a telephoto view shows it. `--intersection stable` (the
+//! default) is the numerically stable form (see `common::geometry::SphereIntersection`).
+//! `--sweep` measures both failures.
 
 mod sweep;
 mod switches;
@@ -17,7 +25,7 @@ mod switches;
 use std::borrow::Cow;
 
 use common::Vec3;
-use common::geometry::Hit;
+use common::geometry::{Hit, SphereIntersection};
 use common::lesson::{Lesson, RunContext, not_taught_yet};
 use common::material::{Diffuse, Material};
 use common::optics::reflect;
@@ -26,7 +34,10 @@ use common::scene::Scene;
 use common::stats::RayStats;
 use common::switch::{Cycle, Decades, Flip, Toggle};
 
-pub use sweep::{SweepRow, run_sweep, sweep};
+pub use sweep::{
+    REFERENCE_RATIO, SweepRow, TELEPHOTO_SCENE, TelephotoRow, run_sweep, sweep, telephoto,
+    telephoto_sweep,
+};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
@@ -65,6 +76,9 @@ common::switches! {
         #[arg(long, default_value_t = 1.0, allow_negative_numbers = true,
               value_parser = switches::scale_factor)]
         pub scale: f32 => key(S, Decades { min: 1.0e-6, max: 1.0e6, zero: false }),
+        /// How rays meet spheres: `textbook` loses small spheres far from the ray's origin
+        #[arg(long, value_enum, default_value_t = SphereIntersection::Stable)]
+        pub intersection: SphereIntersection => key(I, Cycle),
         /// Instead of one render, sweep epsilon, offset and scale (so those flags do not
         /// apply): print a table and chart it to --out or out/lesson02_epsilon_sweep.png
         #[arg(long)]
@@ -79,11 +93,12 @@ impl Lesson for Switches {
     const SCENE_FILE: &'static str = "lesson02_epsilon.toml";
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
-        if self.scale == 1.0 {
-            Cow::Borrowed(scene)
-        } else {
-            Cow::Owned(scene.scaled(self.scale))
+        if self.scale == 1.0 && scene.sphere_intersection == self.intersection {
+            return Cow::Borrowed(scene);
         }
+        let mut scene = scene.scaled(self.scale);
+        scene.sphere_intersection = self.intersection;
+        Cow::Owned(scene)
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
