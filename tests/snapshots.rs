@@ -165,3 +165,19 @@ fn one_pixel_far_off_fails_and_leaves_actual_and_diff_images() {
     assert_ne!(diff.get_pixel(80, 45), &image::Rgb([0, 0, 0]));
     assert_eq!(diff.get_pixel(79, 45), &image::Rgb([0, 0, 0]));
 }
+
+#[test]
+fn a_missing_reference_fails_and_leaves_the_render_under_target_snapshots() {
+    let name = "self_test_no_such_reference";
+    let image = image::RgbImage::from_pixel(4, 2, image::Rgb([10, 20, 30]));
+    let message = check(name, &image, DEFAULT_TOLERANCE).expect_err("no reference, no pass");
+    assert!(message.contains("cannot read the reference"), "{message}");
+    let actual = failure_dir(name).join("actual.png");
+    assert!(
+        actual.ends_with("snapshots/self_test_no_such_reference/actual.png"),
+        "{}",
+        actual.display()
+    );
+    assert!(message.contains(&actual.display().to_string()), "{message}");
+    assert_eq!(image::open(&actual).unwrap().to_rgb8(), image);
+}

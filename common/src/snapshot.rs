@@ -150,6 +150,8 @@ pub fn failure_dir(name: &str) -> PathBuf {
 /// says where they are.
 pub fn check(name: &str, actual: &RgbImage, tolerance: Tolerance) -> Result<(), String> {
     let reference = reference_dir().join(format!("{name}.png"));
+    // Only "1" blesses: with the variable unset, `== "1"` and `!= "1"` agree, so a mutant
+    // swapping them survives the tests unless they are run with UPDATE_SNAPSHOTS=0.
     let bless = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1");
     check_files(
         name,
