@@ -366,3 +366,236 @@ fn a_file_that_is_not_text_is_a_clear_error() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn too_long_arrays_are_refused_like_short_ones() {
+    let err = rejects(
+        &with("center   = [0.0, 1.0, 0.0]", "center   = [1, 2, 3, 4]"),
+        12,
+        &["invalid length 4, expected an array of length 3 (3 numbers)"],
+    );
+    assert_eq!(err.location, Some((12, 12)), "at the array's `[`");
+    let err = rejects(
+        &with(
+            "vfov     = 40.0",
+            "vfov     = 40.0\nup = [0, 1, 0, \"junk\", {a = 1}]",
+        ),
+        6,
+        &["invalid length 5, expected an array of length 3 (3 numbers)"],
+    );
+    assert_eq!(err.location, Some((6, 6)));
+    rejects(
+        &with("center   = [0.0, 1.0, 0.0]", "center   = [0.0, 1.0]"),
+        12,
+        &["invalid length 2, expected an array of length 3 (3 numbers)"],
+    );
+    rejects(
+        &with("center   = [0.0, 1.0, 0.0]", "center   = []"),
+        12,
+        &["invalid length 0, expected an array of length 3 (3 numbers)"],
+    );
+    // Every triple of the format is read the same way.
+    for triple in [
+        "position = [0.0, 1.0, 5.0]",
+        "intensity = [1.0, 1.0, 1.0]",
+        "normal   = [0.0, 1.0, 0.0]",
+        "tint      = [1.0, 1.0, 1.0]",
+        "color = [0.2, 0.2, 0.2]",
+    ] {
+        let longer = triple.replacen(']', ", 0]", 1);
+        let source = with(triple, &longer);
+        let err = Scene::from_toml(&source, "bad.toml").unwrap_err();
+        assert!(
+            err.to_string().contains("invalid length 4"),
+            "{longer}: {err}"
+        );
+    }
+}
+
+/// The unit normal of the plane when its normal is written as `normal`.
+fn plane_normal(normal: &str) -> common::Vec3 {
+    let source = with(
+        "normal   = [0.0, 1.0, 0.0]",
+        &format!("normal   = {normal}"),
+    );
+    match Scene::from_toml(&source, "ok.toml") {
+        Ok(scene) => scene.planes[0].normal,
+        Err(err) => panic!("{normal} refused: {err}"),
+    }
+}
+
+#[test]
+fn directions_too_long_or_too_short_to_square_are_still_directions() {
+    use common::Vec3;
+    let diagonal = std::f32::consts::FRAC_1_SQRT_2;
+    for (normal, expected) in [
+        ("[0, 1e300, 0]", Vec3::Y),
+        ("[0, -1e-200, 0]", -Vec3::Y),
+        ("[1e-310, 0, 0]", Vec3::X),
+        ("[1e300, 0, 1e300]", Vec3::new(diagonal, 0.0, diagonal)),
+        ("[1e-200, 1e-200, 0]", Vec3::new(diagonal, diagonal, 0.0)),
+        (
+            "[1.7e308, 1.7e308, 1.7e308]",
+            Vec3::splat(1.0 / 3f32.sqrt()),
+        ),
+    ] {
+        let n = plane_normal(normal);
+        assert!((n - expected).length() < 1e-6, "{normal}: {n}");
+    }
+    let source = with("vfov     = 40.0", "vfov     = 40.0\nup = [0, 1e-300, 0]");
+    assert_eq!(
+        Scene::from_toml(&source, "ok.toml").unwrap().camera.up,
+        Vec3::Y
+    );
+}
+
+#[test]
+fn a_vfov_that_f32_cannot_hold_is_refused() {
+    for bad in ["1e-50", "1e-36", "179.999999", "179.999996"] {
+        rejects(
+            &with("vfov     = 40.0", &format!("vfov     = {bad}")),
+            5,
+            &[
+                "camera: vfov must be in (0, 180) degrees (at least 1e-35",
+                "below 180 once rounded to f32",
+            ],
+        );
+    }
+    // The limits themselves are fine: 179.99998 is the largest f32 below 180.
+    for good in ["1e-35", "179.99998", "0.05"] {
+        let source = with("vfov     = 40.0", &format!("vfov     = {good}"));
+        let scene = Scene::from_toml(&source, "ok.toml").unwrap();
+        let vfov: f32 = good.parse().unwrap();
+        assert_eq!(scene.camera.vfov, vfov);
+    }
+}
+
+#[test]
+fn a_camera_that_rounding_to_f32_would_blind_is_refused() {
+    // 1 apart in f64, the same point in f32 (near 1e10 f32s are 1024 apart).
+    let source = with("position = [0.0, 1.0, 5.0]", "position = [1e10, 1.0, 5.0]").replacen(
+        "look_at  = [0.0, 1.0, 0.0]",
+        "look_at  = [10000000001, 1.0, 5.0]",
+        1,
+    );
+    rejects(
+        &source,
+        4,
+        &["camera: look_at", "are the same point once rounded to f32"],
+    );
+    // Not parallel to up in f64 (the view tilts by 500 / 1e6 = 5e-4 from straight down),
+    // parallel once rounded (10000000500 is 1e10 in f32).
+    let source = with("position = [0.0, 1.0, 5.0]", "position = [1e10, 1e6, 0.0]").replacen(
+        "look_at  = [0.0, 1.0, 0.0]",
+        "look_at  = [10000000500, 0.0, 0.0]",
+        1,
+    );
+    rejects(&source, 4, &["rounded to f32, is parallel to up"]);
+}
+
+/// A fresh, empty folder for one test's files.
+fn scratch(test: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-scenes-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn only_regular_files_are_read_as_scenes() {
+    let dir = scratch("kinds");
+    let err = Scene::load(&dir).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("it is a folder, not a regular file"),
+        "{err}"
+    );
+    assert!(
+        err.to_string().starts_with(&dir.display().to_string()),
+        "{err}"
+    );
+    #[cfg(target_os = "linux")]
+    {
+        let err = Scene::load(std::path::Path::new("/dev/zero")).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "/dev/zero: cannot read the scene file: it is a device, not a regular file"
+        );
+    }
+    // A symbolic link to a scene is read like the scene.
+    #[cfg(unix)]
+    {
+        let scene = dir.join("real.toml");
+        std::fs::write(&scene, GOOD).unwrap();
+        let link = dir.join("link.toml");
+        std::os::unix::fs::symlink(&scene, &link).unwrap();
+        assert_eq!(Scene::load(&link).unwrap().spheres.len(), 1);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_is_refused_at_once_not_waited_on() {
+    let dir = scratch("fifo");
+    let fifo = dir.join("scene.toml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+    let (sender, receiver) = std::sync::mpsc::channel();
+    let path = fifo.clone();
+    std::thread::spawn(move || sender.send(Scene::load(&path).map(|_| ())));
+    let result = receiver.recv_timeout(std::time::Duration::from_secs(5));
+    if result.is_err() {
+        // Release the reader that is stuck waiting for a writer, then fail.
+        let _ = std::fs::OpenOptions::new().write(true).open(&fifo);
+        panic!("loading a named pipe as a scene waited for a writer");
+    }
+    let err = result.unwrap().unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("it is a named pipe (FIFO), not a regular file"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn scene_files_are_capped_at_one_mebibyte() {
+    let dir = scratch("size");
+    let path = dir.join("big.toml");
+    let cap = common::scene_file::MAX_SCENE_BYTES as usize;
+    assert_eq!(cap, 1024 * 1024);
+    // A valid scene padded with a comment to exactly the cap loads; one byte more does not.
+    let mut source = format!("{GOOD}#");
+    source += &"x".repeat(cap - source.len() - 1);
+    source += "\n";
+    assert_eq!(source.len(), cap);
+    std::fs::write(&path, &source).unwrap();
+    assert_eq!(Scene::load(&path).unwrap().spheres.len(), 1);
+    source.insert(source.len() - 1, 'x');
+    std::fs::write(&path, &source).unwrap();
+    let err = Scene::load(&path).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "{}: the scene file is larger than 1048576 bytes (1 MiB), the most a scene file \
+             may be",
+            path.display()
+        )
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn a_scene_path_that_is_not_utf8_works_and_is_named_in_errors() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = scratch("non-utf8");
+    let path = dir.join(std::ffi::OsStr::from_bytes(b"sc\xffne.toml"));
+    std::fs::write(&path, GOOD).unwrap();
+    assert_eq!(Scene::load(&path).unwrap().spheres.len(), 1);
+    std::fs::write(&path, GOOD.replacen("radius   = 1.0", "radius   = 0", 1)).unwrap();
+    let err = Scene::load(&path).unwrap_err();
+    assert!(err.to_string().contains("sc\u{fffd}ne.toml:13:"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,9 +4,11 @@
 //! Numbers are read as `f64` and checked before they become `f32`, so that a value `f32`
 //! cannot hold is refused with its own words instead of turning into `inf` or `0`.
 
+use std::fmt;
 use std::ops::Range;
 
 use glam::{DVec3, Vec3};
+use serde::de::{self, Deserialize, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use toml::Spanned;
 
 /// The largest coordinate, radius or size a scene may use. Intersection tests square lengths,
@@ -16,6 +18,54 @@ pub const MAX_LENGTH: f64 = 1.0e18;
 pub const MIN_LENGTH: f64 = 1.0e-18;
 /// The largest colour channel of a light or the background.
 pub const MAX_RADIANCE: f64 = 1.0e18;
+
+/// The smallest camera `vfov`, in degrees. The camera works in `f32`: half the field of view
+/// in radians goes through `tan`, and below about 1.4e-36 degrees that is no longer a normal
+/// `f32` (1.2e-38), and soon 0, so that every pixel would see along the same ray.
+pub const MIN_VFOV: f64 = 1.0e-35;
+
+/// Three numbers as written in a scene file, `[x, y, z]`: a position, a direction or a colour.
+///
+/// Read by hand because serde's `[f64; 3]`, under `toml`, takes the first three elements and
+/// ignores any after them, so `[1, 2, 3, 4]` would load as `[1, 2, 3]`. Here an array of any
+/// other length is refused, too long as too short, with the same words: "invalid length N,
+/// expected an array of length 3 (3 numbers)".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triple(pub [f64; 3]);
+
+impl<'de> Deserialize<'de> for Triple {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_seq(TripleVisitor)
+    }
+}
+
+struct TripleVisitor;
+
+impl<'de> Visitor<'de> for TripleVisitor {
+    type Value = Triple;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of length 3 (3 numbers)")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Triple, A::Error> {
+        let mut numbers = [0.0; 3];
+        for (read, number) in numbers.iter_mut().enumerate() {
+            *number = seq
+                .next_element()?
+                .ok_or_else(|| de::Error::invalid_length(read, &self))?;
+        }
+        // Count what follows, whatever it is, to say how long the array is.
+        let mut length = 3;
+        while seq.next_element::<IgnoredAny>()?.is_some() {
+            length += 1;
+        }
+        if length != 3 {
+            return Err(de::Error::invalid_length(length, &self));
+        }
+        Ok(Triple(numbers))
+    }
+}
 
 /// A value that failed a check, and where it was written.
 pub struct Invalid {
@@ -44,8 +94,8 @@ pub fn triple(v: [f64; 3]) -> String {
 }
 
 /// A position: three finite numbers within ±[`MAX_LENGTH`].
-pub fn point(value: &Spanned<[f64; 3]>, what: &str) -> Checked<Vec3> {
-    let v = *value.get_ref();
+pub fn point(value: &Spanned<Triple>, what: &str) -> Checked<Vec3> {
+    let v = value.get_ref().0;
     if v.iter().all(|c| c.abs() <= MAX_LENGTH) {
         Ok(DVec3::from(v).as_vec3())
     } else {
@@ -61,26 +111,31 @@ pub fn point(value: &Spanned<[f64; 3]>, what: &str) -> Checked<Vec3> {
 }
 
 /// A direction: three finite numbers, not all zero; returned unit length.
-pub fn direction(value: &Spanned<[f64; 3]>, what: &str) -> Checked<Vec3> {
-    let v = DVec3::from(*value.get_ref());
-    // Normalised in f64, where no length a scene file can hold overflows or underflows.
-    let unit = v.normalize_or_zero();
-    if v.is_finite() && unit != DVec3::ZERO {
-        Ok(unit.as_vec3())
+///
+/// Any finite, non-zero triple is a direction, however long or short: `[0, 1e300, 0]` and
+/// `[0, 1e-200, 0]` both mean +Y. Squaring such components overflows or underflows even in
+/// `f64` (`normalize` of them gives zero), so the triple is first divided by its largest
+/// component's magnitude, which is exact enough (one rounding per component) and leaves
+/// components in [-1, 1] with one of them ±1: a length in [1, √3], which `normalize` handles.
+pub fn direction(value: &Spanned<Triple>, what: &str) -> Checked<Vec3> {
+    let v = DVec3::from(value.get_ref().0);
+    let largest = v.abs().max_element();
+    if v.is_finite() && largest > 0.0 {
+        Ok((v / largest).normalize().as_vec3())
     } else {
         invalid(
             value.span(),
             format!(
                 "{what} must be a direction: three finite numbers, not all zero, found {}",
-                triple(*value.get_ref())
+                triple(value.get_ref().0)
             ),
         )
     }
 }
 
 /// An RGB triple with every channel in `[0, max]`.
-pub fn color(value: &Spanned<[f64; 3]>, what: &str, max: f64) -> Checked<Vec3> {
-    let v = *value.get_ref();
+pub fn color(value: &Spanned<Triple>, what: &str, max: f64) -> Checked<Vec3> {
+    let v = value.get_ref().0;
     if v.iter().all(|c| (0.0..=max).contains(c)) {
         Ok(DVec3::from(v).as_vec3())
     } else {

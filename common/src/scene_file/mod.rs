@@ -16,22 +16,26 @@ use glam::Vec3;
 use serde::Deserialize;
 use toml::Spanned;
 
-pub use checks::{MAX_LENGTH, MAX_RADIANCE, MIN_LENGTH};
+pub use checks::{MAX_LENGTH, MAX_RADIANCE, MIN_LENGTH, MIN_VFOV};
 pub use error::SceneError;
 
 use crate::camera::CameraSpec;
 use crate::geometry::{Plane, Sphere};
 use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
 use crate::scene::{Background, PointLight, Scene};
-use checks::{Checked, color, direction, invalid, length, number, point, triple};
+use checks::{Checked, Triple, color, direction, invalid, length, number, point, triple};
+
+/// The largest scene file read: 1 MiB. The largest scene here is under 2 KiB; a file larger
+/// than this is not a scene someone wrote, and reading it whole (`/dev/zero` never ends) could
+/// exhaust the memory.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 
 impl Scene {
     /// Reads and validates the scene file at `path`.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|err| {
-            SceneError::whole_file(&name, format!("cannot read the scene file: {err}"))
-        })?;
+        let bytes =
+            read_scene_bytes(path).map_err(|message| SceneError::whole_file(&name, message))?;
         let source = String::from_utf8(bytes).map_err(|err| {
             SceneError::whole_file(&name, format!("the scene file is not UTF-8 text ({err})"))
         })?;
@@ -56,12 +60,80 @@ impl Scene {
     }
 }
 
+/// The bytes of the scene file at `path`, if it is a regular file of at most
+/// [`MAX_SCENE_BYTES`]; otherwise what is wrong, in words.
+///
+/// A named pipe would make `open` wait for a writer forever, so the kind of file is checked
+/// before opening; the file is opened without blocking all the same (the path could be
+/// swapped between the two looks) and checked again once open. The size is enforced by the
+/// reading itself, not by what the metadata says (a file can grow, `/proc` files say 0).
+fn read_scene_bytes(path: &Path) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let cannot_read = |err: std::io::Error| format!("cannot read the scene file: {err}");
+    let kind = std::fs::metadata(path).map_err(cannot_read)?.file_type();
+    refuse_unless_regular(kind)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(cannot_read)?;
+    refuse_unless_regular(file.metadata().map_err(cannot_read)?.file_type())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot_read)?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(format!(
+            "the scene file is larger than {} bytes (1 MiB), the most a scene file may be",
+            MAX_SCENE_BYTES
+        ));
+    }
+    Ok(bytes)
+}
+
+/// Ok for a regular file (a symbolic link is followed first); otherwise says what it is.
+fn refuse_unless_regular(kind: std::fs::FileType) -> Result<(), String> {
+    if kind.is_file() {
+        return Ok(());
+    }
+    let what = if kind.is_dir() {
+        "a folder"
+    } else {
+        special_file_kind(kind)
+    };
+    Err(format!(
+        "cannot read the scene file: it is {what}, not a regular file"
+    ))
+}
+
+#[cfg(unix)]
+fn special_file_kind(kind: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_fifo() {
+        "a named pipe (FIFO)"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "a device"
+    } else if kind.is_socket() {
+        "a socket"
+    } else {
+        "a special file"
+    }
+}
+
+#[cfg(not(unix))]
+fn special_file_kind(_: std::fs::FileType) -> &'static str {
+    "a special file"
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SceneFile {
     camera: Spanned<CameraFile>,
     background: Option<BackgroundFile>,
-    ambient: Option<Spanned<[f64; 3]>>,
+    ambient: Option<Spanned<Triple>>,
     #[serde(default, rename = "light")]
     lights: Vec<LightFile>,
     #[serde(default, rename = "sphere")]
@@ -75,9 +147,9 @@ struct SceneFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraFile {
-    position: Spanned<[f64; 3]>,
-    look_at: Spanned<[f64; 3]>,
-    up: Option<Spanned<[f64; 3]>>,
+    position: Spanned<Triple>,
+    look_at: Spanned<Triple>,
+    up: Option<Spanned<Triple>>,
     vfov: Spanned<f64>,
 }
 
@@ -85,22 +157,22 @@ struct CameraFile {
 #[serde(deny_unknown_fields)]
 struct BackgroundFile {
     kind: Spanned<String>,
-    color: Option<Spanned<[f64; 3]>>,
-    bottom: Option<Spanned<[f64; 3]>>,
-    top: Option<Spanned<[f64; 3]>>,
+    color: Option<Spanned<Triple>>,
+    bottom: Option<Spanned<Triple>>,
+    top: Option<Spanned<Triple>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LightFile {
-    position: Spanned<[f64; 3]>,
-    intensity: Spanned<[f64; 3]>,
+    position: Spanned<Triple>,
+    intensity: Spanned<Triple>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereFile {
-    center: Spanned<[f64; 3]>,
+    center: Spanned<Triple>,
     radius: Spanned<f64>,
     material: Spanned<String>,
 }
@@ -108,8 +180,8 @@ struct SphereFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PlaneFile {
-    point: Spanned<[f64; 3]>,
-    normal: Spanned<[f64; 3]>,
+    point: Spanned<Triple>,
+    normal: Spanned<Triple>,
     material: Spanned<String>,
 }
 
@@ -119,16 +191,16 @@ struct PlaneFile {
 #[serde(deny_unknown_fields)]
 struct MaterialFile {
     kind: Spanned<String>,
-    color: Option<Spanned<[f64; 3]>>,
+    color: Option<Spanned<Triple>>,
     checker: Option<Spanned<CheckerFile>>,
-    tint: Option<Spanned<[f64; 3]>>,
+    tint: Option<Spanned<Triple>>,
     intensity: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CheckerFile {
-    color: Spanned<[f64; 3]>,
+    color: Spanned<Triple>,
     size: Spanned<f64>,
 }
 
@@ -226,19 +298,23 @@ impl CameraFile {
             None => Vec3::Y,
         };
         let vfov = *self.vfov.get_ref();
-        if !(vfov > 0.0 && vfov < 180.0) {
+        // Checked as the camera will hold it: 179.999999 is 180 in f32, and 1e-50 is 0.
+        if !(vfov >= MIN_VFOV && (vfov as f32) < 180.0) {
             return invalid(
                 self.vfov.span(),
                 format!(
-                    "camera: vfov must be in (0, 180) degrees, found {}",
+                    "camera: vfov must be in (0, 180) degrees (at least {}, below which the \
+                     camera's f32 arithmetic makes it 0, and below 180 once rounded to f32), \
+                     found {}",
+                    number(MIN_VFOV),
                     number(vfov)
                 ),
             );
         }
         // Checked in f64 from the numbers as written, so that neither a huge nor a tiny
         // distance is mistaken for another problem.
-        let forward = glam::DVec3::from(*self.look_at.get_ref())
-            - glam::DVec3::from(*self.position.get_ref());
+        let forward = glam::DVec3::from(self.look_at.get_ref().0)
+            - glam::DVec3::from(self.position.get_ref().0);
         let distance = forward.length();
         if distance < MIN_LENGTH {
             return invalid(
@@ -252,7 +328,7 @@ impl CameraFile {
         }
         if (forward / distance).cross(up.as_dvec3()).length() < 1.0e-4 {
             let span = self.up.as_ref().unwrap_or(&self.look_at).span();
-            let written = self.up.as_ref().map_or([0.0, 1.0, 0.0], |u| *u.get_ref());
+            let written = self.up.as_ref().map_or([0.0, 1.0, 0.0], |u| u.get_ref().0);
             return invalid(
                 span,
                 format!(
@@ -262,18 +338,49 @@ impl CameraFile {
                 ),
             );
         }
-        Ok(CameraSpec {
+        let spec = CameraSpec {
             position,
             look_at,
             up,
             vfov: vfov as f32,
-        })
+        };
+        refuse_camera_lost_in_f32(&spec, &self)?;
+        Ok(spec)
     }
+}
+
+/// The camera as the renderer holds it, in `f32`, must still see: `position` and `look_at`
+/// can be far enough apart in `f64` and yet round to the same `f32` point (near 1e10 the
+/// spacing of `f32`s is 1024), or to a view direction parallel to `up`; the camera would then
+/// turn every pixel into NaN.
+fn refuse_camera_lost_in_f32(spec: &CameraSpec, file: &CameraFile) -> Checked<()> {
+    let forward = (spec.look_at - spec.position).normalize_or_zero();
+    if forward == Vec3::ZERO {
+        return invalid(
+            file.look_at.span(),
+            format!(
+                "camera: look_at {} and position {} are the same point once rounded to f32 \
+                 (which keeps about 7 significant digits): move them further apart",
+                triple(file.look_at.get_ref().0),
+                triple(file.position.get_ref().0)
+            ),
+        );
+    }
+    if forward.cross(spec.up).length() < 1.0e-4 {
+        let span = file.up.as_ref().unwrap_or(&file.look_at).span();
+        return invalid(
+            span,
+            "camera: the view direction, rounded to f32, is parallel to up; move look_at or \
+             choose another up"
+                .to_string(),
+        );
+    }
+    Ok(())
 }
 
 impl BackgroundFile {
     fn validate(self) -> Checked<Background> {
-        let required = |field: &Option<Spanned<[f64; 3]>>, name: &str| -> Checked<Vec3> {
+        let required = |field: &Option<Spanned<Triple>>, name: &str| -> Checked<Vec3> {
             match field {
                 Some(value) => color(value, &format!("background: {name}"), MAX_RADIANCE),
                 None => invalid(
