@@ -354,3 +354,189 @@ fn sweep_refuses_flags_it_cannot_honour() {
     }
     assert!(files_in(&dir).is_empty());
 }
+
+/// Runs lesson 01 at 8×8 pixels writing to `out`.
+fn run_small(out: &Path) -> anyhow::Result<()> {
+    let args = ["--width", "8", "--height", "8", "--out"];
+    let mut argv: Vec<std::ffi::OsString> = vec!["lesson01_mirror".into()];
+    argv.extend(args.iter().map(Into::into));
+    argv.push(out.as_os_str().to_owned());
+    run(parse::<Mirror, _, _>(argv).unwrap())
+}
+
+#[test]
+fn any_legal_output_name_works_up_to_255_bytes() {
+    let dir = scratch("long-name");
+    let name = format!("{}.png", "n".repeat(246));
+    assert_eq!(name.len(), 250);
+    run_small(&dir.join(&name)).unwrap();
+    let longest = format!("{}.exr", "l".repeat(251));
+    run_small(&dir.join(&longest)).unwrap();
+    assert_eq!(files_in(&dir), [longest, name]);
+}
+
+#[test]
+fn output_paths_that_cannot_be_files_are_exit_code_2_before_rendering() {
+    let dir = scratch("not-files");
+    let too_long = "t".repeat(252) + ".png";
+    assert_eq!(too_long.len(), 256);
+    let long_folder = "f".repeat(256);
+    let with_slash = format!("{}/x.png/", dir.display());
+    for (out, words) in [
+        (PathBuf::from(&with_slash), "names a folder, not a file"),
+        (dir.join("x.png/."), "names a folder, not a file"),
+        (dir.join(&too_long), "is 256 bytes long"),
+        (
+            dir.join(&long_folder).join("x.png"),
+            "at most 255 bytes per name",
+        ),
+        (dir.join("x.png").join(".."), "names a folder, not a file"),
+    ] {
+        // Bad input (exit 2) comes only from the checks before the render; a failed write
+        // after it would be exit code 1.
+        let err = run_small(&out).unwrap_err();
+        assert_eq!(exit_code(&err), 2, "{}: {err:#}", out.display());
+        let message = format!("{err:#}");
+        assert!(message.contains("--out: cannot write"), "{message}");
+        assert!(message.contains(words), "{words:?} missing from {message}");
+    }
+    assert!(files_in(&dir).is_empty(), "{:?}", files_in(&dir));
+}
+
+#[cfg(unix)]
+#[test]
+fn symbolic_links_at_the_old_temporary_names_redirect_nothing() {
+    let dir = scratch("planted");
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "keep me").unwrap();
+    // Where the temporary file used to go: `.NAME.PID.partial`, and a few guesses more.
+    let pid = std::process::id();
+    for name in [
+        format!(".shot.png.{pid}.partial"),
+        ".shot.png.partial".to_string(),
+        "shot.png.partial".to_string(),
+        ".shot.png.tmp".to_string(),
+    ] {
+        std::os::unix::fs::symlink(&victim, dir.join(name)).unwrap();
+    }
+    let out = dir.join("shot.png");
+    run_small(&out).unwrap();
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+    assert_eq!(image::open(&out).unwrap().width(), 8);
+    assert_eq!(files_in(&dir).len(), 6, "{:?}", files_in(&dir));
+}
+
+#[cfg(unix)]
+#[test]
+fn an_output_that_is_a_symbolic_link_is_replaced_and_its_target_kept() {
+    let dir = scratch("link-out");
+    let target = dir.join("target.png");
+    std::fs::write(&target, "keep me").unwrap();
+    let out = dir.join("shot.png");
+    std::os::unix::fs::symlink(&target, &out).unwrap();
+    run_small(&out).unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    assert!(
+        std::fs::symlink_metadata(&out).unwrap().is_file(),
+        "the link is replaced"
+    );
+    assert_eq!(image::open(&out).unwrap().width(), 8);
+}
+
+#[test]
+fn a_read_only_output_is_kept_and_exit_code_2() {
+    let dir = scratch("read-only");
+    let out = dir.join("keep.png");
+    std::fs::write(&out, "old").unwrap();
+    let mut permissions = std::fs::metadata(&out).unwrap().permissions();
+    permissions.set_readonly(true);
+    std::fs::set_permissions(&out, permissions).unwrap();
+    let err = run_small(&out).unwrap_err();
+    assert_eq!(exit_code(&err), 2, "{err:#}");
+    assert!(
+        format!("{err:#}").contains("exists and is read-only"),
+        "{err:#}"
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    assert_eq!(files_in(&dir), ["keep.png"]);
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_folder_where_no_file_can_be_made_is_exit_code_2_before_rendering() {
+    // Not even root can make a file in /proc.
+    let err = run_small(Path::new("/proc/workbook-shot.png")).unwrap_err();
+    assert_eq!(exit_code(&err), 2, "{err:#}");
+    assert!(
+        format!("{err:#}").contains("cannot create files in the folder /proc"),
+        "{err:#}"
+    );
+    // A folder without write permission: refused the same way, unless this user may write
+    // there anyway (root may), and then the image is written.
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("no-write");
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let may_write_anyway = std::fs::File::create(dir.join("probe")).is_ok();
+    let _ = std::fs::remove_file(dir.join("probe"));
+    let out = dir.join("shot.png");
+    match run_small(&out) {
+        Ok(()) => assert!(may_write_anyway && image::open(&out).is_ok()),
+        Err(err) => {
+            assert!(!may_write_anyway, "{err:#}");
+            assert_eq!(exit_code(&err), 2, "{err:#}");
+            assert!(
+                format!("{err:#}").contains("cannot create files"),
+                "{err:#}"
+            );
+        }
+    }
+    std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn output_paths_that_are_not_utf8_work() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = scratch("non-utf8-out");
+    let out = dir.join(std::ffi::OsStr::from_bytes(b"sh\xffot.png"));
+    run_small(&out).unwrap();
+    assert_eq!(image::open(&out).unwrap().width(), 8);
+    assert_eq!(files_in(&dir).len(), 1);
+}
+
+#[test]
+fn scenes_that_are_not_regular_files_are_exit_code_2() {
+    let dir = scratch("scene-kinds");
+    let mut scenes = vec![(dir.clone(), "it is a folder".to_string())];
+    #[cfg(target_os = "linux")]
+    scenes.push((PathBuf::from("/dev/zero"), "it is a device".to_string()));
+    #[cfg(unix)]
+    {
+        let fifo = dir.join("pipe.toml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+        scenes.push((fifo, "it is a named pipe (FIFO)".to_string()));
+    }
+    let big = dir.join("big.toml");
+    std::fs::write(&big, vec![b'#'; 2 << 20]).unwrap();
+    scenes.push((big, "larger than 1048576 bytes (1 MiB)".to_string()));
+    let out = dir.join("never.png");
+    for (scene, words) in scenes {
+        let argv = [
+            "lesson01_mirror".into(),
+            "--scene".into(),
+            scene.clone().into_os_string(),
+            "--out".into(),
+            out.clone().into_os_string(),
+        ];
+        let err = run(parse::<Mirror, _, _>(argv).unwrap()).unwrap_err();
+        assert_eq!(exit_code(&err), 2, "{err:#}");
+        let message = format!("{err:#}");
+        assert!(
+            message.contains(&format!("{}: ", scene.display())),
+            "{message}"
+        );
+        assert!(message.contains(&words), "{words:?} missing from {message}");
+    }
+    assert!(!out.exists());
+}

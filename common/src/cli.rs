@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
-use crate::image_io::{check_output_path, write_frame};
+use crate::image_io::{check_output_path, remove_temporary_files_on_signals, write_frame};
 use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
@@ -120,6 +120,10 @@ pub fn main<L: Lesson>() -> ExitCode {
         Ok(cli) => cli,
         Err(err) => err.exit(),
     };
+    // Interrupted (Ctrl-C, `kill`), a run leaves no `.partial` file behind.
+    if let Err(err) = remove_temporary_files_on_signals() {
+        eprintln!("warning: {err:#}; an interrupted run may leave a .partial file");
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

@@ -1,8 +1,9 @@
 //! Turning radiance into pictures: sRGB PNG for people, linear OpenEXR for measurements, and
-//! atomic writes so a crash never leaves half a file.
+//! atomic writes so a crash or an interruption never leaves half a file.
 
 use std::io::{Cursor, Write};
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
 
 use anyhow::{Context, Result, bail};
 use glam::Vec3;
@@ -43,23 +44,86 @@ impl OutputFormat {
     }
 }
 
+/// The longest name (one path component) that Linux file systems accept: 255 bytes (ext4,
+/// xfs, btrfs, tmpfs all say `NAME_MAX` = 255).
+pub const MAX_NAME_BYTES: usize = 255;
+
 /// Checks, before any work is done, that `path` can be an output file: a `.png` or `.exr`
-/// name, not an existing folder, in a folder that is not a file. (Other failures, such as a
-/// full disk, only show when writing.)
+/// file name (not a path ending in `/`), no name in it longer than [`MAX_NAME_BYTES`], not an
+/// existing folder nor a read-only file, in a folder that is not a file and in which files can
+/// be created. (Other failures, such as a full disk, only show when writing.)
+///
+/// An existing output that is a symbolic link is replaced by the new image: the link goes, its
+/// target is left alone (the image is renamed into place, and a rename replaces the link).
+/// A read-only existing output is refused rather than replaced, since a rename would replace
+/// it regardless of its permissions: making it read-only is how one keeps an image.
 pub fn check_output_path(path: &Path) -> Result<OutputFormat> {
+    if names_a_folder(path) {
+        bail!(
+            "cannot write {}: a path ending in `/`, `/.` or `/..` names a folder, not a file",
+            path.display()
+        );
+    }
+    if let Some(name) = path
+        .components()
+        .map(Component::as_os_str)
+        .find(|name| name.len() > MAX_NAME_BYTES)
+    {
+        bail!(
+            "cannot write {}: the name \"{}\" is {} bytes long, and file systems allow at most \
+             {MAX_NAME_BYTES} bytes per name",
+            path.display(),
+            name.to_string_lossy(),
+            name.len()
+        );
+    }
     let format = OutputFormat::from_path(path)?;
     if path.is_dir() {
         bail!("cannot write {}: it is a folder", path.display());
     }
+    if let Ok(existing) = std::fs::symlink_metadata(path)
+        && existing.is_file()
+        && existing.permissions().readonly()
+    {
+        bail!(
+            "cannot write {}: the file exists and is read-only (make it writable or remove it \
+             to replace it)",
+            path.display()
+        );
+    }
+    // The folders that do not exist yet are made when writing, inside the nearest one that does.
     let parent = parent_dir(path);
-    if parent.exists() && !parent.is_dir() {
+    let existing = parent
+        .ancestors()
+        .find(|folder| folder.as_os_str().is_empty() || folder.exists())
+        .filter(|folder| !folder.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !existing.is_dir() {
         bail!(
             "cannot write {}: {} is a file, not a folder",
             path.display(),
-            parent.display()
+            existing.display()
         );
     }
+    // The only sure test of "can files be made here" (permissions, a read-only file system,
+    // access rules) is to make one.
+    TemporaryFile::create_in(existing).map_err(|err| {
+        anyhow::anyhow!(
+            "cannot write {}: cannot create files in the folder {} ({err})",
+            path.display(),
+            existing.display()
+        )
+    })?;
     Ok(format)
+}
+
+/// True when the path as written ends in `/`, `/.` or `/..` (or is `.` or `..`): it can only
+/// name a folder. `Path` itself forgets a trailing `/` (`Path::new("x.png/").extension()` is
+/// `png`), so this looks at the text.
+fn names_a_folder(path: &Path) -> bool {
+    let text = path.as_os_str().as_encoded_bytes();
+    let last = text.rsplit(|&b| b == b'/').next().unwrap_or_default();
+    matches!(last, b"" | b"." | b"..")
 }
 
 /// The folder `path` is in (`.` for a bare file name).
@@ -133,30 +197,139 @@ pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
 }
 
 /// Writes `bytes` to `path` so that `path` either keeps its old contents or has all of the
-/// new ones: the bytes go to a temporary file beside it, which is then renamed over it.
-/// Creates the parent folder if needed.
+/// new ones: the bytes go to a new temporary file beside it (see [`TemporaryFile`]), are
+/// flushed to the disk, and the file is then renamed over `path`. Creates the parent folder if
+/// needed. If `path` is a symbolic link, the link is replaced, not its target.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     let parent = parent_dir(path);
     std::fs::create_dir_all(&parent)
         .with_context(|| format!("cannot create the folder {}", parent.display()))?;
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file name", path.display()))?;
-    let temporary = parent.join(format!(
-        ".{}.{}.partial",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let written = std::fs::File::create(&temporary)
-        .and_then(|mut file| {
-            file.write_all(bytes)?;
-            file.sync_all()
-        })
-        .and_then(|()| std::fs::rename(&temporary, path));
-    if let Err(err) = written {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(err).with_context(|| format!("cannot write {}", path.display()));
+    if path.file_name().is_none() {
+        bail!("{} is not a file name", path.display());
     }
+    let mut temporary = TemporaryFile::create_in(&parent)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    temporary
+        .write_and_sync(bytes)
+        .and_then(|()| temporary.rename_to(path))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    // Make the rename itself durable; a folder that cannot be synced loses nothing else.
+    if let Ok(folder) = std::fs::File::open(&parent) {
+        let _ = folder.sync_all();
+    }
+    Ok(())
+}
+
+/// A temporary file being written: `.XXXXXX.partial` (six random letters and digits) in the
+/// output's folder, so that the final rename stays on one file system, and 15 bytes long
+/// whatever the output is called, so any legal output name leaves room for it.
+///
+/// It is created exclusively (`O_EXCL`): an existing file or symbolic link at the chosen name
+/// makes creation pick another name instead of opening it, so nothing planted in the folder
+/// can redirect the write. While it exists its path is in a process-wide list that
+/// [`remove_temporary_files_on_signals`] empties on SIGINT or SIGTERM; dropping it without
+/// renaming removes it.
+pub struct TemporaryFile {
+    file: Option<tempfile::NamedTempFile>,
+}
+
+/// Paths of the temporary files of this process that exist now. Creating a file and listing
+/// it, and renaming it and unlisting it, each happen under this lock, and the signal handler
+/// holds it from removing the files until the process exits: so no file can appear or be
+/// renamed in between, and none is missed.
+static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn in_flight() -> MutexGuard<'static, Vec<PathBuf>> {
+    // The list stays valid even if a thread panicked while holding it.
+    IN_FLIGHT
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+impl TemporaryFile {
+    /// Creates a new, empty temporary file in `folder`, readable like any file the user
+    /// creates (mode 0666 less the umask, where `tempfile` alone would give 0600).
+    pub fn create_in(folder: &Path) -> std::io::Result<TemporaryFile> {
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".").suffix(".partial");
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let mut list = in_flight();
+        let file = builder.tempfile_in(folder)?;
+        list.push(file.path().to_path_buf());
+        Ok(TemporaryFile { file: Some(file) })
+    }
+
+    /// The file's path.
+    pub fn path(&self) -> &Path {
+        self.file.as_ref().map_or(Path::new(""), |file| file.path())
+    }
+
+    /// Writes all of `bytes` and waits until they are on the disk (`fsync`), so that the
+    /// rename can never publish a file whose contents a power cut would lose.
+    pub fn write_and_sync(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        let Some(file) = self.file.as_mut() else {
+            return Err(std::io::Error::other("the temporary file is gone"));
+        };
+        file.write_all(bytes)?;
+        file.as_file().sync_all()
+    }
+
+    /// Renames the file to `path` (replacing what is there, a symbolic link included).
+    pub fn rename_to(&mut self, path: &Path) -> std::io::Result<()> {
+        let Some(file) = self.file.take() else {
+            return Err(std::io::Error::other("the temporary file is gone"));
+        };
+        let mut list = in_flight();
+        let temporary = file.path().to_path_buf();
+        let renamed = file.persist(path);
+        // On failure `persist` hands the file back, and dropping it here removes it.
+        list.retain(|p| *p != temporary);
+        renamed.map(drop).map_err(|err| err.error)
+    }
+}
+
+impl Drop for TemporaryFile {
+    fn drop(&mut self) {
+        if let Some(file) = self.file.take() {
+            let mut list = in_flight();
+            list.retain(|p| p != file.path());
+            drop(file);
+        }
+    }
+}
+
+/// From now on, SIGINT, SIGTERM or SIGHUP remove this process's temporary files and end it
+/// at once with exit code 128 + the signal's number (130, 143, 129), as a shell reports a
+/// process killed by it. Without this, such a signal ends the process where it stands and a
+/// `.partial` file written at that moment stays behind. Call it once, from `main`.
+#[cfg(unix)]
+pub fn remove_temporary_files_on_signals() -> Result<()> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+        .context("cannot watch for signals")?;
+    std::thread::Builder::new()
+        .name("signals".to_string())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                // Held until exit: no temporary file is created or renamed after this.
+                let list = in_flight();
+                for path in list.iter() {
+                    let _ = std::fs::remove_file(path);
+                }
+                std::process::exit(128 + signal);
+            }
+        })
+        .context("cannot start the signal thread")?;
+    Ok(())
+}
+
+/// Elsewhere the system's default handling stays.
+#[cfg(not(unix))]
+pub fn remove_temporary_files_on_signals() -> Result<()> {
     Ok(())
 }
 
@@ -189,6 +362,63 @@ mod tests {
             OutputFormat::from_path(Path::new("a.EXR")).unwrap(),
             OutputFormat::Exr
         );
+    }
+
+    #[test]
+    fn temporary_files_are_short_hidden_unpredictable_and_in_the_folder() {
+        let folder = std::env::temp_dir().join(format!("workbook-tmp-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        let a = TemporaryFile::create_in(&folder).unwrap();
+        let b = TemporaryFile::create_in(&folder).unwrap();
+        for file in [&a, &b] {
+            assert_eq!(file.path().parent(), Some(folder.as_path()));
+            let name = file.path().file_name().unwrap().to_str().unwrap();
+            assert!(
+                name.starts_with('.') && name.ends_with(".partial"),
+                "{name}"
+            );
+            assert_eq!(name.len(), 15, "{name}");
+            assert!(in_flight().contains(&file.path().to_path_buf()));
+        }
+        assert_ne!(a.path(), b.path());
+        let (a_path, b_path) = (a.path().to_path_buf(), b.path().to_path_buf());
+        drop(a);
+        drop(b);
+        assert!(
+            !a_path.exists() && !b_path.exists(),
+            "dropped, they are removed"
+        );
+        assert!(!in_flight().contains(&a_path) && !in_flight().contains(&b_path));
+        std::fs::remove_dir_all(&folder).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn outputs_are_readable_like_any_new_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let folder = std::env::temp_dir().join(format!("workbook-mode-{}", std::process::id()));
+        let path = folder.join("x.png");
+        write_atomically(&path, b"x").unwrap();
+        let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+        // 0666 less the umask; under any umask that lets others read (the usual 022 or 002).
+        // SAFETY: umask only swaps the process's file mode mask and cannot fail.
+        let umask = unsafe {
+            let umask = libc::umask(0o022);
+            libc::umask(umask);
+            umask
+        };
+        assert_eq!(mode, 0o666 & !(umask as u32), "mode {mode:o}");
+        std::fs::remove_dir_all(&folder).unwrap();
+    }
+
+    #[test]
+    fn paths_that_can_only_name_a_folder_are_recognised() {
+        for folder in ["x.png/", "a/x.png/", "x.png/.", "x.png/..", ".", "..", "/"] {
+            assert!(names_a_folder(Path::new(folder)), "{folder}");
+        }
+        for file in ["x.png", "a/x.png", ".x.png", "a/..x.png", "a./x.png"] {
+            assert!(!names_a_folder(Path::new(file)), "{file}");
+        }
     }
 
     #[test]
