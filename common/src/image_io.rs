@@ -3,11 +3,12 @@
 
 use std::io::{Cursor, Write};
 use std::path::{Component, Path, PathBuf};
-use std::sync::{Mutex, MutexGuard};
+use std::sync::{LazyLock, Mutex, MutexGuard};
 
 use anyhow::{Context, Result, bail};
 use glam::Vec3;
 use image::{ImageFormat, Rgb32FImage, RgbImage};
+use rayon::prelude::*;
 
 use crate::render::Frame;
 
@@ -134,7 +135,9 @@ pub fn parent_dir(path: &Path) -> PathBuf {
     }
 }
 
-/// Encodes a linear value in [0, 1] with the sRGB transfer curve, to 8 bits.
+/// Encodes a linear value in [0, 1] with the sRGB transfer curve, to 8 bits: the formula of
+/// IEC 61966-2-1, computed with `powf`. It is the reference that [`srgb_encode_by_table`]
+/// reproduces exactly; images are converted with that one, which is several times faster.
 pub fn srgb_encode(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
     let encoded = if c <= 0.003_130_8 {
@@ -145,28 +148,70 @@ pub fn srgb_encode(linear: f32) -> u8 {
     (encoded * 255.0 + 0.5) as u8
 }
 
+/// `SRGB_STEPS[k - 1]` is the smallest `f32` that [`srgb_encode`] turns into `k` or more, for
+/// `k` in 1..=255; so the 8-bit value of `x` is the number of steps at or below `x`.
+///
+/// Found by bisection over the bit patterns of the `f32`s in [0, 1] (for non-negative floats
+/// the order of the bits is the order of the values), 30 evaluations of the formula per step,
+/// 7,650 in all, once per process. That gives exactly the formula's output for every `f32`
+/// provided the formula never steps down, which the tests check around every step and across
+/// the whole range.
+static SRGB_STEPS: LazyLock<[f32; 255]> = LazyLock::new(|| {
+    let mut steps = [0.0; 255];
+    for (level, step) in (1..=255u8).zip(steps.iter_mut()) {
+        // Invariant: srgb_encode(below) < level <= srgb_encode(at).
+        let (mut below, mut at) = (0.0f32.to_bits(), 1.0f32.to_bits());
+        while at - below > 1 {
+            let middle = below + (at - below) / 2;
+            if srgb_encode(f32::from_bits(middle)) >= level {
+                at = middle;
+            } else {
+                below = middle;
+            }
+        }
+        *step = f32::from_bits(at);
+    }
+    steps
+});
+
+/// [`srgb_encode`] by table: a binary search among the 255 steps (8 comparisons) instead of
+/// a `powf`, the same 8-bit value for every `f32` (negative and NaN give 0, above 1 gives
+/// 255, as the formula's clamp does).
+pub fn srgb_encode_by_table(linear: f32) -> u8 {
+    SRGB_STEPS.partition_point(|&step| step <= linear) as u8
+}
+
 /// The sRGB colour a person sees for linear radiance `radiance`.
 pub fn display_color(radiance: Vec3) -> [u8; 3] {
     if !radiance.is_finite() {
         return NAN_COLOR;
     }
     [
-        srgb_encode(radiance.x),
-        srgb_encode(radiance.y),
-        srgb_encode(radiance.z),
+        srgb_encode_by_table(radiance.x),
+        srgb_encode_by_table(radiance.y),
+        srgb_encode_by_table(radiance.z),
     ]
 }
 
 /// The frame as 8-bit sRGB; with `show_acne`, pixels with self-intersection in [`ACNE_COLOR`].
+/// Rows are converted in parallel (on rayon's global pool): on one thread this took about a
+/// tenth of a single-core run.
 pub fn to_rgb8(frame: &Frame, show_acne: bool) -> RgbImage {
     let mut image = RgbImage::new(frame.width, frame.height);
-    for (i, pixel) in image.pixels_mut().enumerate() {
-        pixel.0 = if show_acne && frame.acne[i] {
-            ACNE_COLOR
-        } else {
-            display_color(frame.pixels[i])
-        };
-    }
+    let row = frame.width as usize;
+    image
+        .par_chunks_mut(3 * row)
+        .zip(frame.pixels.par_chunks(row))
+        .zip(frame.acne.par_chunks(row))
+        .for_each(|((bytes, pixels), acne)| {
+            for ((rgb, &radiance), &acne) in bytes.chunks_exact_mut(3).zip(pixels).zip(acne) {
+                rgb.copy_from_slice(&if show_acne && acne {
+                    ACNE_COLOR
+                } else {
+                    display_color(radiance)
+                });
+            }
+        });
     image
 }
 
@@ -362,6 +407,99 @@ mod tests {
             OutputFormat::from_path(Path::new("a.EXR")).unwrap(),
             OutputFormat::Exr
         );
+    }
+
+    /// Every `f32` within `ulps` bit patterns of `x`, clipped to [0, 1].
+    fn around(x: f32, ulps: u32) -> std::ops::RangeInclusive<u32> {
+        let one = 1.0f32.to_bits();
+        x.to_bits().saturating_sub(ulps).min(one)..=(x.to_bits() + ulps).min(one)
+    }
+
+    #[test]
+    fn srgb_formula_never_steps_down_and_the_table_matches_it_near_every_step() {
+        let steps = &*SRGB_STEPS;
+        assert!(steps.is_sorted(), "{steps:?}");
+        // Around each step, around the formula's switch from linear to power, and at both ends.
+        let mut checked = 0u32;
+        for centre in steps.iter().copied().chain([0.003_130_8, 0.0, 1.0]) {
+            let mut previous = 0;
+            for bits in around(centre, 1000) {
+                let x = f32::from_bits(bits);
+                let exact = srgb_encode(x);
+                assert!(exact >= previous, "srgb_encode steps down at {x:e}");
+                assert_eq!(srgb_encode_by_table(x), exact, "at {x:e}");
+                previous = exact;
+                checked += 1;
+            }
+        }
+        assert!(checked > 255 * 2000);
+        // Each step is where the 8-bit value goes up by exactly one.
+        for (k, &step) in steps.iter().enumerate() {
+            let below = f32::from_bits(step.to_bits() - 1);
+            assert_eq!(srgb_encode(below), k as u8, "below step {}", k + 1);
+            assert_eq!(srgb_encode(step), k as u8 + 1, "at step {}", k + 1);
+        }
+    }
+
+    #[test]
+    fn srgb_table_matches_the_formula_across_the_whole_range() {
+        // Every 37th f32 in [0, 1]: about 29 million values, every exponent.
+        let mut previous = 0;
+        for bits in (0..=1.0f32.to_bits()).step_by(37) {
+            let x = f32::from_bits(bits);
+            let exact = srgb_encode(x);
+            assert!(exact >= previous, "srgb_encode steps down at {x:e}");
+            assert_eq!(srgb_encode_by_table(x), exact, "at {x:e}");
+            previous = exact;
+        }
+        for x in [
+            -0.0,
+            -1.0,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            1.0 + f32::EPSILON,
+            2.0,
+            f32::INFINITY,
+            f32::MIN_POSITIVE,
+            f32::from_bits(1),
+        ] {
+            assert_eq!(srgb_encode_by_table(x), srgb_encode(x), "at {x:e}");
+        }
+        // Known values, independent of both: sRGB 128 is linear 0.2159 (IEC 61966-2-1).
+        assert_eq!(srgb_encode_by_table(0.2159), 128);
+        assert_eq!(srgb_encode_by_table(0.2140), 127);
+        assert_eq!(srgb_encode_by_table(1.0), 255);
+    }
+
+    #[test]
+    fn frames_convert_pixel_by_pixel_in_order() {
+        // Rows of different values, so a row put in the wrong place shows.
+        let (width, height) = (7, 5);
+        let pixels: Vec<Vec3> = (0..width * height)
+            .map(|i| Vec3::new(i as f32 / 40.0, 1.0 - i as f32 / 40.0, 0.5))
+            .collect();
+        let mut acne = vec![false; pixels.len()];
+        acne[9] = true;
+        let frame = Frame {
+            width,
+            height,
+            spp: 1,
+            pixels: pixels.clone(),
+            acne,
+            stats: Default::default(),
+            seconds: 1.0,
+        };
+        for show_acne in [false, true] {
+            let image = to_rgb8(&frame, show_acne);
+            for (i, pixel) in image.pixels().enumerate() {
+                let expected = if show_acne && i == 9 {
+                    ACNE_COLOR
+                } else {
+                    pixels[i].to_array().map(srgb_encode)
+                };
+                assert_eq!(pixel.0, expected, "pixel {i}, show_acne {show_acne}");
+            }
+        }
     }
 
     #[test]
