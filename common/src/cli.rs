@@ -10,7 +10,7 @@ use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
 pub use crate::args::CommonArgs;
-use crate::image_io::{check_output_path, write_frame};
+use crate::image_io::{check_output_path, remove_temporary_files_on_signals, write_frame};
 use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
@@ -84,6 +84,10 @@ pub fn main<L: Lesson>() -> ExitCode {
         Ok(cli) => cli,
         Err(err) => err.exit(),
     };
+    // Interrupted (Ctrl-C, `kill`), a run leaves no `.partial` file behind.
+    if let Err(err) = remove_temporary_files_on_signals() {
+        eprintln!("warning: {err:#}; an interrupted run may leave a .partial file");
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
