@@ -59,9 +59,7 @@ impl EnvironmentMap {
         let (width, height) = reader
             .into_dimensions()
             .context("not an image in a format the workbook reads (EXR, HDR or PNG)")?;
-        if width as u64 * height as u64 > MAX_TEXELS {
-            bail!("it is {width} x {height} texels; at most {MAX_TEXELS} (16384 x 8192)");
-        }
+        check_size(width, height)?;
         let image = ImageReader::open(path)
             .context("cannot open it")?
             .with_guessed_format()
@@ -87,17 +85,10 @@ impl EnvironmentMap {
         EnvironmentMap::new(rgb.width(), rgb.height(), texels)
     }
 
-    pub fn width(&self) -> u32 {
-        self.width
-    }
-
-    pub fn height(&self) -> u32 {
-        self.height
-    }
-
     /// The image coordinates `(u, v)` of unit direction `dir`, each in [0, 1].
     pub fn uv(dir: Vec3) -> (f32, f32) {
         let u = dir.x.atan2(-dir.z) / std::f32::consts::TAU;
+        // (`<=` here would be the same: 0 + 1 is 1, which the next line makes 0 again.)
         let u = if u < 0.0 { u + 1.0 } else { u };
         // `u` can round up to exactly 1 just below zero; 1 and 0 are the same meridian.
         let u = if u >= 1.0 { 0.0 } else { u };
@@ -129,6 +120,14 @@ impl EnvironmentMap {
     fn texel(&self, column: u32, row: u32) -> Vec3 {
         self.texels[(row * self.width + column) as usize]
     }
+}
+
+/// Refuses images over [`MAX_TEXELS`] before they are decoded.
+fn check_size(width: u32, height: u32) -> Result<()> {
+    if width as u64 * height as u64 > MAX_TEXELS {
+        bail!("it is {width} x {height} texels; at most {MAX_TEXELS} (16384 x 8192)");
+    }
+    Ok(())
 }
 
 /// The sRGB transfer curve, inverted: an encoded value in [0, 1] to linear.
@@ -201,6 +200,41 @@ mod tests {
         let down = map.radiance(-Vec3::Y);
         assert!((4.0..=7.0).contains(&down.x), "{down}");
         assert_eq!(map.radiance(Vec3::NAN), Vec3::ZERO);
+        // Only the height unknown: still nothing, not the top row.
+        assert_eq!(map.radiance(Vec3::new(1.0, f32::NAN, 0.0)), Vec3::ZERO);
+    }
+
+    #[test]
+    fn the_size_cap_is_16384_by_8192_texels() {
+        assert_eq!(MAX_TEXELS, 134_217_728);
+        assert!(check_size(16384, 8192).is_ok());
+        assert!(check_size(8192, 16384).is_ok());
+        assert!(check_size(16385, 8192).is_err());
+        assert!(check_size(u32::MAX, 2).is_err());
+    }
+
+    /// PNG texels are sRGB and come out linear; EXR texels are linear and stay as they are.
+    #[test]
+    fn png_is_decoded_from_srgb_and_exr_is_kept_linear() {
+        let dir = std::env::temp_dir().join(format!("workbook-env-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let png = dir.join("grey.png");
+        image::RgbImage::from_pixel(2, 1, image::Rgb([128, 128, 128]))
+            .save(&png)
+            .unwrap();
+        let map = EnvironmentMap::load(&png).unwrap();
+        assert!((map.radiance(Vec3::X).x - 0.2159).abs() < 1e-4);
+        let exr = dir.join("grey.exr");
+        image::Rgb32FImage::from_pixel(2, 1, image::Rgb([0.5, 2.0, 0.25]))
+            .save(&exr)
+            .unwrap();
+        let map = EnvironmentMap::load(&exr).unwrap();
+        assert_eq!(map.radiance(Vec3::X), Vec3::new(0.5, 2.0, 0.25));
+        assert!(
+            EnvironmentMap::load(&dir).is_err(),
+            "a folder is not an image"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
