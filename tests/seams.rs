@@ -297,3 +297,15 @@ fn a_bad_environment_map_is_a_scene_error_at_its_path() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A material kind a lesson does not teach yet renders flat magenta instead of failing.
+#[test]
+fn a_material_a_lesson_does_not_teach_is_flat_magenta() {
+    let material = common::material::Material::Mirror(common::material::Mirror {
+        tint: Vec3::ONE,
+        intensity: 1.0,
+    });
+    let drawn = common::lesson::not_taught_yet::<Mirror>(&material);
+    assert_eq!(drawn, Vec3::new(1.0, 0.0, 1.0));
+    assert_eq!(drawn, common::lesson::UNTAUGHT_COLOR);
+}

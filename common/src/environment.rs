@@ -104,7 +104,8 @@ impl EnvironmentMap {
         }
         // Continuous texel coordinates, with texel centres at integers.
         let x = u * self.width as f32 - 0.5;
-        let y = (v * self.height as f32 - 0.5).clamp(0.0, (self.height - 1) as f32);
+        // Clamped at the top; at the bottom `row` clamps the texel index instead.
+        let y = (v * self.height as f32 - 0.5).max(0.0);
         let (x0, y0) = (x.floor(), y.floor());
         let (fx, fy) = (x - x0, y - y0);
         let w = self.width as i64;
@@ -186,6 +187,19 @@ mod tests {
         // Half way between rows: texels (1, 0) = 1 and (1, 1) = 5.
         let rows = map.radiance(direction(1.5 / 4.0, 0.5));
         assert!((rows.x - 3.0).abs() < 1e-4, "{rows}");
+    }
+
+    #[test]
+    fn rows_below_the_first_blend_by_their_own_fraction() {
+        // One column, four rows: 0, 1, 2, 3 from the top.
+        let texels = (0..4).map(|i| Vec3::splat(i as f32)).collect();
+        let map = EnvironmentMap::new(1, 4, texels).unwrap();
+        // A quarter of the way from the centre of row 1 to that of row 2.
+        let between = map.radiance(direction(0.5, 1.75 / 4.0));
+        assert!((between.x - 1.25).abs() < 1e-4, "{between}");
+        // Below the last row's centre, the last row.
+        let bottom = map.radiance(direction(0.5, 3.9 / 4.0));
+        assert!((bottom.x - 3.0).abs() < 1e-6, "{bottom}");
     }
 
     #[test]
