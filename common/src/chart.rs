@@ -82,7 +82,10 @@ pub struct Chart {
 }
 
 /// Each chart's size in pixels, side by side in the saved image.
-const PANEL: (u32, u32) = (640, 480);
+const PANEL: (u32, u32) = (760, 480);
+
+/// The width of the legend strip at the right of each chart.
+const LEGEND_WIDTH: u32 = 120;
 
 const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -165,12 +168,14 @@ where
         (lo - 0.05 * span, hi + 0.05 * span)
     };
     let (x_lo, x_hi) = pad(x_min, x_max);
-    let (y_lo, mut y_hi) = pad(y_min, y_max);
-    // Headroom above the data for the legend, one line of it per series.
-    y_hi += (y_hi - y_lo) * 0.07 * chart.series.len() as f64;
+    let (y_lo, y_hi) = pad(y_min, y_max);
 
     area.fill(&WHITE)?;
-    let mut ctx = ChartBuilder::on(area)
+    // The legend gets a strip of its own on the right, so it never hides data and the axes
+    // need no headroom for it (which, on a log axis, would stretch a fraction axis past 1).
+    let (width, _) = area.dim_in_pixel();
+    let (plot_area, legend_area) = area.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
+    let mut ctx = ChartBuilder::on(&plot_area)
         .caption(&chart.title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(44)
@@ -189,22 +194,74 @@ where
         .draw()?;
     for (i, (name, points)) in lines.into_iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
-        ctx.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-            });
+        ctx.draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?;
         ctx.draw_series(
             points
                 .into_iter()
                 .map(|p| Circle::new(p, 3, color.filled())),
         )?;
+        // One legend line per series, from the top of the strip.
+        let y = 48 + 20 * i as i32;
+        legend_area.draw(&PathElement::new(
+            vec![(4, y), (24, y)],
+            color.stroke_width(2),
+        ))?;
+        legend_area.draw(&Circle::new((14, y), 3, color.filled()))?;
+        legend_area.draw(&Text::new(
+            name,
+            (30, y - 7),
+            ("sans-serif", 13).into_font(),
+        ))?;
     }
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_or_zero_keeps_small_values_and_puts_zero_on_its_floor() {
+        let axis = Axis::LogOrZero { zero_at: -6 };
+        assert_eq!(axis_position(axis, 1.0e-4), Some(-4.0));
+        assert_eq!(axis_position(axis, 1.0), Some(0.0));
+        assert_eq!(axis_position(axis, 0.0), Some(-6.0));
+        assert_eq!(axis_position(axis, 1.0e-9), Some(-6.0), "below the floor");
+        assert_eq!(axis_position(axis, f64::NAN), None);
+        assert_eq!(axis_position(Axis::Log, 0.0), None);
+        assert_eq!(axis_position(Axis::Log, 100.0), Some(2.0));
+        assert_eq!(axis_position(Axis::Linear, -3.5), Some(-3.5));
+    }
+
+    #[test]
+    fn labels_read_as_numbers_and_the_floor_reads_zero() {
+        let axis = Axis::LogOrZero { zero_at: -6 };
+        assert_eq!(axis_label(axis, -6.0), "0");
+        assert_eq!(axis_label(axis, -4.0), "1e-4");
+        assert_eq!(axis_label(axis, -3.5), "3.2e-4");
+        assert_eq!(axis_label(Axis::Log, 2.0), "1e2");
+        assert_eq!(axis_label(Axis::Linear, 0.25), "0.25");
+        assert_eq!(axis_label(Axis::Linear, 2.0), "2");
+    }
+
+    #[test]
+    fn chart_rows_are_drawn_one_under_the_other() {
+        let chart = |name: &str| Chart {
+            title: name.to_string(),
+            x_label: "x".to_string(),
+            y_label: "y".to_string(),
+            x_axis: Axis::Linear,
+            y_axis: Axis::LogOrZero { zero_at: -3 },
+            series: vec![Series {
+                name: "s".to_string(),
+                points: vec![(0.0, 0.0), (1.0, 0.5)],
+            }],
+        };
+        let dir = std::env::temp_dir().join(format!("workbook-chart-{}", std::process::id()));
+        let path = dir.join("rows.png");
+        save_chart_rows(&[vec![chart("a"), chart("b")], vec![chart("c")]], &path).unwrap();
+        let image = image::open(&path).unwrap();
+        assert_eq!((image.width(), image.height()), (2 * PANEL.0, 2 * PANEL.1));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
