@@ -12,6 +12,7 @@ pub mod geometry;
 pub mod image_io;
 pub mod lesson;
 pub mod material;
+pub mod medium;
 pub mod optics;
 pub mod ray;
 pub mod render;
