@@ -491,6 +491,7 @@ mod tests {
         };
         for show_acne in [false, true] {
             let image = to_rgb8(&frame, show_acne);
+            assert_eq!(image.dimensions(), (width, height));
             for (i, pixel) in image.pixels().enumerate() {
                 let expected = if show_acne && i == 9 {
                     ACNE_COLOR
@@ -521,12 +522,18 @@ mod tests {
         assert_ne!(a.path(), b.path());
         let (a_path, b_path) = (a.path().to_path_buf(), b.path().to_path_buf());
         drop(a);
-        drop(b);
+        assert!(!a_path.exists(), "dropped, it is removed");
+        assert!(!in_flight().contains(&a_path) && in_flight().contains(&b_path));
+        let mut b = b;
+        let renamed = folder.join("renamed.png");
+        b.rename_to(&renamed).unwrap();
+        assert!(!b_path.exists() && renamed.exists());
         assert!(
-            !a_path.exists() && !b_path.exists(),
-            "dropped, they are removed"
+            !in_flight().contains(&b_path),
+            "renamed, it is no longer listed"
         );
-        assert!(!in_flight().contains(&a_path) && !in_flight().contains(&b_path));
+        drop(b);
+        assert!(renamed.exists(), "dropping a renamed file keeps it");
         std::fs::remove_dir_all(&folder).unwrap();
     }
 
