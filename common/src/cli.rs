@@ -130,6 +130,7 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     if let Some(result) = lesson.run_instead(&context) {
         return result;
     }
+    lesson.introduce(&lesson.prepare_scene(&scene));
 
     if common.out.is_none() && !common.no_window {
         let shown = window::run(
@@ -181,6 +182,8 @@ pub struct StatsReport {
     /// deeper than the ray whose hit it leaves), up to the deepest one cast.
     pub rays_by_depth: Vec<u64>,
     pub self_hits: u64,
+    /// Rays that met a surface beyond the critical angle (lessons 03 and 04).
+    pub tir_events: u64,
     pub acne_pixels: usize,
     pub nan_pixels: usize,
     pub mrays_per_s: f64,
@@ -200,6 +203,7 @@ impl StatsReport {
             rays: frame.stats,
             rays_by_depth: frame.stats.depths().to_vec(),
             self_hits: frame.stats.self_hits,
+            tir_events: frame.stats.total_internal_reflections,
             acne_pixels: frame.acne_pixels(),
             nan_pixels: frame.nan_pixels(),
             mrays_per_s: frame.mrays_per_second(),

@@ -33,6 +33,10 @@ pub trait Lesson:
         Cow::Borrowed(scene)
     }
 
+    /// Said once on stderr when a run starts, about the scene as this lesson renders it
+    /// (lesson 04 lists the critical angles of its media); by default nothing.
+    fn introduce(&self, _scene: &Scene) {}
+
     /// The radiance arriving along `ray`: the lesson's whole concept.
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3;
 

@@ -13,6 +13,7 @@ pub mod image_io;
 pub mod lesson;
 pub mod material;
 pub mod medium;
+pub mod object;
 pub mod optics;
 pub mod ray;
 pub mod render;

@@ -18,6 +18,8 @@ pub enum Material {
     Diffuse(Diffuse),
     /// A perfect mirror (lesson 01).
     Mirror(Mirror),
+    /// A transparent medium such as glass or water, which refracts (lesson 03 on).
+    Dielectric(Dielectric),
 }
 
 /// A matte surface, optionally checkered.
@@ -43,12 +45,28 @@ pub struct Mirror {
     pub intensity: f32,
 }
 
+/// A transparent material: light crossing its surface bends by Snell's law.
+///
+/// A solid object must be closed (a sphere), or be a plane, which is then a half-space: the side
+/// its normal points away from is inside (a water surface is a plane whose normal points up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dielectric {
+    /// Index of refraction, > 0 (vacuum 1, water 1.333, glass 1.52).
+    pub ior: f32,
+    /// Modelled as a hollow shell with infinitesimally thin walls: light passes through
+    /// without bending, and there is no inside medium.
+    pub thin_walled: bool,
+    /// Multiplies the light that crosses each interface, per channel in [0, 1].
+    pub tint: Vec3,
+}
+
 impl Material {
     /// The kind's name, as a scene file writes it.
     pub fn kind(&self) -> &'static str {
         match self {
             Material::Diffuse(_) => "diffuse",
             Material::Mirror(_) => "mirror",
+            Material::Dielectric(_) => "dielectric",
         }
     }
 
@@ -56,6 +74,16 @@ impl Material {
     pub fn introduced_in(&self) -> &'static str {
         match self {
             Material::Diffuse(_) | Material::Mirror(_) => "lesson01_mirror",
+            Material::Dielectric(_) => "lesson03_snell",
+        }
+    }
+
+    /// The index of refraction of a solid transparent material; `None` for opaque materials
+    /// and thin-walled ones, which have no inside.
+    pub fn solid_ior(&self) -> Option<f32> {
+        match self {
+            Material::Dielectric(d) if !d.thin_walled => Some(d.ior),
+            _ => None,
         }
     }
 }

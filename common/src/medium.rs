@@ -9,7 +9,7 @@
 //! last, so the two may disagree about the shared region depending on the ray's path; model
 //! such a scene with one object cut out of the other instead.
 
-use crate::ray::ObjectId;
+use crate::object::ObjectId;
 
 /// How deeply transparent objects may nest. A ray that would enter a ninth forgets the
 /// outermost one it is in (documented, never reached by the workbook's scenes).
@@ -134,7 +134,11 @@ mod tests {
         assert_eq!(left_pool_first.ior(), 1.52);
         assert!(!left_pool_first.is_inside(POOL));
         assert_eq!(left_pool_first.leaving(GLASS), Media::VACUUM);
-        assert_eq!(Media::VACUUM.leaving(GLASS), Media::VACUUM, "not inside: no change");
+        assert_eq!(
+            Media::VACUUM.leaving(GLASS),
+            Media::VACUUM,
+            "not inside: no change"
+        );
     }
 
     #[test]

@@ -5,15 +5,8 @@
 
 use glam::Vec3;
 
-/// Which object of a [`crate::scene::Scene`] a surface belongs to: what a ray leaves and what a
-/// hit finds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ObjectId {
-    /// Index into `Scene::spheres`.
-    Sphere(u32),
-    /// Index into `Scene::planes`.
-    Plane(u32),
-}
+use crate::medium::Media;
+use crate::object::ObjectId;
 
 /// Why a ray was cast. The renderer counts rays by kind (`--stats`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,6 +53,10 @@ pub struct Ray {
     pub depth: u32,
     /// The object whose surface this ray leaves, if any; used to detect self-intersection.
     pub from: Option<ObjectId>,
+    /// The transparent objects the ray is inside (lesson 03 on): what gives `n1` and `n2` at
+    /// the next surface. A spawned ray inherits its parent's; a refracted one crosses into
+    /// another with [`Ray::into_media`].
+    pub media: Media,
 }
 
 impl Ray {
@@ -71,6 +68,7 @@ impl Ray {
             kind: RayKind::Camera,
             depth: 0,
             from: None,
+            media: Media::VACUUM,
         }
     }
 
@@ -82,7 +80,13 @@ impl Ray {
             kind,
             depth: self.depth + 1,
             from: Some(from),
+            media: self.media,
         }
+    }
+
+    /// The same ray, inside `media` instead.
+    pub fn into_media(self, media: Media) -> Self {
+        Ray { media, ..self }
     }
 
     /// The point at parameter `t` along the ray.

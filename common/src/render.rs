@@ -86,6 +86,8 @@ impl Renderer {
     {
         let RenderSettings { width, height, spp } = settings;
         let camera = Camera::new(&scene.camera, width, height);
+        // Camera rays start in whatever transparent objects surround the camera.
+        let camera_media = scene.media_at(scene.camera.position);
         let start = Instant::now();
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
@@ -103,7 +105,8 @@ impl Renderer {
                             let (dx, dy) = sample_offset(x as u32, y as u32, sample, spp);
                             let u = (x as f32 + dx) / width as f32;
                             let v = (y as f32 + dy) / height as f32;
-                            sum += trace(scene, &camera.ray(u, v), &mut stats);
+                            let ray = camera.ray(u, v).into_media(camera_media);
+                            sum += trace(scene, &ray, &mut stats);
                         }
                         *pixel = sum / spp as f32;
                         *pixel_acne = stats.self_hits > self_hits_before;

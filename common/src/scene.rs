@@ -9,7 +9,9 @@ use crate::camera::CameraSpec;
 use crate::environment::EnvironmentMap;
 use crate::geometry::{Hit, Plane, Sphere, SphereIntersection};
 use crate::material::{Material, MaterialId};
-use crate::ray::{ObjectId, Ray};
+use crate::medium::Media;
+use crate::object::ObjectId;
+use crate::ray::Ray;
 use crate::stats::RayStats;
 
 /// A point light. Its light does not fall off with distance: `intensity` is the radiance a
@@ -209,6 +211,34 @@ impl Scene {
                 outwards || ray.dir.dot(ray.at(t) - center) < 0.0
             }
         }
+    }
+
+    /// The transparent objects that contain `point`, entered outermost first: dielectric
+    /// half-spaces (a plane contains the side its normal points away from), then dielectric
+    /// spheres from the largest to the smallest, which is the order nested objects are entered
+    /// in. A camera ray starts in the media that contain the camera.
+    pub fn media_at(&self, point: Vec3) -> Media {
+        let mut containing: Vec<(f32, ObjectId, f32)> = Vec::new();
+        for (i, plane) in self.planes.iter().enumerate() {
+            if let Some(ior) = self.material(plane.material).solid_ior()
+                && (point - plane.point).dot(plane.normal) < 0.0
+            {
+                containing.push((f32::INFINITY, ObjectId::Plane(i as u32), ior));
+            }
+        }
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            if let Some(ior) = self.material(sphere.material).solid_ior()
+                && (point - sphere.center).length() < sphere.radius
+            {
+                containing.push((sphere.radius, ObjectId::Sphere(i as u32), ior));
+            }
+        }
+        containing.sort_by(|a, b| b.0.total_cmp(&a.0));
+        containing
+            .into_iter()
+            .fold(Media::VACUUM, |media, (_, object, ior)| {
+                media.entering(object, ior)
+            })
     }
 
     pub fn material(&self, id: MaterialId) -> &Material {

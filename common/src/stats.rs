@@ -25,6 +25,9 @@ pub struct RayStats {
     /// Rays that found again, by rounding error, the surface they were leaving
     /// ([`crate::scene::Scene::is_self_hit`]).
     pub self_hits: u64,
+    /// Rays that met a surface between two media beyond the critical angle, where no refracted
+    /// ray exists (lesson 03 ends them; lesson 04 reflects them).
+    pub total_internal_reflections: u64,
 }
 
 impl Default for RayStats {
@@ -36,6 +39,7 @@ impl Default for RayStats {
             shadow: 0,
             by_depth: [0; DEPTHS],
             self_hits: 0,
+            total_internal_reflections: 0,
         }
     }
 }
@@ -86,6 +90,7 @@ impl RayStats {
             *mine += theirs;
         }
         self.self_hits += other.self_hits;
+        self.total_internal_reflections += other.total_internal_reflections;
         self
     }
 }
@@ -152,11 +157,13 @@ mod tests {
         a.count(&ray(RayKind::Camera, 0));
         a.count(&ray(RayKind::Shadow, 1));
         a.self_hits = 2;
+        a.total_internal_reflections = 1;
         let mut b = RayStats::default();
         b.count(&ray(RayKind::Reflection, 1));
         b.count(&ray(RayKind::Refraction, 2));
         b.count(&ray(RayKind::Shadow, 2));
         b.self_hits = 5;
+        b.total_internal_reflections = 3;
         let sum = a.merge(b);
         assert_eq!(
             (sum.camera, sum.reflection, sum.refraction, sum.shadow),
@@ -164,6 +171,7 @@ mod tests {
         );
         assert_eq!(sum.depths(), [1, 2, 2]);
         assert_eq!(sum.self_hits, 7);
+        assert_eq!(sum.total_internal_reflections, 4);
     }
 
     #[test]

@@ -101,6 +101,58 @@ impl Press<Toggle> for Flip {
     }
 }
 
+/// A press turns a `bool` switch (a plain `--flag`) on or off.
+impl Press<bool> for Flip {
+    fn press(&self, value: &mut bool, _shift: bool) {
+        *value = !*value;
+    }
+
+    fn action(&self, name: &str, _key: &str) -> String {
+        format!("{name} on/off")
+    }
+
+    fn show(&self, value: &bool) -> String {
+        if *value { "on" } else { "off" }.to_string()
+    }
+}
+
+/// A press steps an optional index of refraction through the named ones
+/// ([`crate::optics::REFRACTIVE_INDICES`]) and back to `None` ("as the scene says"); with
+/// Shift, backwards.
+pub struct Indices;
+
+impl Press<Option<f32>> for Indices {
+    fn press(&self, value: &mut Option<f32>, shift: bool) {
+        let table = crate::optics::REFRACTIVE_INDICES;
+        // Positions 0..n are the table, n is "the scene's own".
+        let n = table.len();
+        let current = value
+            .and_then(|ior| table.iter().position(|&(_, known)| known == ior))
+            .unwrap_or(n);
+        let next = if shift {
+            (current + n) % (n + 1)
+        } else {
+            (current + 1) % (n + 1)
+        };
+        *value = table.get(next).map(|&(_, ior)| ior);
+    }
+
+    fn action(&self, name: &str, key: &str) -> String {
+        format!("{name} through the named media and back to the scene's (Shift+{key}: back)")
+    }
+
+    fn show(&self, value: &Option<f32>) -> String {
+        let table = crate::optics::REFRACTIVE_INDICES;
+        match value {
+            None => "as in the scene".to_string(),
+            Some(ior) => match table.iter().find(|&&(_, known)| known == *ior) {
+                Some((medium, _)) => format!("{ior} ({medium})"),
+                None => ior.to_string(),
+            },
+        }
+    }
+}
+
 /// A press moves an enum switch to its next value, in the order `--help` lists them, wrapping
 /// around; with Shift, to the previous one.
 pub struct Cycle;
@@ -426,6 +478,36 @@ mod tests {
         demo.zoom = 0.0; // only reachable from the command line; the key climbs from the bottom
         demo.press(Key::Z, false);
         assert_eq!(demo.zoom, 0.1);
+    }
+
+    #[test]
+    fn bools_flip_and_indices_step_through_the_table() {
+        let mut flag = false;
+        Flip.press(&mut flag, false);
+        assert!(flag);
+        assert_eq!(Press::<bool>::show(&Flip, &flag), "on");
+        Flip.press(&mut flag, true);
+        assert_eq!(Press::<bool>::show(&Flip, &flag), "off");
+
+        let mut ior = None;
+        Indices.press(&mut ior, false);
+        assert_eq!(ior, Some(1.0));
+        assert_eq!(Indices.show(&ior), "1 (vacuum)");
+        Indices.press(&mut ior, false);
+        assert_eq!(ior, Some(1.333));
+        Indices.press(&mut ior, true);
+        Indices.press(&mut ior, true);
+        assert_eq!(ior, None, "back to the scene's own");
+        assert_eq!(Indices.show(&ior), "as in the scene");
+        Indices.press(&mut ior, true);
+        assert_eq!(ior, Some(2.42), "backwards from the scene's comes the last");
+        Indices.press(&mut ior, false);
+        assert_eq!(ior, None);
+        // An index from the command line that is not in the table steps to the first.
+        let mut own = Some(1.6);
+        assert_eq!(Indices.show(&own), "1.6");
+        Indices.press(&mut own, false);
+        assert_eq!(own, Some(1.0));
     }
 
     #[test]

@@ -23,7 +23,8 @@ pub use error::SceneError;
 use crate::camera::CameraSpec;
 use crate::environment::EnvironmentMap;
 use crate::geometry::{Plane, Sphere, SphereIntersection};
-use crate::material::{Checker, Diffuse, Material, MaterialId, Mirror};
+use crate::material::{Checker, Dielectric, Diffuse, Material, MaterialId, Mirror};
+use crate::optics::{check_ior, parse_ior};
 use crate::scene::{Background, PointLight, Scene};
 use checks::{Checked, Triple, color, direction, invalid, length, number, point, triple};
 
@@ -207,6 +208,16 @@ struct MaterialFile {
     checker: Option<Spanned<CheckerFile>>,
     tint: Option<Spanned<Triple>>,
     intensity: Option<Spanned<f64>>,
+    ior: Option<Spanned<IorFile>>,
+    thin_walled: Option<Spanned<bool>>,
+}
+
+/// An index of refraction as written: a number, or a name such as "water".
+#[derive(Deserialize)]
+#[serde(untagged, expecting = "a number or the name of a medium")]
+enum IorFile {
+    Number(f64),
+    Name(String),
 }
 
 #[derive(Deserialize)]
@@ -216,7 +227,7 @@ struct CheckerFile {
     size: Spanned<f64>,
 }
 
-const MATERIAL_KINDS: &str = "\"diffuse\" or \"mirror\"";
+const MATERIAL_KINDS: &str = "\"diffuse\", \"mirror\" or \"dielectric\"";
 const BACKGROUND_KINDS: &str = "\"constant\", \"gradient\" or \"envmap\"";
 
 impl SceneFile {
@@ -539,6 +550,32 @@ impl MaterialFile {
                     &["tint", "intensity"],
                 )
             }
+            "dielectric" => {
+                let Some(ior) = &self.ior else {
+                    return missing("ior");
+                };
+                let index = match ior.get_ref() {
+                    IorFile::Number(value) => check_ior(*value),
+                    IorFile::Name(name) => parse_ior(name),
+                };
+                let ior = match index {
+                    Ok(index) => index,
+                    Err(message) => return invalid(ior.span(), format!("{owner}: ior: {message}")),
+                };
+                let tint = match &self.tint {
+                    Some(tint) => color(tint, &format!("{owner}: tint"), 1.0)?,
+                    None => Vec3::ONE,
+                };
+                let thin_walled = self.thin_walled.as_ref().is_some_and(|t| *t.get_ref());
+                (
+                    Material::Dielectric(Dielectric {
+                        ior,
+                        thin_walled,
+                        tint,
+                    }),
+                    &["ior", "thin_walled", "tint"],
+                )
+            }
             other => {
                 return invalid(
                     self.kind.span(),
@@ -551,6 +588,8 @@ impl MaterialFile {
             ("checker", span_of(&self.checker)),
             ("tint", span_of(&self.tint)),
             ("intensity", span_of(&self.intensity)),
+            ("ior", span_of(&self.ior)),
+            ("thin_walled", span_of(&self.thin_walled)),
         ];
         refuse_other_fields(&owner, self.kind.get_ref(), &fields, allowed)?;
         Ok(material)
