@@ -1,0 +1,236 @@
+//! Lesson 04: total internal reflection.
+//!
+//! Lesson 03 ended, in black, every ray that could not refract. That happens only on the way
+//! out of a denser medium (`n1 > n2`), when `(n1/n2) sin θi > 1`: Snell's law asks for
+//! `sin θt > 1`, and no refracted ray exists. All the light is reflected instead, back into the
+//! medium, by `r = d − 2(d·n)n`: total internal reflection. Under a water surface it makes
+//! Snell's window, the sky squeezed into a disc of half-angle `θc = asin(n2/n1)` (48.6° for
+//! water), with the pool reflected all around it. `--tir off` brings lesson 03's black back.
+//!
+//! The reflected ray stays in the medium it was in, so its origin is offset to the incident
+//! side, like any reflection. Shadow rays are still stopped by glass (lesson 05 revisits it).
+
+use std::borrow::Cow;
+
+use common::Vec3;
+use common::geometry::Hit;
+use common::lesson::{Lesson, not_taught_yet};
+use common::material::{Dielectric, Diffuse, Material};
+use common::optics::{critical_angle, parse_ior, reflect, refract};
+use common::ray::{Ray, RayKind, offset_scaled};
+use common::scene::Scene;
+use common::stats::RayStats;
+use common::switch::{Cycle, Flip, Indices, Toggle};
+
+/// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
+/// about choosing this; here it only keeps two facing mirrors from recursing forever.
+pub const MAX_DEPTH: u32 = 8;
+
+/// Where a refracted ray starts.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefractionOffset {
+    /// Off the surface on the far side, along the inverted normal: right.
+    Inverted,
+    /// Off the surface on the side the ray came from, as for a reflected ray: the refracted
+    /// ray starts outside and finds the surface it is crossing again.
+    Incident,
+    /// Exactly at the hit point, as in lesson 01: rounding puts it on either side.
+    None,
+}
+
+common::switches! {
+    /// The switches of lesson 04.
+    #[derive(clap::Args, Clone, Debug)]
+    pub struct Switches {
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+        /// were reflected in it
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub reflections: Toggle => key(R, Flip),
+        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
+        /// [default: each material's own]
+        #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
+        pub ior: Option<f32> => key(N, Indices),
+        /// Model every dielectric as thin-walled: a hollow shell that lets light through
+        /// without bending it
+        #[arg(long)]
+        pub thin_walled: bool => key(T, Flip),
+        /// Where a refracted ray starts
+        #[arg(long, value_enum, default_value_t = RefractionOffset::Inverted)]
+        pub refraction_offset: RefractionOffset => key(O, Cycle),
+        /// Reflect a ray that cannot refract back into its medium; `off` ends it in black,
+        /// as lesson 03 does
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub tir: Toggle => key(I, Flip),
+    }
+}
+
+impl Lesson for Switches {
+    const NAME: &'static str = "lesson04_tir";
+    const TITLE: &'static str =
+        "Lesson 04: total internal reflection, when (n1/n2) sin ti > 1 no refracted ray exists";
+    const SCENE_FILE: &'static str = "lesson04_tir.toml";
+
+    fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
+        if self.ior.is_none() && !self.thin_walled {
+            return Cow::Borrowed(scene);
+        }
+        let mut scene = scene.clone();
+        for material in &mut scene.materials {
+            if let Material::Dielectric(glass) = material {
+                glass.ior = self.ior.unwrap_or(glass.ior);
+                glass.thin_walled |= self.thin_walled;
+            }
+        }
+        Cow::Owned(scene)
+    }
+
+    /// Lists the critical angle of every pair of media in the scene, denser first.
+    fn introduce(&self, scene: &Scene) {
+        for line in critical_angles(scene) {
+            eprintln!("{}: {line}", Self::NAME);
+        }
+    }
+
+    fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
+            return scene.background.radiance(ray.dir);
+        };
+        match scene.material(hit.material) {
+            Material::Diffuse(diffuse) => self.shade_diffuse(scene, ray, &hit, diffuse, stats),
+            Material::Mirror(mirror) => {
+                if !self.reflections.is_on() {
+                    return mirror.reflectance();
+                }
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                let direction = reflect(ray.dir, hit.normal);
+                let origin = self.offset_origin(ray, &hit, direction);
+                let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+                mirror.reflectance() * self.trace(scene, &reflected, stats)
+            }
+            Material::Dielectric(glass) => {
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                self.shade_dielectric(scene, ray, &hit, glass, stats)
+            }
+            untaught => not_taught_yet::<Self>(untaught),
+        }
+    }
+}
+
+impl Switches {
+    /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
+    /// on the side it travels into.
+    fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
+        offset_scaled(hit.point, hit.normal, direction, ray.origin)
+    }
+
+    /// Where a refracted ray leaving `hit` in `direction` starts, by `--refraction-offset`.
+    fn refraction_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
+        match self.refraction_offset {
+            // The far side: the side `direction` travels into, against the facing normal.
+            RefractionOffset::Inverted => self.offset_origin(ray, hit, direction),
+            RefractionOffset::Incident => self.offset_origin(ray, hit, -ray.dir),
+            RefractionOffset::None => hit.point,
+        }
+    }
+
+    /// A transparent surface: the ray goes on through it, bent by Snell's law (or straight,
+    /// through a thin wall), and what it finds is tinted by the material.
+    fn shade_dielectric(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        glass: &Dielectric,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        if glass.thin_walled {
+            // Two interfaces an infinitesimal distance apart bend the ray and bend it back:
+            // it goes on in its own direction, in the medium it was in.
+            let origin = self.refraction_origin(ray, hit, ray.dir);
+            let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
+            return glass.tint * self.trace(scene, &through, stats);
+        }
+        // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
+        let n1 = ray.media.ior();
+        let media = ray.media.crossing(hit.object, glass.ior);
+        let n2 = media.ior();
+        let Some(direction) = refract(ray.dir, hit.normal, n1 / n2) else {
+            // Beyond the critical angle no refracted ray exists: all the light is reflected,
+            // back into the medium the ray is in.
+            stats.total_internal_reflections += 1;
+            if !self.tir.is_on() {
+                return Vec3::ZERO;
+            }
+            let direction = reflect(ray.dir, hit.normal);
+            let origin = self.offset_origin(ray, hit, direction);
+            let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+            return glass.tint * self.trace(scene, &reflected, stats);
+        };
+        let origin = self.refraction_origin(ray, hit, direction);
+        let refracted = ray
+            .spawn(RayKind::Refraction, origin, direction, hit.object)
+            .into_media(media);
+        glass.tint * self.trace(scene, &refracted, stats)
+    }
+
+    /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
+    fn shade_diffuse(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        diffuse: &Diffuse,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        let albedo = diffuse.albedo(hit.local);
+        let normal = hit.facing_normal(ray.dir);
+        let mut radiance = albedo * scene.ambient;
+        for light in &scene.lights {
+            let Some((to_light, distance)) = light.direction_from(hit.point) else {
+                continue; // the point is at the light: no direction to it
+            };
+            let cosine = normal.dot(to_light);
+            if cosine <= 0.0 {
+                continue;
+            }
+            let origin = self.offset_origin(ray, hit, to_light);
+            let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
+            if !scene.occluded(&shadow, distance, stats) {
+                radiance += albedo * light.intensity * cosine;
+            }
+        }
+        radiance
+    }
+}
+
+/// "water (1.333) -> vacuum (1): critical angle 48.6°" for every pair of distinct indices among
+/// the scene's solid dielectrics and vacuum, denser first (the other way round has none).
+pub fn critical_angles(scene: &Scene) -> Vec<String> {
+    let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
+    for (name, material) in scene.material_names.iter().zip(&scene.materials) {
+        if let Material::Dielectric(glass) = material
+            && !glass.thin_walled
+            && !media.iter().any(|(_, ior)| *ior == glass.ior)
+        {
+            media.push((name.clone(), glass.ior));
+        }
+    }
+    media.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut lines = Vec::new();
+    for (i, (dense, n1)) in media.iter().enumerate() {
+        for (thin, n2) in &media[i + 1..] {
+            if let Some(angle) = critical_angle(*n1, *n2) {
+                lines.push(format!(
+                    "{dense} ({n1}) -> {thin} ({n2}): critical angle {:.1} degrees",
+                    angle.to_degrees()
+                ));
+            }
+        }
+    }
+    lines
+}
