@@ -11,6 +11,8 @@ use common::switch::{KeyBinding, SwitchSet};
 use common::window::COMMON_KEYS;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::Switches as Epsilon;
+use lesson03_snell::Switches as Snell;
+use lesson04_tir::Switches as Tir;
 
 /// A camera between two facing planes: a mirror in front of it (z = -5) and a white diffuse
 /// wall behind it (z = +5), one light between them and one behind the mirror.
@@ -183,6 +185,8 @@ fn assert_keys_are_distinct(lesson: &str, keys: &[KeyBinding]) {
 fn no_lesson_key_collides_with_another_key() {
     assert_keys_are_distinct(Mirror::NAME, &Mirror::keys());
     assert_keys_are_distinct(Epsilon::NAME, &Epsilon::keys());
+    assert_keys_are_distinct(Snell::NAME, &Snell::keys());
+    assert_keys_are_distinct(Tir::NAME, &Tir::keys());
     assert!(Epsilon::keys().len() >= 4);
 }
 

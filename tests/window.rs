@@ -20,6 +20,8 @@ use common::snapshot::DEFAULT_TOLERANCE;
 use image::RgbImage;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
+use lesson03_snell::Switches as Snell;
+use lesson04_tir::Switches as Tir;
 
 const CHILD_VAR: &str = "WORKBOOK_WINDOW_CHILD";
 const SIZE_ARGS: [&str; 4] = ["--width", "160", "--height", "90"];
@@ -35,6 +37,8 @@ fn main() -> ExitCode {
     match std::env::var(CHILD_VAR).as_deref() {
         Ok("lesson01_mirror") => return common::cli::main::<Mirror>(),
         Ok("lesson02_epsilon") => return common::cli::main::<Epsilon>(),
+        Ok("lesson03_snell") => return common::cli::main::<Snell>(),
+        Ok("lesson04_tir") => return common::cli::main::<Tir>(),
         Ok(other) => {
             eprintln!("window test: unknown {CHILD_VAR}={other:?}");
             return ExitCode::from(2);
@@ -62,6 +66,8 @@ fn main() -> ExitCode {
         Ok((xvfb, dir)) => {
             lesson02_scenario(&mut report, &xvfb.display, &dir);
             lesson01_scenario(&mut report, &xvfb.display, &dir);
+            lesson03_scenario(&mut report, &xvfb.display, &dir);
+            lesson04_scenario(&mut report, &xvfb.display, &dir);
         }
         Err(err) => report.record("window: Xvfb starts", Err(format!("{err:#}"))),
     }
@@ -255,6 +261,69 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
         }),
     ];
     run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
+}
+
+fn lesson03_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let thin = Snell {
+        thin_walled: true,
+        ..Snell::default()
+    };
+    let opens = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.shoot_matching("1-opens", &headless(&Snell::default())?)?;
+        Ok(())
+    };
+    let thin_key = |w: &mut LessonWindow| {
+        let line = w.press_for_render("t")?;
+        ensure!(
+            line.contains("thin-walled on"),
+            "expected thin-walled on, got: {line}"
+        );
+        w.shoot_matching("2-thin-walled", &headless(&thin)?)?;
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        ("opens and matches the headless render", &opens),
+        (
+            "T makes every dielectric thin-walled: matches the headless render",
+            &thin_key,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson03_snell", &SIZE_ARGS, &steps);
+}
+
+fn lesson04_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let tir_off = Tir {
+        tir: common::switch::Toggle::Off,
+        ..Tir::default()
+    };
+    let opens = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.shoot_matching("1-opens", &headless(&Tir::default())?)?;
+        Ok(())
+    };
+    let tir_key = |w: &mut LessonWindow| {
+        let line = w.press_for_render("i")?;
+        ensure!(line.contains("tir off"), "expected tir off, got: {line}");
+        w.shoot_matching("2-tir-off", &headless(&tir_off)?)?;
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        ("opens and matches the headless render", &opens),
+        (
+            "I turns total internal reflection off: matches the headless render",
+            &tir_key,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
 }
 
 /// Pixels of exactly the acne highlight's colour.
