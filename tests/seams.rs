@@ -313,3 +313,30 @@ fn a_material_a_lesson_does_not_teach_is_flat_magenta() {
     assert_eq!(drawn, Vec3::new(1.0, 0.0, 1.0));
     assert_eq!(drawn, common::lesson::UNTAUGHT_COLOR);
 }
+
+/// Any scene renders in any lesson: lesson 01 draws lesson 03's glass flat magenta.
+#[test]
+fn an_earlier_lesson_draws_a_later_lessons_glass_magenta() {
+    let path = common::lesson::scenes_dir().join("lesson03_snell.toml");
+    let scene = common::cli::load_scene(&path).unwrap();
+    let settings = RenderSettings {
+        width: 64,
+        height: 36,
+        spp: 1,
+    };
+    let frame = render_lesson(
+        &Mirror::default(),
+        &scene,
+        settings,
+        &Renderer::new(None).unwrap(),
+    );
+    let magenta = frame
+        .pixels
+        .iter()
+        .filter(|&&p| p == common::lesson::UNTAUGHT_COLOR)
+        .count();
+    // The two glass balls cover a good part of the picture, and nothing else is magenta.
+    assert!(magenta > 150, "{magenta} magenta pixels");
+    assert!(magenta < 64 * 36 / 2, "{magenta} magenta pixels");
+    assert_eq!(frame.stats.refraction, 0, "lesson 01 casts no refracted ray");
+}
