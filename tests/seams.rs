@@ -338,5 +338,8 @@ fn an_earlier_lesson_draws_a_later_lessons_glass_magenta() {
     // The two glass balls cover a good part of the picture, and nothing else is magenta.
     assert!(magenta > 150, "{magenta} magenta pixels");
     assert!(magenta < 64 * 36 / 2, "{magenta} magenta pixels");
-    assert_eq!(frame.stats.refraction, 0, "lesson 01 casts no refracted ray");
+    assert_eq!(
+        frame.stats.refraction, 0,
+        "lesson 01 casts no refracted ray"
+    );
 }

@@ -121,6 +121,106 @@ pub fn check_ior(value: f64) -> Result<f32, String> {
     }
 }
 
+/// The fraction of light a smooth surface between two dielectrics reflects, for each
+/// polarisation: `rs` with the electric field perpendicular to the plane of incidence
+/// (s, "senkrecht"), `rp` with it parallel (p). Transmitted: `1 − r` for each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fresnel {
+    pub rs: f32,
+    pub rp: f32,
+}
+
+impl Fresnel {
+    /// Unpolarised reflectance: `R = (Rs + Rp) / 2`.
+    pub fn reflectance(&self) -> f32 {
+        0.5 * (self.rs + self.rp)
+    }
+
+    /// Unpolarised transmittance: `T = 1 − R` (dielectrics absorb nothing at the surface).
+    pub fn transmittance(&self) -> f32 {
+        1.0 - self.reflectance()
+    }
+
+    /// Total internal reflection: everything is reflected.
+    pub const TOTAL: Fresnel = Fresnel { rs: 1.0, rp: 1.0 };
+}
+
+/// Exact Fresnel reflectance of a smooth dielectric interface, from index `n1` (the side the
+/// light comes from) into `n2`, for `cos_i`, the cosine of the angle of incidence (between the
+/// ray and the normal on its own side; its sign is ignored, and a value that rounding pushed
+/// past 1 is clamped):
+///
+/// ```text
+/// Rs = ((n1 cos θi − n2 cos θt) / (n1 cos θi + n2 cos θt))²
+/// Rp = ((n2 cos θi − n1 cos θt) / (n2 cos θi + n1 cos θt))²
+/// ```
+///
+/// with `cos θt` from Snell's law. Beyond the critical angle there is no θt and both are 1.
+/// `Rp` vanishes at Brewster's angle, `tan θB = n2 / n1`; `Rs ≥ Rp` everywhere.
+pub fn fresnel(cos_i: f32, n1: f32, n2: f32) -> Fresnel {
+    let cos_i = cos_i.abs().min(1.0);
+    let sin2_t = (n1 / n2).powi(2) * (1.0 - cos_i * cos_i);
+    if sin2_t >= 1.0 {
+        return Fresnel::TOTAL;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n2 * cos_i - n1 * cos_t) / (n2 * cos_i + n1 * cos_t);
+    Fresnel {
+        rs: rs * rs,
+        rp: rp * rp,
+    }
+}
+
+/// Reflectance at normal incidence: `R0 = ((n1 − n2) / (n1 + n2))²`, the same both ways.
+pub fn normal_reflectance(n1: f32, n2: f32) -> f32 {
+    ((n1 - n2) / (n1 + n2)).powi(2)
+}
+
+/// Schlick's approximation of the unpolarised reflectance, `R0 + (1 − R0)(1 − cos θ)⁵`, done
+/// right: going into a less dense medium (`n1 > n2`) it first checks for total internal
+/// reflection (then 1) and uses the cosine on the *less dense* side, `cos θt`, which is what
+/// the formula is fitted to. Within 0.04 of [`fresnel`] entering glass.
+pub fn schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    let cos_i = cos_i.abs().min(1.0);
+    let cos = if n1 > n2 {
+        let sin2_t = (n1 / n2).powi(2) * (1.0 - cos_i * cos_i);
+        if sin2_t >= 1.0 {
+            return 1.0;
+        }
+        (1.0 - sin2_t).sqrt()
+    } else {
+        cos_i
+    };
+    let r0 = normal_reflectance(n1, n2);
+    r0 + (1.0 - r0) * (1.0 - cos).powi(5)
+}
+
+/// Schlick's approximation as it is often written, always with the incident cosine: right
+/// entering a denser medium, wrong leaving one, where it knows nothing of the critical angle
+/// (just below it, leaving glass, it is off by about 0.9). Kept to be shown, not used.
+pub fn schlick_naive(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    let cos_i = cos_i.abs().min(1.0);
+    let r0 = normal_reflectance(n1, n2);
+    r0 + (1.0 - r0) * (1.0 - cos_i).powi(5)
+}
+
+/// A thin wall (both faces a vanishing distance apart) reflects `r` at each face; light
+/// bouncing between the faces adds up to `R' = r + t² r (1 + r² + r⁴ + ...) = 2r / (1 + r)`
+/// (with `t = 1 − r`). Applied to one polarisation at a time, as it must be: each keeps its
+/// own `r` through every bounce.
+pub fn thin_wall_reflectance(r: f32) -> f32 {
+    2.0 * r / (1.0 + r)
+}
+
+/// Unpolarised reflectance of a thin wall of a dielectric, per polarisation:
+/// `R' = ½ (2Rs/(1+Rs) + 2Rp/(1+Rp))`, `T' = 1 − R'`. (Applying `2R/(1+R)` to the averaged
+/// `R` instead, as common renderers do, overstates it by up to about 0.02.)
+pub fn thin_wall_fresnel(cos_i: f32, n_outside: f32, n_wall: f32) -> f32 {
+    let f = fresnel(cos_i, n_outside, n_wall);
+    0.5 * (thin_wall_reflectance(f.rs) + thin_wall_reflectance(f.rp))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -157,6 +257,113 @@ mod tests {
         assert_eq!(refract(d, Vec3::Y, 1.0), Some(d));
         // Which way the normal faces does not matter.
         assert_eq!(refract(d, -Vec3::Y, 0.8), refract(d, Vec3::Y, 0.8));
+    }
+
+    fn cos(degrees: f32) -> f32 {
+        degrees.to_radians().cos()
+    }
+
+    #[test]
+    fn fresnel_entering_glass_matches_known_values() {
+        let table = [
+            (30.0, 0.0415),
+            (45.0, 0.0502),
+            (60.0, 0.0892),
+            (70.0, 0.1710),
+            (80.0, 0.3877),
+            (85.0, 0.6128),
+            (89.0, 0.9042),
+        ];
+        for (angle, expected) in table {
+            let r = fresnel(cos(angle), 1.0, 1.5).reflectance();
+            assert!((r - expected).abs() < 5e-4, "{angle}°: {r} != {expected}");
+        }
+        let at_60 = fresnel(cos(60.0), 1.0, 1.5);
+        assert!((at_60.rs - 0.1766).abs() < 5e-4, "{at_60:?}");
+        assert!((at_60.rp - 0.0018).abs() < 5e-4, "{at_60:?}");
+        assert!((fresnel(1.0, 1.0, 1.5).reflectance() - 0.04).abs() < 1e-6);
+        assert!((normal_reflectance(1.0, 1.5) - 0.04).abs() < 1e-6);
+    }
+
+    #[test]
+    fn rp_vanishes_at_brewsters_angle_from_either_side() {
+        let outside = (1.5f32).atan().to_degrees();
+        assert!((outside - 56.31).abs() < 0.01);
+        assert!(fresnel(cos(outside), 1.0, 1.5).rp < 1e-7);
+        let inside = (1.0f32 / 1.5).atan().to_degrees();
+        assert!((inside - 33.69).abs() < 0.01);
+        assert!(fresnel(cos(inside), 1.5, 1.0).rp < 1e-7);
+    }
+
+    #[test]
+    fn total_internal_reflection_reflects_everything_and_joins_continuously() {
+        // Leaving glass: critical angle 41.81°.
+        assert_eq!(fresnel(cos(42.0), 1.5, 1.0), Fresnel::TOTAL);
+        // Approaching the critical angle from below, R climbs to 1 (like 1 − c·√δ).
+        let critical = critical_angle(1.5, 1.0).unwrap().to_degrees();
+        let mut previous = 0.0;
+        for delta in [1.0, 0.1, 0.01, 0.001] {
+            let r = fresnel(cos(critical - delta), 1.5, 1.0).reflectance();
+            assert!(r > previous, "{delta}: {r}");
+            previous = r;
+        }
+        assert!(previous > 0.95, "{previous}");
+        assert_eq!(fresnel(cos(42.0), 1.5, 1.0).transmittance(), 0.0);
+        assert_eq!(schlick(cos(42.0), 1.5, 1.0), 1.0);
+    }
+
+    #[test]
+    fn schlick_is_close_entering_and_the_naive_form_fails_leaving() {
+        let mut worst: f32 = 0.0;
+        let mut worst_naive: f32 = 0.0;
+        let critical = critical_angle(1.5, 1.0).unwrap().to_degrees();
+        let near_critical = (1..=100).map(|i| critical - 0.001 * i as f32);
+        for angle in (0..=900)
+            .map(|tenth| tenth as f32 / 10.0)
+            .chain(near_critical)
+        {
+            let exact = fresnel(cos(angle), 1.0, 1.5).reflectance();
+            worst = worst.max((schlick(cos(angle), 1.0, 1.5) - exact).abs());
+            if angle < critical {
+                let leaving = fresnel(cos(angle), 1.5, 1.0).reflectance();
+                worst_naive =
+                    worst_naive.max((schlick_naive(cos(angle), 1.5, 1.0) - leaving).abs());
+                let right = (schlick(cos(angle), 1.5, 1.0) - leaving).abs();
+                assert!(right < 0.04, "{angle}°: schlick leaving off by {right}");
+            }
+        }
+        assert!(worst < 0.04 && worst > 0.03, "entering: {worst}");
+        assert!(worst_naive > 0.9, "naive leaving: {worst_naive}");
+        // Entering, the two forms are the same.
+        assert_eq!(
+            schlick(cos(50.0), 1.0, 1.5),
+            schlick_naive(cos(50.0), 1.0, 1.5)
+        );
+    }
+
+    /// The closed form of a thin wall against the explicit sum of its bounces.
+    #[test]
+    fn thin_wall_closed_form_is_the_sum_of_its_bounces() {
+        for r in [0.0f32, 0.04, 0.2, 0.5, 0.9] {
+            let t = 1.0 - r;
+            let (mut sum, mut inside) = (r as f64, (t * t * r) as f64);
+            for _ in 0..200 {
+                sum += inside;
+                inside *= (r * r) as f64;
+            }
+            assert!(
+                (thin_wall_reflectance(r) as f64 - sum).abs() < 1e-6,
+                "r = {r}"
+            );
+        }
+        // Per polarisation differs from applying the formula to the average, most near 74°.
+        let f = fresnel(cos(74.0), 1.0, 1.5);
+        let averaged = thin_wall_reflectance(f.reflectance());
+        let per_polarisation = thin_wall_fresnel(cos(74.0), 1.0, 1.5);
+        assert!(
+            (averaged - per_polarisation - 0.022).abs() < 0.002,
+            "{averaged} {per_polarisation}"
+        );
     }
 
     #[test]
