@@ -158,6 +158,11 @@ impl Fresnel {
 /// with `cos θt` from Snell's law. Beyond the critical angle there is no θt and both are 1.
 /// `Rp` vanishes at Brewster's angle, `tan θB = n2 / n1`; `Rs ≥ Rp` everywhere.
 pub fn fresnel(cos_i: f32, n1: f32, n2: f32) -> Fresnel {
+    if n1 == n2 {
+        // No interface: nothing is reflected, at any angle. (At grazing incidence the formulas
+        // would divide 0 by 0.)
+        return Fresnel { rs: 0.0, rp: 0.0 };
+    }
     let cos_i = cos_i.abs().min(1.0);
     let sin2_t = (n1 / n2).powi(2) * (1.0 - cos_i * cos_i);
     if sin2_t >= 1.0 {
@@ -182,6 +187,9 @@ pub fn normal_reflectance(n1: f32, n2: f32) -> f32 {
 /// reflection (then 1) and uses the cosine on the *less dense* side, `cos θt`, which is what
 /// the formula is fitted to. Within 0.04 of [`fresnel`] entering glass.
 pub fn schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    if n1 == n2 {
+        return 0.0; // no interface (the formula, with R0 = 0, would still climb to 1 at grazing)
+    }
     let cos_i = cos_i.abs().min(1.0);
     let cos = if n1 > n2 {
         let sin2_t = (n1 / n2).powi(2) * (1.0 - cos_i * cos_i);
@@ -200,6 +208,9 @@ pub fn schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
 /// entering a denser medium, wrong leaving one, where it knows nothing of the critical angle
 /// (just below it, leaving glass, it is off by about 0.9). Kept to be shown, not used.
 pub fn schlick_naive(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    if n1 == n2 {
+        return 0.0; // no interface
+    }
     let cos_i = cos_i.abs().min(1.0);
     let r0 = normal_reflectance(n1, n2);
     r0 + (1.0 - r0) * (1.0 - cos_i).powi(5)

@@ -1,0 +1,89 @@
+//! The Fresnel formulas (lesson 05), tested by their properties over the whole domain.
+
+use common::Vec3;
+use common::optics::{fresnel, normal_reflectance, refract, schlick, thin_wall_fresnel};
+use proptest::prelude::*;
+
+/// An index ratio in [1/3, 3], as `(n1, n2)` with one of them 1.
+fn media() -> impl Strategy<Value = (f32, f32)> {
+    prop_oneof![
+        (1.0f32..=3.0).prop_map(|n| (1.0, n)),
+        (1.0f32..=3.0).prop_map(|n| (n, 1.0)),
+        Just((1.0, 1.0)),
+    ]
+}
+
+proptest! {
+    #[test]
+    fn reflected_and_transmitted_add_up_to_one((n1, n2) in media(), cos in -1.0f32..=1.0) {
+        let f = fresnel(cos, n1, n2);
+        prop_assert!((f.reflectance() + f.transmittance() - 1.0).abs() < 1e-6);
+        prop_assert!((0.0..=1.0).contains(&f.rs) && (0.0..=1.0).contains(&f.rp), "{f:?}");
+        prop_assert!(f.rs >= f.rp - 1e-6, "Rs < Rp: {f:?}");
+    }
+
+    #[test]
+    fn head_on_it_is_r0((n1, n2) in media()) {
+        let r = fresnel(1.0, n1, n2).reflectance();
+        prop_assert!((r - normal_reflectance(n1, n2)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn at_grazing_incidence_everything_is_reflected((n1, n2) in media()) {
+        prop_assume!(n1 != n2);
+        prop_assert!(fresnel(0.0, n1, n2).reflectance() > 0.999_99);
+    }
+
+    /// Reciprocity: the reflectance is the same for light going the other way along the same
+    /// path, R(θi; n1 → n2) = R(θt; n2 → n1).
+    #[test]
+    fn reciprocity((n1, n2) in media(), theta in 0.0f32..1.55) {
+        let d = Vec3::new(theta.sin(), -theta.cos(), 0.0);
+        if let Some(t) = refract(d, Vec3::Y, n1 / n2) {
+            let forth = fresnel(theta.cos(), n1, n2).reflectance();
+            let back = fresnel(-t.y, n2, n1).reflectance();
+            prop_assert!((forth - back).abs() < 2e-4, "{forth} vs {back}");
+        }
+    }
+
+    /// No NaN anywhere: every cosine in [-1, 1] and a little beyond (rounding error), every
+    /// ratio, the same medium on both sides.
+    #[test]
+    fn never_nan((n1, n2) in media(), cos in -1.000_001f32..=1.000_001) {
+        let f = fresnel(cos, n1, n2);
+        prop_assert!(f.rs.is_finite() && f.rp.is_finite(), "{f:?}");
+        prop_assert!(schlick(cos, n1, n2).is_finite());
+        prop_assert!(thin_wall_fresnel(cos, n1, n2).is_finite());
+    }
+
+    #[test]
+    fn schlick_is_within_004_of_exact_entering_glass(cos in 0.0f32..=1.0) {
+        let exact = fresnel(cos, 1.0, 1.5).reflectance();
+        prop_assert!((schlick(cos, 1.0, 1.5) - exact).abs() < 0.04);
+    }
+
+    #[test]
+    fn the_same_medium_on_both_sides_reflects_nothing(n in 0.5f32..=3.0, cos in -1.0f32..=1.0) {
+        prop_assert_eq!(fresnel(cos, n, n).reflectance(), 0.0);
+        prop_assert_eq!(schlick(cos, n, n), 0.0);
+        prop_assert_eq!(common::optics::schlick_naive(cos, n, n), 0.0);
+    }
+}
+
+#[test]
+fn the_edges_of_the_domain_are_exact() {
+    for (n1, n2) in [(1.0, 1.5), (1.5, 1.0), (1.0, 1.0), (3.0, 1.0), (1.0, 3.0)] {
+        for cos in [-1.0f32, 0.0, 1.0, 1.0 + f32::EPSILON, -1.0 - f32::EPSILON] {
+            let f = fresnel(cos, n1, n2);
+            assert!(
+                f.rs.is_finite() && f.rp.is_finite(),
+                "{n1}->{n2}, cos {cos}: {f:?}"
+            );
+        }
+    }
+    // Just outside ±1 counts as head-on.
+    assert_eq!(
+        fresnel(1.0 + f32::EPSILON, 1.0, 1.5),
+        fresnel(1.0, 1.0, 1.5)
+    );
+}
