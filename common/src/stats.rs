@@ -1,6 +1,6 @@
 //! Counts of the rays a render casts, by kind and by depth, and of self-intersections.
 
-use serde::ser::{Serialize, SerializeMap, Serializer};
+use serde::ser::{Serialize, Serializer};
 
 use crate::ray::{Ray, RayKind};
 
@@ -93,12 +93,11 @@ impl RayStats {
 /// The `rays` object of `--stats`: one count per kind, by the kind's name, and `total`.
 impl Serialize for RayStats {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut map = serializer.serialize_map(Some(RayKind::ALL.len() + 1))?;
-        for kind in RayKind::ALL {
-            map.serialize_entry(kind.name(), &self.of_kind(kind))?;
-        }
-        map.serialize_entry("total", &self.total())?;
-        map.end()
+        // `collect_map` takes the entry count from the iterator, so no count is written twice.
+        let by_kind = RayKind::ALL
+            .iter()
+            .map(|&kind| (kind.name(), self.of_kind(kind)));
+        serializer.collect_map(by_kind.chain(std::iter::once(("total", self.total()))))
     }
 }
 
