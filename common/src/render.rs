@@ -244,6 +244,158 @@ mod tests {
         }
     }
 
+    /// A camera at the origin looking down −Z, 90° vertical field of view, and nothing else.
+    fn empty_scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 0.0]
+            look_at  = [0.0, 0.0, -1.0]
+            vfov     = 90.0
+        "#;
+        Scene::from_toml(source, "empty.toml").unwrap()
+    }
+
+    #[test]
+    fn each_pixel_traces_the_ray_through_its_centre() {
+        let scene = empty_scene();
+        let settings = RenderSettings {
+            width: 4,
+            height: 3,
+            spp: 1,
+        };
+        let frame = Renderer::new(Some(2))
+            .unwrap()
+            .render(&scene, settings, |_, ray, _| ray.dir);
+        assert_eq!((frame.width, frame.height, frame.spp), (4, 3, 1));
+        assert_eq!(frame.pixels.len(), 12);
+        // 90° vertical over 3 rows: tan(45°) = 1 at the top edge, so the image plane one unit
+        // away spans y from 1 to −1 and, at 4:3, x from −4/3 to 4/3.
+        for y in 0..3 {
+            for x in 0..4 {
+                let on_plane = Vec3::new(
+                    -4.0 / 3.0 + (x as f32 + 0.5) * (8.0 / 3.0) / 4.0,
+                    1.0 - (y as f32 + 0.5) * 2.0 / 3.0,
+                    -1.0,
+                );
+                let pixel = frame.pixels[y * 4 + x];
+                assert!(
+                    (pixel - on_plane.normalize()).length() < 1e-6,
+                    "({x}, {y}): {pixel}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_pixel_is_the_mean_of_its_samples_and_every_ray_is_counted() {
+        let scene = empty_scene();
+        let settings = RenderSettings {
+            width: 5,
+            height: 3,
+            spp: 4,
+        };
+        let frame = Renderer::new(Some(2)).unwrap().render(
+            &scene,
+            settings,
+            |_, ray, stats: &mut RayStats| {
+                stats.count(ray);
+                Vec3::new(1.0, 2.0, 0.5)
+            },
+        );
+        assert!(frame.pixels.iter().all(|&p| p == Vec3::new(1.0, 2.0, 0.5)));
+        // 5 × 3 pixels × 4 samples, every one a camera ray at depth 0, from every row.
+        assert_eq!(frame.stats.camera, 60);
+        assert_eq!(frame.stats.depths(), [60]);
+        assert_eq!(frame.nan_pixels(), 0);
+        assert_eq!(frame.acne_pixels(), 0);
+    }
+
+    #[test]
+    fn acne_marks_exactly_the_pixels_whose_rays_hit_themselves() {
+        let scene = empty_scene();
+        let settings = RenderSettings {
+            width: 4,
+            height: 2,
+            spp: 1,
+        };
+        // Only rays into the right half of the picture report a self-hit.
+        let frame = Renderer::new(Some(1)).unwrap().render(
+            &scene,
+            settings,
+            |_, ray, stats: &mut RayStats| {
+                if ray.dir.x > 0.0 {
+                    stats.self_hits += 1;
+                }
+                Vec3::ZERO
+            },
+        );
+        let right_half = [false, false, true, true];
+        let expected: Vec<bool> = (0..2).flat_map(|_| right_half).collect();
+        assert_eq!(frame.acne, expected);
+        assert_eq!(frame.acne_pixels(), 4);
+        assert_eq!(frame.stats.self_hits, 4);
+    }
+
+    #[test]
+    fn frames_count_bad_pixels_and_rays_per_second() {
+        let mut stats = RayStats::default();
+        stats.camera = 1_500_000;
+        stats.shadow = 500_000;
+        let frame = Frame {
+            width: 4,
+            height: 1,
+            spp: 1,
+            pixels: vec![
+                Vec3::ONE,
+                Vec3::new(f32::NAN, 0.0, 0.0),
+                Vec3::new(0.0, f32::INFINITY, 0.0),
+                Vec3::ZERO,
+            ],
+            acne: vec![true, false, true, true],
+            stats,
+            seconds: 0.5,
+        };
+        assert_eq!(frame.nan_pixels(), 2);
+        assert_eq!(frame.acne_pixels(), 3);
+        // 2 million rays in half a second.
+        assert_eq!(frame.mrays_per_second(), 4.0);
+    }
+
+    #[test]
+    fn the_renderer_has_the_threads_asked_for() {
+        assert_eq!(Renderer::new(Some(3)).unwrap().threads(), 3);
+    }
+
+    /// Reference values of lowbias32, computed independently of this code (in Python).
+    #[test]
+    fn hash_is_lowbias32() {
+        assert_eq!(hash(0), 0);
+        assert_eq!(hash(1), 0x6889_90c0);
+        assert_eq!(hash(2), 0xd113_2181);
+        assert_eq!(hash(0xdead_beef), 0xe628_c683);
+        assert_eq!(hash(u32::MAX), 0x6768_824a);
+    }
+
+    #[test]
+    fn unit_floats_come_from_the_top_24_bits() {
+        assert_eq!(unit_float(0), 0.0);
+        assert_eq!(unit_float(0xff), 0.0, "the low 8 bits are dropped");
+        assert_eq!(unit_float(0x100), 1.0 / 16_777_216.0);
+        assert_eq!(unit_float(u32::MAX), 1.0 - 1.0 / 16_777_216.0);
+    }
+
+    /// Sample 2 of 4 lies in the bottom-left cell of the 2 × 2 grid, jittered by the hash of
+    /// its pixel and index (values computed independently, in Python).
+    #[test]
+    fn a_sample_lies_in_its_cell_jittered_by_the_hash() {
+        let (dx, dy) = sample_offset(7, 11, 2, 4);
+        assert!((dx - 0.325_188_93).abs() < 1e-6, "{dx}");
+        assert!((dy - 0.595_622_8).abs() < 1e-6, "{dy}");
+        let (dx, dy) = sample_offset(5, 3, 3, 4);
+        assert!((dx - 0.508_634_66).abs() < 1e-6, "{dx}");
+        assert!((dy - 0.683_356_25).abs() < 1e-6, "{dy}");
+    }
+
     #[test]
     fn samples_differ_between_pixels_but_not_between_calls() {
         assert_eq!(sample_offset(1, 2, 3, 4), sample_offset(1, 2, 3, 4));
