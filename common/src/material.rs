@@ -71,7 +71,8 @@ impl Diffuse {
             Some(checker) => {
                 let cell = (local / checker.size + 0.5).floor();
                 // Integer parity; the casts saturate far from the origin, which only freezes
-                // the pattern there.
+                // the pattern there. (Only the parity counts, so `-` in place of a `+` would
+                // colour every cell the same: x + y and x − y are both odd or both even.)
                 let sum = cell.x as i64 + cell.y as i64 + cell.z as i64;
                 if sum & 1 == 0 {
                     self.color
@@ -110,5 +111,42 @@ mod tests {
         // Rounding noise off the plane must not change the colour.
         assert_eq!(d.albedo(Vec3::new(0.1, -1.0e-7, 0.1)), Vec3::ONE);
         assert_eq!(d.albedo(Vec3::new(0.1, 1.0e-7, 0.1)), Vec3::ONE);
+    }
+
+    /// Squares of side 2: x = 1.2 is in the second square (odd), x = 0.8 still in the first.
+    #[test]
+    fn checker_squares_have_the_stated_size() {
+        let d = Diffuse {
+            color: Vec3::ONE,
+            checker: Some(Checker {
+                color: Vec3::ZERO,
+                size: 2.0,
+            }),
+        };
+        assert_eq!(d.albedo(Vec3::new(0.8, 0.0, 0.0)), Vec3::ONE);
+        assert_eq!(d.albedo(Vec3::new(1.2, 0.0, 0.0)), Vec3::ZERO);
+        assert_eq!(d.albedo(Vec3::new(0.0, 0.0, -1.2)), Vec3::ZERO);
+        // One square over along two axes: even again.
+        assert_eq!(d.albedo(Vec3::new(1.2, 1.2, 0.0)), Vec3::ONE);
+        let plain = Diffuse { checker: None, ..d };
+        assert_eq!(plain.albedo(Vec3::new(1.2, 0.0, 0.0)), Vec3::ONE);
+    }
+
+    #[test]
+    fn kinds_are_named_as_scene_files_write_them() {
+        let diffuse = Material::Diffuse(Diffuse {
+            color: Vec3::ONE,
+            checker: None,
+        });
+        let mirror = Material::Mirror(Mirror {
+            tint: Vec3::new(1.0, 0.5, 0.25),
+            intensity: 0.5,
+        });
+        assert_eq!((diffuse.kind(), mirror.kind()), ("diffuse", "mirror"));
+        assert_eq!(diffuse.introduced_in(), "lesson01_mirror");
+        assert_eq!(mirror.introduced_in(), "lesson01_mirror");
+        if let Material::Mirror(m) = mirror {
+            assert_eq!(m.reflectance(), Vec3::new(0.5, 0.25, 0.125));
+        }
     }
 }
