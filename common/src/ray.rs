@@ -153,6 +153,7 @@ pub fn offset_ulps(point: Vec3, normal: Vec3, dir: Vec3) -> Vec3 {
         // Step the float's bit pattern: `ulps` units in the last place, away from zero
         // when the normal points away from zero and towards it otherwise.
         let ulps = (INT_SCALE * n) as i32;
+        // (`<=` would be the same: `p` is at least 1/32 from zero here.)
         let ulps = if p < 0.0 { -ulps } else { ulps };
         f32::from_bits((p.to_bits() as i32).wrapping_add(ulps) as u32)
     };
@@ -216,6 +217,31 @@ mod tests {
                 "at {magnitude}: relative offset {relative}"
             );
         }
+    }
+
+    /// A direction along the surface (`dir · normal = 0`) keeps the normal as given.
+    #[test]
+    fn a_ray_along_the_surface_moves_to_the_normal_side() {
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        assert_eq!(offset_fixed(p, Vec3::Y, Vec3::X, 0.5).y, 2.5);
+        assert_eq!(offset_fixed(p, -Vec3::Y, Vec3::X, 0.5).y, 1.5);
+    }
+
+    /// A scene at the exact origin still moves by the smallest normal f32.
+    #[test]
+    fn scaled_offset_never_vanishes() {
+        let moved = offset_scaled(Vec3::ZERO, Vec3::Y, Vec3::Y, Vec3::ZERO);
+        assert_eq!(moved, Vec3::new(0.0, f32::MIN_POSITIVE, 0.0));
+    }
+
+    /// 1/32 itself is outside the absolute zone: it steps by 256 ulps (2⁻²⁰), not 2⁻¹⁶.
+    #[test]
+    fn ulps_offset_steps_in_ulps_from_one_thirty_second_on() {
+        let edge = 1.0 / 32.0;
+        let moved = offset_ulps(Vec3::new(0.0, edge, 0.0), Vec3::Y, Vec3::Y);
+        assert_eq!(moved.y - edge, 1.0 / 1_048_576.0);
+        let below = offset_ulps(Vec3::new(0.0, edge.next_down(), 0.0), Vec3::Y, Vec3::Y);
+        assert_eq!(below.y, edge.next_down() + 1.0 / 65536.0);
     }
 
     #[test]
