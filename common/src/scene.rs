@@ -332,6 +332,116 @@ mod tests {
         assert!(!scene.is_self_hit(&slanted, SPHERE, 1.6));
     }
 
+    /// A shadow ray cast from `origin` straight up, leaving `from`, up to `distance`: whether
+    /// it is blocked, and how many self-hits it counted.
+    fn shadow_up(scene: &Scene, from: ObjectId, origin: Vec3, distance: f32) -> (bool, u64) {
+        let mut stats = RayStats::default();
+        let blocked = scene.occluded(&leaving(from, origin, Vec3::Y), distance, &mut stats);
+        assert_eq!((stats.shadow, stats.depths()), (1, &[0, 1][..]));
+        (blocked, stats.self_hits)
+    }
+
+    /// Only the surface a shadow ray leaves in its way is acne; anything else in its way, or
+    /// as well, is a true shadow; what lies beyond the light casts none.
+    #[test]
+    fn occlusion_tells_acne_from_shadow() {
+        let scene = scene();
+        // Just under the floor it leaves (y = −1), far from the sphere: only itself.
+        assert_eq!(
+            shadow_up(&scene, FLOOR, Vec3::new(0.0, -1.001, 3.0), 10.0),
+            (true, 1)
+        );
+        // Just inside the sphere's top, leaving it outwards: only itself.
+        assert_eq!(
+            shadow_up(&scene, SPHERE, Vec3::new(0.0, 0.9999, 0.0), 10.0),
+            (true, 1)
+        );
+        // On the floor, under the sphere (whose bottom is 0.134 above): a true shadow ...
+        let under = Vec3::new(0.5, -1.0, 0.0);
+        assert_eq!(shadow_up(&scene, FLOOR, under, 10.0), (true, 0));
+        // ... unless the light is nearer than the sphere.
+        assert_eq!(shadow_up(&scene, FLOOR, under, 0.1), (false, 0));
+        // Under the floor and under the sphere: the sphere is in the way as well, no acne.
+        assert_eq!(
+            shadow_up(&scene, FLOOR, Vec3::new(0.5, -1.001, 0.0), 10.0),
+            (true, 0)
+        );
+        // Nothing above.
+        assert_eq!(
+            shadow_up(&scene, FLOOR, Vec3::new(3.0, -1.0, 0.0), 10.0),
+            (false, 0)
+        );
+    }
+
+    #[test]
+    fn casting_counts_the_ray_and_its_self_hit() {
+        let scene = scene();
+        let mut stats = RayStats::default();
+        let inside_top = leaving(SPHERE, Vec3::new(0.0, 0.9999, 0.0), Vec3::Y);
+        let hit = scene.cast(&inside_top, f32::INFINITY, &mut stats).unwrap();
+        assert_eq!(hit.object, SPHERE);
+        assert_eq!((stats.shadow, stats.self_hits), (1, 1));
+        let from_camera = Ray::camera(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z);
+        let hit = scene.cast(&from_camera, f32::INFINITY, &mut stats).unwrap();
+        assert_eq!((hit.object, hit.t), (SPHERE, 4.0));
+        assert_eq!((stats.camera, stats.self_hits), (1, 1));
+    }
+
+    #[test]
+    fn backgrounds_give_their_radiance() {
+        let constant = Background::Constant(Vec3::new(0.1, 0.2, 0.3));
+        assert_eq!(constant.radiance(Vec3::X), Vec3::new(0.1, 0.2, 0.3));
+        let gradient = Background::Gradient {
+            bottom: Vec3::ZERO,
+            top: Vec3::new(1.0, 2.0, 4.0),
+        };
+        assert_eq!(gradient.radiance(Vec3::Y), Vec3::new(1.0, 2.0, 4.0));
+        assert_eq!(gradient.radiance(-Vec3::Y), Vec3::ZERO);
+        // 60° above the horizon (y = 0.5): three quarters of the way up.
+        let up = Vec3::new(0.75_f32.sqrt(), 0.5, 0.0);
+        assert_eq!(gradient.radiance(up), Vec3::new(0.75, 1.5, 3.0));
+        let map = EnvironmentMap::new(2, 1, vec![Vec3::splat(3.0); 2]).unwrap();
+        let environment = Background::Environment {
+            map: Arc::new(map),
+            intensity: 2.0,
+        };
+        assert_eq!(environment.radiance(Vec3::X), Vec3::splat(6.0));
+    }
+
+    #[test]
+    fn scaling_scales_the_camera_lights_and_checker_squares() {
+        let source = r#"
+            [camera]
+            position = [1.0, 2.0, 3.0]
+            look_at  = [0.0, 0.0, -1.0]
+            vfov     = 40.0
+            [[light]]
+            position  = [4.0, 5.0, 6.0]
+            intensity = [1.0, 1.0, 1.0]
+            [[plane]]
+            point    = [0.0, -1.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "floor"
+            [materials.floor]
+            kind    = "diffuse"
+            color   = [1.0, 1.0, 1.0]
+            checker = { color = [0.0, 0.0, 0.0], size = 0.5 }
+        "#;
+        let scene = Scene::from_toml(source, "scaled.toml").unwrap();
+        let big = scene.scaled(10.0);
+        assert_eq!(big.camera.position, Vec3::new(10.0, 20.0, 30.0));
+        assert_eq!(big.lights[0].position, Vec3::new(40.0, 50.0, 60.0));
+        assert_eq!(
+            big.lights[0].intensity,
+            Vec3::ONE,
+            "light does not fall off"
+        );
+        let Material::Diffuse(floor) = &big.materials[0] else {
+            panic!("{:?}", big.materials[0]);
+        };
+        assert_eq!(floor.checker.map(|c| c.size), Some(5.0));
+    }
+
     fn offset_scene() -> Scene {
         let source = r#"
             [camera]
