@@ -356,6 +356,46 @@ mod tests {
     fn sphere_normal_points_out() {
         let s = sphere();
         assert_eq!(s.normal_at(Vec3::new(0.0, 0.0, -4.0)), Vec3::Z);
+        let big = Sphere { radius: 2.0, ..s };
+        assert_eq!(big.normal_at(Vec3::new(0.0, -2.0, -5.0)), -Vec3::Y);
+    }
+
+    /// Rays whose direction is not unit length: `t` counts in lengths of `dir`, so the hits
+    /// at distances 4 and 6 are at t = 2 and 3 along a direction of length 2.
+    #[test]
+    fn sphere_roots_scale_with_the_direction_length() {
+        let s = sphere();
+        let ray = Ray::camera(Vec3::ZERO, Vec3::new(0.0, 0.0, -2.0));
+        assert_eq!(s.roots_textbook(&ray), Some((2.0, 3.0)));
+        assert_eq!(s.roots_stable(&ray), Some((2.0, 3.0)));
+        // Off the axis, half a radius up: the chord is √3 long.
+        let ray = Ray::camera(Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.0, 0.0, -2.0));
+        let half_chord = 0.75_f32.sqrt();
+        for (near, far) in [s.roots_textbook(&ray), s.roots_stable(&ray)].map(Option::unwrap) {
+            assert!((near - (5.0 - half_chord) / 2.0).abs() < 1e-6, "{near}");
+            assert!((far - (5.0 + half_chord) / 2.0).abs() < 1e-6, "{far}");
+        }
+    }
+
+    #[test]
+    fn sphere_intersections_are_named_as_the_flag_writes_them() {
+        assert_eq!(SphereIntersection::Textbook.to_string(), "textbook");
+        assert_eq!(SphereIntersection::Stable.to_string(), "stable");
+        assert_eq!(SphereIntersection::default(), SphereIntersection::Stable);
+    }
+
+    /// The local point drops the component along the normal, however far off the plane.
+    #[test]
+    fn plane_local_points_lie_in_the_plane() {
+        let p = Plane {
+            point: Vec3::new(3.0, -2.0, 4.0),
+            normal: Vec3::Y,
+            material: MaterialId(0),
+        };
+        assert_eq!(
+            p.local(Vec3::new(1.0, 3.0, 1.0)),
+            Vec3::new(-2.0, 0.0, -3.0)
+        );
     }
 
     #[test]
@@ -389,5 +429,7 @@ mod tests {
         assert_eq!(hit.facing_normal(-Vec3::Y), Vec3::Y);
         assert!(!hit.front_face(Vec3::Y));
         assert_eq!(hit.facing_normal(Vec3::Y), -Vec3::Y);
+        // Along the surface is not "from the outside".
+        assert!(!hit.front_face(Vec3::X));
     }
 }
