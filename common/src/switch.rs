@@ -428,6 +428,26 @@ mod tests {
         assert_eq!(demo.zoom, 0.1);
     }
 
+    /// A value beyond the range (set on the command line) counts as the end it is beyond.
+    #[test]
+    fn decades_beyond_the_range_count_as_its_end() {
+        let mut demo = Demo {
+            grain_size: 10.0,
+            zoom: 1.0e4,
+            ..Demo::default()
+        };
+        demo.press(Key::G, false);
+        assert_eq!(demo.grain_size, 0.0, "after the top (0.1) comes 0");
+        demo.press(Key::Z, true);
+        assert_eq!(demo.zoom, 10.0, "one decade below the top (100)");
+        demo.zoom = 1.0e4;
+        demo.press(Key::Z, false);
+        assert_eq!(demo.zoom, 100.0);
+        demo.zoom = 1.0e-5;
+        demo.press(Key::Z, false);
+        assert_eq!(demo.zoom, 0.1, "one decade above the bottom (0.01)");
+    }
+
     #[test]
     fn describe_lists_the_keyed_switches() {
         let demo = Demo {
