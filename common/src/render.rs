@@ -338,9 +338,11 @@ mod tests {
 
     #[test]
     fn frames_count_bad_pixels_and_rays_per_second() {
-        let mut stats = RayStats::default();
-        stats.camera = 1_500_000;
-        stats.shadow = 500_000;
+        let stats = RayStats {
+            camera: 1_500_000,
+            shadow: 500_000,
+            ..RayStats::default()
+        };
         let frame = Frame {
             width: 4,
             height: 1,
@@ -392,8 +394,8 @@ mod tests {
         assert!((dx - 0.325_188_93).abs() < 1e-6, "{dx}");
         assert!((dy - 0.595_622_8).abs() < 1e-6, "{dy}");
         let (dx, dy) = sample_offset(5, 3, 3, 4);
-        assert!((dx - 0.508_634_66).abs() < 1e-6, "{dx}");
-        assert!((dy - 0.683_356_25).abs() < 1e-6, "{dy}");
+        assert!((dx - 0.508_634_6).abs() < 1e-6, "{dx}");
+        assert!((dy - 0.683_356_2).abs() < 1e-6, "{dy}");
     }
 
     #[test]
