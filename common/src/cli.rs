@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
-pub use crate::args::CommonArgs;
+use crate::args::CommonArgs;
 use crate::image_io::{check_output_path, remove_temporary_files_on_signals, write_frame};
 use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
 use crate::render::{Frame, RenderSettings, Renderer};

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use crate::material::MaterialId;
-pub use crate::object::ObjectId;
+use crate::object::ObjectId;
 use crate::ray::Ray;
 
 /// A ray–surface intersection.
