@@ -227,6 +227,22 @@ mod tests {
         assert_eq!(offset_fixed(p, -Vec3::Y, Vec3::X, 0.5).y, 1.5);
     }
 
+    /// The whole point moves, along the normal only, by exactly the documented amounts.
+    #[test]
+    fn offsets_move_along_the_normal_only() {
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        assert_eq!(
+            offset_fixed(p, Vec3::Y, Vec3::Y, 0.5),
+            Vec3::new(1.0, 2.5, 3.0)
+        );
+        // 2⁻¹⁵ of the magnitude: a point 32768 from the origin moves by exactly 1.
+        let far = Vec3::new(0.0, 0.0, 32768.0);
+        assert_eq!(
+            offset_scaled(far, Vec3::X, Vec3::X, Vec3::ZERO),
+            Vec3::new(1.0, 0.0, 32768.0)
+        );
+    }
+
     /// A scene at the exact origin still moves by the smallest normal f32.
     #[test]
     fn scaled_offset_never_vanishes() {
