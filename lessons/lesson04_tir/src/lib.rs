@@ -208,8 +208,9 @@ impl Switches {
     }
 }
 
-/// "water (1.333) -> vacuum (1): critical angle 48.6°" for every pair of distinct indices among
-/// the scene's solid dielectrics and vacuum, denser first (the other way round has none).
+/// "water (1.333) -> vacuum (1): critical angle 48.6 degrees" for every pair of distinct
+/// indices among the scene's solid dielectrics and vacuum, denser first (the other way round
+/// has none).
 pub fn critical_angles(scene: &Scene) -> Vec<String> {
     let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
     for (name, material) in scene.material_names.iter().zip(&scene.materials) {
