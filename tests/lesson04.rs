@@ -145,8 +145,8 @@ fn with_tir_off_every_ray_beyond_the_critical_angle_is_black() {
 }
 
 /// The default scene with its water surface replaced by a perfect mirror (tint 1, intensity
-/// 1) at the same place, and the water kept below it (its surface 0.01 higher, out of reach of
-/// any ray from below the mirror): every ray is in the same medium as before.
+/// 1.0) at the same place, and the water kept below it (its surface 0.01 higher, out of reach
+/// of any ray from below the mirror): every ray is in the same medium as before.
 fn pool_under_a_mirror() -> Scene {
     let source = std::fs::read_to_string(default_scene::<Tir>()).unwrap();
     assert_eq!(source.matches("material = \"water\"").count(), 1);
