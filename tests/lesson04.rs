@@ -5,7 +5,7 @@ use std::path::Path;
 
 use common::Vec3;
 use common::cli::StatsReport;
-use common::geometry::ObjectId;
+use common::object::ObjectId;
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::ray::Ray;
