@@ -27,3 +27,426 @@ fn a_glass_ball_in_air_has_no_total_internal_reflection() {
     assert_eq!(frame.stats.self_hits, 0);
     assert_eq!(frame.nan_pixels(), 0);
 }
+
+use common::Vec3;
+use common::camera::Camera;
+use common::image_io::to_rgb8;
+use common::lesson::Lesson;
+use common::material::Material;
+use common::medium::Media;
+use common::object::ObjectId;
+use common::ray::Ray;
+use common::render::Frame;
+use common::scene::Scene;
+use common::snapshot::{DEFAULT_TOLERANCE, check};
+use common::stats::RayStats;
+use lesson03_snell::RefractionOffset;
+
+fn default_scene_loaded() -> Scene {
+    common::cli::load_scene(&default_scene::<Snell>()).unwrap()
+}
+
+fn render(lesson: &Snell, scene: &Scene) -> Frame {
+    render_lesson(lesson, scene, SMALL, &Renderer::new(None).unwrap())
+}
+
+/// The default scene lit by ambient light alone, at full strength (so a matte point shows its
+/// albedo), and without point lights, so that no sphere casts a shadow: removing a sphere then
+/// changes only what is seen *through* it.
+fn unshadowed_default_scene() -> Scene {
+    let mut scene = default_scene_loaded();
+    scene.lights.clear();
+    scene.ambient = Vec3::ONE;
+    scene
+}
+
+/// The pixels (row-major indices, at `SMALL`) whose camera ray hits `object` first.
+fn pixels_of(scene: &Scene, object: ObjectId) -> Vec<usize> {
+    let camera = Camera::new(&scene.camera, SMALL.width, SMALL.height);
+    let mut pixels = Vec::new();
+    for y in 0..SMALL.height {
+        for x in 0..SMALL.width {
+            let u = (x as f32 + 0.5) / SMALL.width as f32;
+            let v = (y as f32 + 0.5) / SMALL.height as f32;
+            if scene
+                .hit(&camera.ray(u, v), f32::INFINITY)
+                .is_some_and(|hit| hit.object == object)
+            {
+                pixels.push((y * SMALL.width + x) as usize);
+            }
+        }
+    }
+    pixels
+}
+
+/// `scene` without sphere `index` (the other objects keep their places in the picture).
+fn without_sphere(scene: &Scene, index: usize) -> Scene {
+    let mut scene = scene.clone();
+    scene.spheres.remove(index);
+    scene
+}
+
+const SOLID: usize = 0;
+const THIN: usize = 1;
+
+/// The largest channel difference between two colours.
+fn difference(a: Vec3, b: Vec3) -> f32 {
+    (a - b).abs().max_element()
+}
+
+/// How many of `pixels` differ between `a` and `b` by more than `threshold` in some channel.
+fn differing(a: &Frame, b: &Frame, pixels: &[usize], threshold: f32) -> usize {
+    pixels
+        .iter()
+        .filter(|&&i| difference(a.pixels[i], b.pixels[i]) > threshold)
+        .count()
+}
+
+/// The solid ball bends the checks behind it: most of its pixels show something else than the
+/// same scene without it. The thin-walled ball shows exactly what lies behind it, only tinted
+/// (once entering, once leaving: tint²).
+#[test]
+fn the_solid_ball_displaces_the_checks_behind_it_and_the_thin_walled_one_does_not() {
+    let scene = unshadowed_default_scene();
+    let solid_pixels = pixels_of(&scene, ObjectId::Sphere(SOLID as u32));
+    let thin_pixels = pixels_of(&scene, ObjectId::Sphere(THIN as u32));
+    assert!(solid_pixels.len() > 1000 && thin_pixels.len() > 1000);
+    let lesson = Snell::default();
+    let with_both = render(&lesson, &scene);
+    let no_solid = render(&lesson, &without_sphere(&scene, SOLID));
+    let no_thin = render(&lesson, &without_sphere(&scene, THIN));
+
+    let displaced = differing(&with_both, &no_solid, &solid_pixels, 0.1);
+    assert!(
+        displaced * 2 > solid_pixels.len(),
+        "only {displaced} of {} solid-ball pixels changed",
+        solid_pixels.len()
+    );
+
+    let Material::Dielectric(shell) = scene.material(scene.spheres[THIN].material) else {
+        panic!("the right-hand ball is a dielectric");
+    };
+    let tint2 = shell.tint * shell.tint;
+    assert!(tint2.min_element() < 0.9, "the shell's tint is visible");
+    let unbent = thin_pixels
+        .iter()
+        .filter(|&&i| difference(with_both.pixels[i], tint2 * no_thin.pixels[i]) < 1e-4)
+        .count();
+    assert_eq!(
+        unbent,
+        thin_pixels.len(),
+        "every thin-walled pixel is unbent"
+    );
+}
+
+/// `--thin-walled` makes the solid ball hollow too: it stops bending, and its pixels are those
+/// of the scene without it (its tint is white).
+#[test]
+fn thin_walled_makes_the_solid_ball_stop_bending() {
+    let scene = unshadowed_default_scene();
+    let solid_pixels = pixels_of(&scene, ObjectId::Sphere(SOLID as u32));
+    let hollow = Snell {
+        thin_walled: true,
+        ..Snell::default()
+    };
+    let all_hollow = render(&hollow, &scene);
+    let no_solid = render(&Snell::default(), &without_sphere(&scene, SOLID));
+    assert_eq!(differing(&all_hollow, &no_solid, &solid_pixels, 1e-4), 0);
+}
+
+/// `--ior` replaces every dielectric's index: at 1 (vacuum) the solid ball vanishes, and at
+/// diamond's 2.42 it shows another picture than at glass's 1.52.
+#[test]
+fn ior_overrides_every_dielectric() {
+    let scene = unshadowed_default_scene();
+    let diamond = Snell {
+        ior: Some(2.42),
+        ..Snell::default()
+    };
+    let prepared = diamond.prepare_scene(&scene);
+    let dielectrics: Vec<f32> = prepared
+        .materials
+        .iter()
+        .filter_map(|m| match m {
+            Material::Dielectric(d) => Some(d.ior),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(dielectrics, [2.42, 2.42]);
+
+    let solid_pixels = pixels_of(&scene, ObjectId::Sphere(SOLID as u32));
+    let vacuum = Snell {
+        ior: Some(1.0),
+        ..Snell::default()
+    };
+    let no_solid = render(&Snell::default(), &without_sphere(&scene, SOLID));
+    assert_eq!(
+        differing(&render(&vacuum, &scene), &no_solid, &solid_pixels, 1e-4),
+        0
+    );
+    let glass = render(&Snell::default(), &scene);
+    let changed = differing(&render(&diamond, &scene), &glass, &solid_pixels, 0.1);
+    assert!(changed * 2 > solid_pixels.len(), "{changed}");
+}
+
+/// The refracted ray must start on the far side. Started on the incident side it finds the
+/// surface it is crossing again; started on it, rounding puts it on either side. Both show
+/// (changed pixels) and both are counted (self-hits); the right side has no self-hits.
+#[test]
+fn a_refracted_ray_offset_to_the_wrong_side_shows_and_counts_its_artifact() {
+    let scene = default_scene_loaded();
+    let right = render(&Snell::default(), &scene);
+    assert_eq!(right.stats.self_hits, 0);
+    assert_eq!(right.acne_pixels(), 0);
+    let glass_pixels: Vec<usize> = [SOLID, THIN]
+        .iter()
+        .flat_map(|&i| pixels_of(&scene, ObjectId::Sphere(i as u32)))
+        .collect();
+    for (offset, least_changed) in [
+        (RefractionOffset::Incident, 0.9),
+        (RefractionOffset::None, 0.1),
+    ] {
+        let wrong = Snell {
+            refraction_offset: offset,
+            ..Snell::default()
+        };
+        let frame = render(&wrong, &scene);
+        assert!(
+            frame.stats.self_hits > 1000,
+            "{offset:?}: {:?}",
+            frame.stats
+        );
+        assert!(frame.acne_pixels() > 1000, "{offset:?}");
+        let changed = differing(&frame, &right, &glass_pixels, 0.1);
+        assert!(
+            changed as f64 > least_changed * glass_pixels.len() as f64,
+            "{offset:?}: {changed} of {} glass pixels changed",
+            glass_pixels.len()
+        );
+    }
+}
+
+/// A scene of concentric spheres at the origin, `(radius, index)` each, under a black-to-white
+/// gradient sky: a ray that escapes in direction `d` returns `0.5 (d.y + 1)` in every channel,
+/// so the colour the tracer returns tells the direction it left in.
+fn concentric(balls: &[(f64, f64)]) -> Scene {
+    let mut source = String::from(
+        "[camera]\nposition = [0, 0, 10]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+         [background]\nkind = \"gradient\"\nbottom = [0, 0, 0]\ntop = [1, 1, 1]\n",
+    );
+    for (i, (radius, _)) in balls.iter().enumerate() {
+        source +=
+            &format!("[[sphere]]\ncenter = [0, 0, 0]\nradius = {radius}\nmaterial = \"m{i}\"\n");
+    }
+    for (i, (_, ior)) in balls.iter().enumerate() {
+        source += &format!("[materials.m{i}]\nkind = \"dielectric\"\nior = {ior}\n");
+    }
+    Scene::from_toml(&source, "concentric.toml").unwrap()
+}
+
+/// The direction a ray along −z at height `b` leaves concentric circles `(radius, index)` in,
+/// by Snell's law as angles (θt = asin(n1/n2 · sin θi)), in f64 and 2-D (z, y): an independent
+/// prediction. The medium at distance r from the centre is that of the smallest circle
+/// containing r, vacuum (1) outside all.
+fn predicted_exit(b: f64, balls: &[(f64, f64)]) -> (f64, f64) {
+    let index_at = |r: f64| {
+        balls
+            .iter()
+            .filter(|(radius, _)| r < *radius)
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .map_or(1.0, |&(_, ior)| ior)
+    };
+    let (mut pz, mut py) = (10.0f64, b);
+    let (mut dz, mut dy) = (-1.0f64, 0.0f64);
+    loop {
+        // The nearest circle ahead: |p + t d|² = R², t > 0.
+        let pd = pz * dz + py * dy;
+        let pp = pz * pz + py * py;
+        let next = balls
+            .iter()
+            .filter_map(|&(radius, _)| {
+                let disc = pd * pd - (pp - radius * radius);
+                if disc < 0.0 {
+                    return None;
+                }
+                [-pd - disc.sqrt(), -pd + disc.sqrt()]
+                    .into_iter()
+                    .find(|&t| t > 1e-9)
+                    .map(|t| (t, radius))
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0));
+        let Some((t, radius)) = next else {
+            return (dz, dy);
+        };
+        pz += t * dz;
+        py += t * dy;
+        // Outward normal; entering when the ray goes against it.
+        let (nz, ny) = (pz / radius, py / radius);
+        let entering = dz * nz + dy * ny < 0.0;
+        let (n1, n2) = if entering {
+            (index_at(radius * 1.000001), index_at(radius * 0.999999))
+        } else {
+            (index_at(radius * 0.999999), index_at(radius * 1.000001))
+        };
+        // Angles from the normal on the far side, signed in the (z, y) plane.
+        let (fz, fy) = if entering { (-nz, -ny) } else { (nz, ny) };
+        let theta_i = (fz * dy - fy * dz).atan2(fz * dz + fy * dy);
+        let theta_t = (n1 / n2 * theta_i.sin()).asin();
+        let (s, c) = theta_t.sin_cos();
+        dz = c * fz - s * fy;
+        dy = s * fz + c * fy;
+        pz += 1e-9 * dz;
+        py += 1e-9 * dy;
+    }
+}
+
+/// The direction's y component the tracer's colour reports for the ray along −z at height `b`.
+fn traced_exit_y(scene: &Scene, b: f32) -> f32 {
+    // Started near the balls, so that the scaled offset (2⁻¹⁵ of the coordinates' size) is
+    // small against the tolerance: from z = 10 it moves each origin by 3·10⁻⁴, and the exit
+    // direction by about as much.
+    let ray = Ray::camera(Vec3::new(0.0, b, 1.5), -Vec3::Z);
+    let mut stats = RayStats::default();
+    let colour = Snell::default().trace(scene, &ray, &mut stats);
+    assert_eq!(stats.self_hits + stats.total_internal_reflections, 0);
+    2.0 * colour.x - 1.0
+}
+
+/// A glass ball (1.52) inside a water ball (1.333), and an air bubble (1.0) in water: a ray
+/// through the centre goes straight, and off-centre rays leave in the direction Snell's law
+/// predicts with n1 and n2 taken from the media the ray is in (water between the two
+/// surfaces, not vacuum). Swapping in wrong indices changes the exit direction by far more
+/// than the tolerance.
+#[test]
+fn nested_media_give_the_right_n1_and_n2_at_every_surface() {
+    for balls in [[(1.0, 1.333), (0.5, 1.52)], [(1.0, 1.333), (0.5, 1.0)]] {
+        let scene = concentric(&balls);
+        assert_eq!(
+            traced_exit_y(&scene, 0.0),
+            0.0,
+            "{balls:?}: straight through"
+        );
+        for b in [0.1, 0.25, 0.35] {
+            let (_, expected_y) = predicted_exit(b, &balls);
+            let traced = traced_exit_y(&scene, b as f32);
+            assert!(
+                (traced as f64 - expected_y).abs() < 1e-4,
+                "{balls:?}, b = {b}: traced {traced}, Snell's law {expected_y}"
+            );
+        }
+    }
+    // The tolerance tells the right indices from wrong ones: a ray that forgot the water
+    // when it entered the inner ball (glass met from vacuum, 1 → 1.52 and back) leaves
+    // elsewhere.
+    let (_, right) = predicted_exit(0.25, &[(1.0, 1.333), (0.5, 1.52)]);
+    let (_, from_vacuum) = predicted_exit(0.25, &[(1.0, 1.333), (0.5, 1.52 / 1.333)]);
+    assert!((right - from_vacuum).abs() > 1e-3, "{right} {from_vacuum}");
+}
+
+/// A camera inside a solid dielectric starts in it: `Scene::media_at`, and the render, where
+/// rays leaving the denser medium beyond the critical angle end black (lesson 04 reflects
+/// them), which a camera wrongly started in vacuum would never show.
+#[test]
+fn a_camera_inside_a_dielectric_starts_in_that_medium() {
+    // Under a water surface at y = 1, looking up at 45°: the view spans 25° to 65° from the
+    // vertical, across the critical angle of water (48.6°).
+    let pool = Scene::from_toml(
+        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 1, -1]\nvfov = 40\n\
+         [[plane]]\npoint = [0, 1, 0]\nnormal = [0, 1, 0]\nmaterial = \"water\"\n\
+         [materials.water]\nkind = \"dielectric\"\nior = \"water\"\n",
+        "pool.toml",
+    )
+    .unwrap();
+    let media = pool.media_at(pool.camera.position);
+    assert_eq!(media.ior(), 1.333);
+    assert!(media.is_inside(ObjectId::Plane(0)));
+    assert_eq!(pool.media_at(Vec3::new(0.0, 2.0, 0.0)), Media::VACUUM);
+
+    // Inside a glass ball of radius 2, off its centre, looking along it.
+    let ball = Scene::from_toml(
+        "[camera]\nposition = [0, 0, 1.5]\nlook_at = [1, 0, 1.5]\nvfov = 60\n\
+         [[sphere]]\ncenter = [0, 0, 0]\nradius = 2\nmaterial = \"glass\"\n\
+         [materials.glass]\nkind = \"dielectric\"\nior = \"glass\"\n",
+        "ball.toml",
+    )
+    .unwrap();
+    let media = ball.media_at(ball.camera.position);
+    assert_eq!(media.ior(), 1.52);
+    assert!(media.is_inside(ObjectId::Sphere(0)));
+    assert_eq!(ball.media_at(Vec3::new(0.0, 0.0, 2.5)), Media::VACUUM);
+
+    for scene in [pool, ball] {
+        let frame = render(&Snell::default(), &scene);
+        let black = frame.pixels.iter().filter(|p| **p == Vec3::ZERO).count();
+        assert!(
+            frame.stats.total_internal_reflections > 1000,
+            "{:?}",
+            frame.stats
+        );
+        assert_eq!(black as u64, frame.stats.total_internal_reflections);
+        assert!(black < frame.pixels.len() * 9 / 10, "the sky shows too");
+    }
+}
+
+fn snapshot(name: &str, lesson: &Snell, scene: &Scene) {
+    let frame = render(lesson, scene);
+    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+}
+
+#[test]
+fn snapshot_lesson03_snell() {
+    snapshot("lesson03_snell", &Snell::default(), &default_scene_loaded());
+}
+
+#[test]
+fn snapshot_lesson03_snell_thin_walled() {
+    let lesson = Snell {
+        thin_walled: true,
+        ..Snell::default()
+    };
+    snapshot(
+        "lesson03_snell_thin_walled",
+        &lesson,
+        &default_scene_loaded(),
+    );
+}
+
+#[test]
+fn snapshot_lesson03_snell_refraction_offset_incident() {
+    let lesson = Snell {
+        refraction_offset: RefractionOffset::Incident,
+        ..Snell::default()
+    };
+    snapshot(
+        "lesson03_snell_offset_incident",
+        &lesson,
+        &default_scene_loaded(),
+    );
+}
+
+#[test]
+fn snapshot_lesson03_indices() {
+    let path = common::lesson::scenes_dir().join("lesson03_indices.toml");
+    let scene = common::cli::load_scene(&path).unwrap();
+    snapshot("lesson03_indices", &Snell::default(), &scene);
+}
+
+/// A bad `--ior` is a usage error (exit code 2) that says what is expected.
+#[test]
+fn a_bad_ior_flag_exits_2_and_lists_the_known_names() {
+    for bad in ["glas", "0", "-1.5", "nan", "11", ""] {
+        let flag = format!("--ior={bad}");
+        let err = common::cli::parse::<Snell, _, _>(["lesson03_snell", &flag]).unwrap_err();
+        assert_eq!(err.exit_code(), 2, "{bad:?}");
+        let text = err.to_string();
+        assert!(text.contains("--ior"), "{bad:?}: {text}");
+        assert!(
+            text.contains("vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond"),
+            "{bad:?}: {text}"
+        );
+    }
+    let good = common::cli::parse::<Snell, _, _>(["lesson03_snell", "--ior", "diamond"]).unwrap();
+    assert_eq!(good.lesson.ior, Some(2.42));
+}
