@@ -599,3 +599,142 @@ fn a_scene_path_that_is_not_utf8_works_and_is_named_in_errors() {
     assert!(err.to_string().contains("sc\u{fffd}ne.toml:13:"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `GOOD` with its mirror turned into a dielectric whose table body is `fields`.
+fn with_dielectric(fields: &str) -> String {
+    with(
+        "kind      = \"mirror\"\ntint      = [1.0, 1.0, 1.0]\nintensity = 0.9",
+        &format!("kind = \"dielectric\"\n{fields}"),
+    )
+}
+
+/// The line of `GOOD` that its `[materials.chrome]` body starts on (`kind`).
+const CHROME_BODY_LINE: usize = 22;
+
+/// `source` written to a file and loaded as a lesson loads it: the error names the file, the
+/// line and column and `words`, and is bad input (exit code 2).
+#[track_caller]
+fn rejected_on_load(test: &str, source: &str, line: usize, words: &[&str]) {
+    let dir = scratch(test);
+    let path = dir.join("glass.toml");
+    std::fs::write(&path, source).unwrap();
+    let err = common::cli::load_scene(&path).unwrap_err();
+    assert_eq!(common::cli::exit_code(&err), 2);
+    let text = format!("{err:#}");
+    let location = format!("glass.toml:{line}:");
+    assert!(text.contains(&location), "{location} missing from:\n{text}");
+    let column = text.split(&location).nth(1).unwrap();
+    assert!(
+        column.split(':').next().unwrap().parse::<u32>().is_ok(),
+        "no column in:\n{text}"
+    );
+    for word in words {
+        assert!(text.contains(word), "{word:?} missing from:\n{text}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_dielectric_with_a_name_or_a_number_is_good() {
+    for (ior, expected) in [("\"water\"", 1.333), ("1.5", 1.5), ("2", 2.0)] {
+        let scene = Scene::from_toml(&with_dielectric(&format!("ior = {ior}")), "g.toml").unwrap();
+        let common::material::Material::Dielectric(glass) = &scene.materials[0] else {
+            panic!("not a dielectric");
+        };
+        assert_eq!(glass.ior, expected);
+        assert!(!glass.thin_walled, "solid unless told");
+    }
+}
+
+#[test]
+fn ior_out_of_range_or_nan_is_refused() {
+    let names = "vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond";
+    for (value, test) in [
+        ("0", "ior-zero"),
+        ("-1.5", "ior-negative"),
+        ("nan", "ior-nan"),
+        ("10.5", "ior-large"),
+    ] {
+        let source = with_dielectric(&format!("ior = {value}"));
+        rejects(
+            &source,
+            CHROME_BODY_LINE + 1,
+            &["materials.chrome: ior", "(0, 10]", names],
+        );
+        rejected_on_load(
+            test,
+            &source,
+            CHROME_BODY_LINE + 1,
+            &["materials.chrome: ior"],
+        );
+    }
+}
+
+#[test]
+fn an_unknown_ior_name_lists_the_known_ones() {
+    let source = with_dielectric("ior = \"glas\"");
+    rejects(
+        &source,
+        CHROME_BODY_LINE + 1,
+        &[
+            "materials.chrome: ior",
+            "\"glas\"",
+            "vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond",
+        ],
+    );
+    rejected_on_load("ior-name", &source, CHROME_BODY_LINE + 1, &["glas"]);
+}
+
+#[test]
+fn an_ior_of_the_wrong_type_is_refused() {
+    for (value, test) in [("true", "ior-bool"), ("[1.5]", "ior-array")] {
+        let source = with_dielectric(&format!("ior = {value}"));
+        rejects(
+            &source,
+            CHROME_BODY_LINE + 1,
+            &["ior", "a number or the name of a medium"],
+        );
+        rejected_on_load(test, &source, CHROME_BODY_LINE + 1, &["ior"]);
+    }
+}
+
+#[test]
+fn thin_walled_must_be_a_bool() {
+    let source = with_dielectric("ior = 1.5\nthin_walled = \"yes\"");
+    rejects(&source, CHROME_BODY_LINE + 2, &["thin_walled", "bool"]);
+    rejected_on_load(
+        "thin-walled",
+        &source,
+        CHROME_BODY_LINE + 2,
+        &["thin_walled"],
+    );
+}
+
+#[test]
+fn a_dielectric_needs_an_ior() {
+    let source = with_dielectric("thin_walled = true");
+    rejects(
+        &source,
+        CHROME_BODY_LINE,
+        &["materials.chrome", "a dielectric material needs `ior`"],
+    );
+    rejected_on_load("ior-missing", &source, CHROME_BODY_LINE, &["needs `ior`"]);
+}
+
+#[test]
+fn ior_on_a_diffuse_material_is_refused() {
+    let source = with(
+        "checker = { color = [0.2, 0.2, 0.2], size = 1.0 }",
+        "checker = { color = [0.2, 0.2, 0.2], size = 1.0 }\nior = 1.5",
+    );
+    let line = GOOD.lines().count() + 1;
+    rejects(
+        &source,
+        line,
+        &[
+            "materials.floor",
+            "`ior` is not a field of kind \"diffuse\"",
+        ],
+    );
+    rejected_on_load("ior-diffuse", &source, line, &["`ior`"]);
+}
