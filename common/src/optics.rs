@@ -77,7 +77,7 @@ pub const REFRACTIVE_INDICES: [(&str, f32); 9] = [
     ("diamond", 2.42),
 ];
 
-/// The smallest and largest refractive index accepted: greater than 0, at most 10.
+/// The largest refractive index accepted (the smallest is anything greater than 0).
 pub const MAX_IOR: f64 = 10.0;
 
 /// The index of refraction called `name` in [`REFRACTIVE_INDICES`].
