@@ -189,6 +189,67 @@ impl Scene {
         blocked_by_self || blocked_by_other
     }
 
+    /// Casts a shadow ray that transparent surfaces let through, without bending it: the
+    /// fraction of a light's radiance that arrives along `ray` from `distance` away, per
+    /// channel. Every surface the ray crosses with `0 < t < distance` multiplies it by
+    /// `weight(material, cos)`, where `cos = |dir · normal|` there (a sphere crossed through
+    /// counts twice, at its near and far side, at the same angle); `weight` returns `None` for
+    /// an opaque surface, which blocks the light (the result is then zero, as
+    /// [`Scene::occluded`] would say). With nothing in the way the result is `Vec3::ONE`.
+    ///
+    /// This is the Whitted shortcut for shadows behind glass: the ray to the light goes on
+    /// straight, where the refracted light would have been bent (and focused) elsewhere.
+    /// Self-intersections are counted as in [`Scene::occluded`]: when the only opaque surface
+    /// in the way is the one the ray leaves.
+    pub fn transmittance(
+        &self,
+        ray: &Ray,
+        distance: f32,
+        stats: &mut RayStats,
+        weight: impl Fn(&Material, f32) -> Option<Vec3>,
+    ) -> Vec3 {
+        stats.count(ray);
+        let mut through = Vec3::ONE;
+        let mut blocked_by_other = false;
+        let mut blocked_by_self = false;
+        let mut cross = |object: ObjectId, t: f32, normal: Vec3, material: MaterialId| match weight(
+            self.material(material),
+            ray.dir.dot(normal).abs(),
+        ) {
+            Some(factor) => through *= factor,
+            None if self.is_self_hit(ray, object, t) => blocked_by_self = true,
+            None => blocked_by_other = true,
+        };
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            let roots = match self.sphere_intersection {
+                SphereIntersection::Textbook => sphere.roots_textbook(ray),
+                SphereIntersection::Stable => sphere.roots_stable(ray),
+            };
+            let Some((near, far)) = roots else {
+                continue;
+            };
+            for t in [near, far] {
+                if t > 0.0 && t < distance {
+                    let normal = sphere.normal_at(ray.at(t));
+                    cross(ObjectId::Sphere(i as u32), t, normal, sphere.material);
+                }
+            }
+        }
+        for (i, plane) in self.planes.iter().enumerate() {
+            if let Some(t) = plane.intersect(ray, 0.0, distance) {
+                cross(ObjectId::Plane(i as u32), t, plane.normal, plane.material);
+            }
+        }
+        if blocked_by_self && !blocked_by_other {
+            stats.self_hits += 1;
+        }
+        if blocked_by_self || blocked_by_other {
+            Vec3::ZERO
+        } else {
+            through
+        }
+    }
+
     /// True when a hit of `object` at `t` is `ray` finding again, by rounding error, the surface it leaves.
     ///
     /// Exact for the shapes the workbook has, whatever the distance of the hit:
@@ -360,6 +421,75 @@ mod tests {
         // Entering off-centre: the far side of the chord is still legitimate.
         let slanted = leaving(SPHERE, Vec3::Y, Vec3::new(0.6, -0.8, 0.0));
         assert!(!scene.is_self_hit(&slanted, SPHERE, 1.6));
+    }
+
+    /// A glass ball at the origin, a matte ball behind it along -Z, and a glass floor below.
+    fn glass_scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 5.0]
+            look_at  = [0.0, 0.0, 0.0]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [0.0, 0.0, 0.0]
+            radius   = 1.0
+            material = "glass"
+            [[sphere]]
+            center   = [0.0, 0.0, -4.0]
+            radius   = 1.0
+            material = "matte"
+            [[plane]]
+            point    = [0.0, -2.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "glass"
+            [materials.glass]
+            kind = "dielectric"
+            ior  = 1.5
+            [materials.matte]
+            kind  = "diffuse"
+            color = [0.5, 0.5, 0.5]
+        "#;
+        Scene::from_toml(source, "transmittance.toml").unwrap()
+    }
+
+    /// Glass passes `0.9 × cos` at each crossing, anything else blocks.
+    fn glass_passes(material: &Material, cos: f32) -> Option<Vec3> {
+        match material {
+            Material::Dielectric(_) => Some(Vec3::splat(0.9 * cos)),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn transmittance_multiplies_each_crossing_and_stops_at_opaque_surfaces() {
+        let scene = glass_scene();
+        let mut stats = RayStats::default();
+        let from = |origin: Vec3, dir: Vec3| leaving(FLOOR, origin, dir);
+        // Head-on through the ball: two crossings at cos 1.
+        let through = from(Vec3::new(0.0, 0.0, 3.0), -Vec3::Z);
+        let t = scene.transmittance(&through, 4.5, &mut stats, glass_passes);
+        assert!((t - Vec3::splat(0.81)).abs().max_element() < 1e-6, "{t}");
+        // Only the near side lies before the light: one crossing.
+        let t = scene.transmittance(&through, 3.0, &mut stats, glass_passes);
+        assert!((t - Vec3::splat(0.9)).abs().max_element() < 1e-6, "{t}");
+        // On to the matte ball behind: blocked.
+        assert_eq!(
+            scene.transmittance(&through, 100.0, &mut stats, glass_passes),
+            Vec3::ZERO
+        );
+        // Through the glass floor at 60° from its normal: cos 0.5.
+        let slanted = Vec3::new(3.0f32.sqrt(), -1.0, 0.0).normalize();
+        let down = from(Vec3::new(5.0, 0.0, 0.0), slanted);
+        let t = scene.transmittance(&down, 10.0, &mut stats, glass_passes);
+        assert!((t - Vec3::splat(0.45)).abs().max_element() < 1e-6, "{t}");
+        // Nothing in the way.
+        let up = from(Vec3::new(5.0, 0.0, 0.0), Vec3::Y);
+        assert_eq!(
+            scene.transmittance(&up, 10.0, &mut stats, glass_passes),
+            Vec3::ONE
+        );
+        assert_eq!(stats.shadow, 5);
+        assert_eq!(stats.self_hits, 0);
     }
 
     fn offset_scene() -> Scene {
