@@ -1,0 +1,25 @@
+//! Writes the workbook's sky environment map (see `lesson05_fresnel::sky_radiance`):
+//!
+//! ```text
+//! cargo run --release -p lesson05_fresnel --example make_envmap -- scenes/envmaps/sky.hdr
+//! ```
+//!
+//! The extension picks the format: `.exr` or `.hdr` (linear), `.png` (sRGB, clipped at 1).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let mut args = std::env::args_os().skip(1);
+    let (Some(path), None) = (args.next(), args.next()) else {
+        eprintln!("usage: make_envmap PATH.exr|PATH.hdr|PATH.png");
+        return ExitCode::from(2);
+    };
+    match lesson05_fresnel::make_envmap(&PathBuf::from(path)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(common::cli::exit_code(&err))
+        }
+    }
+}

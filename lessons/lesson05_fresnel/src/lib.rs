@@ -1,0 +1,366 @@
+//! Lesson 05: Fresnel, how much of the light a glass surface reflects and how much it lets
+//! through.
+//!
+//! Lessons 03 and 04 sent every ray that met glass on through it (or, beyond the critical
+//! angle, back). A real surface between two media does both: it reflects the fraction `R` and
+//! transmits `T = 1 − R`, and `R` grows from `R0 = ((n1 − n2)/(n1 + n2))²` head-on (4 % for
+//! glass) to 1 at grazing incidence: the Fresnel rim. Here both rays are traced and weighted by
+//! `R` and `T`; under total internal reflection `R = 1` and only the reflected ray is traced.
+//! Thin-walled objects reflect `R'` and let `T' = 1 − R'` through, from the bounces inside the
+//! wall summed per polarisation (`common::optics::thin_wall_fresnel`).
+//!
+//! `--fresnel` picks the formula: `exact` (Rs and Rp, averaged), `schlick` (the usual
+//! approximation, done right: the cosine on the less dense side), or `schlick-naive` (the
+//! incident cosine always, which is too dark just inside the critical angle, leaving glass).
+//! `--glass-shadows transmit` lets shadow rays through glass, weighted by `T` at each crossing.
+//! `--table` and `--chart` print and draw the formulas instead of rendering.
+
+mod charts;
+mod envmap;
+mod table;
+
+use std::borrow::Cow;
+
+use common::Vec3;
+use common::geometry::Hit;
+use common::lesson::{Lesson, RunContext, not_taught_yet};
+use common::material::{Dielectric, Diffuse, Material};
+use common::optics::{
+    critical_angle, fresnel, parse_ior, reflect, refract, schlick, schlick_naive,
+    thin_wall_fresnel, thin_wall_reflectance,
+};
+use common::ray::{Ray, RayKind, offset_scaled};
+use common::scene::Scene;
+use common::stats::RayStats;
+use common::switch::{Cycle, Flip, Indices, Toggle};
+
+/// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
+/// about choosing this; here it only keeps two facing mirrors from recursing forever.
+pub const MAX_DEPTH: u32 = 8;
+
+pub use charts::{Cost, charts, measure_costs, render_costs, run_charts};
+pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance};
+pub use table::{TableRow, parse_step, run_table, table, write_table};
+
+/// Which formula gives the reflectance `R` of a glass surface.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FresnelModel {
+    /// `R = (Rs + Rp)/2` from Fresnel's equations.
+    Exact,
+    /// Schlick's `R0 + (1 − R0)(1 − cos θ)⁵` with the cosine on the less dense side: within
+    /// 0.04 of exact entering glass, within 0.04 leaving it.
+    Schlick,
+    /// Schlick's formula with the incident cosine always: too dark leaving a dense medium,
+    /// off by up to 0.9 just inside the critical angle.
+    SchlickNaive,
+}
+
+/// What a shadow ray does when it meets glass.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GlassShadows {
+    /// Glass blocks it, as lessons 03 and 04 do: glass casts a shadow as black as a stone's.
+    Opaque,
+    /// It goes on straight through, weighted by `T` at each crossing: the shadow of glass is
+    /// only as dark as its reflections, but the light it would have bent and focused (the
+    /// bright caustic under a glass ball) is missing, and the shadow falls where a straight
+    /// line puts it.
+    Transmit,
+}
+
+/// Where a refracted ray starts.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefractionOffset {
+    /// Off the surface on the far side, along the inverted normal: right.
+    Inverted,
+    /// Off the surface on the side the ray came from, as for a reflected ray: the refracted
+    /// ray starts outside and finds the surface it is crossing again.
+    Incident,
+    /// Exactly at the hit point, as in lesson 01: rounding puts it on either side.
+    None,
+}
+
+common::switches! {
+    /// The switches of lesson 05.
+    #[derive(clap::Args, Clone, Debug)]
+    pub struct Switches {
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+        /// were reflected in it
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub reflections: Toggle => key(R, Flip),
+        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
+        /// [default: each material's own]
+        #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
+        pub ior: Option<f32> => key(N, Indices),
+        /// Model every dielectric as thin-walled: a hollow shell that lets light through
+        /// without bending it
+        #[arg(long)]
+        pub thin_walled: bool => key(T, Flip),
+        /// Where a refracted ray starts
+        #[arg(long, value_enum, default_value_t = RefractionOffset::Inverted)]
+        pub refraction_offset: RefractionOffset => key(O, Cycle),
+        /// Reflect a ray that cannot refract back into its medium; `off` ends it in black,
+        /// as lesson 03 does
+        #[arg(long, value_enum, default_value_t = Toggle::On)]
+        pub tir: Toggle => key(I, Flip),
+        /// How the reflectance of glass is computed
+        #[arg(long, value_enum, default_value_t = FresnelModel::Exact)]
+        pub fresnel: FresnelModel => key(F, Cycle),
+        /// What a shadow ray does at glass: stop, or go on straight weighted by T
+        #[arg(long, value_enum, default_value_t = GlassShadows::Opaque)]
+        pub glass_shadows: GlassShadows => key(G, Cycle),
+        /// Instead of rendering, print R against the angle as CSV for a medium of index
+        /// --ior (default: glass, 1.52) entered from vacuum
+        #[arg(long)]
+        pub table: bool,
+        /// With --table: leaving the medium into vacuum instead of entering it
+        #[arg(long, requires = "table")]
+        pub from_inside: bool,
+        /// With --table: degrees between rows, in (0, 90]
+        #[arg(long, default_value_t = 1.0, requires = "table", value_parser = parse_step)]
+        pub step: f64,
+        /// Instead of rendering, draw the Fresnel charts (curves, errors, cost against
+        /// accuracy) into the folder --out names, or out/
+        #[arg(long)]
+        pub chart: bool,
+    }
+}
+
+/// The index `--table` uses when `--ior` is not given: crown glass.
+pub const TABLE_IOR: f32 = 1.52;
+
+impl Lesson for Switches {
+    const NAME: &'static str = "lesson05_fresnel";
+    const TITLE: &'static str =
+        "Lesson 05: Fresnel, glass reflects R and transmits T = 1 - R, R growing to 1 at grazing";
+    const SCENE_FILE: &'static str = "lesson05_fresnel.toml";
+
+    fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
+        if self.ior.is_none() && !self.thin_walled {
+            return Cow::Borrowed(scene);
+        }
+        let mut scene = scene.clone();
+        for material in &mut scene.materials {
+            if let Material::Dielectric(glass) = material {
+                glass.ior = self.ior.unwrap_or(glass.ior);
+                glass.thin_walled |= self.thin_walled;
+            }
+        }
+        Cow::Owned(scene)
+    }
+
+    /// Lists the critical angle of every pair of media in the scene, denser first.
+    fn introduce(&self, scene: &Scene) {
+        for line in critical_angles(scene) {
+            eprintln!("{}: {line}", Self::NAME);
+        }
+    }
+
+    fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
+            return scene.background.radiance(ray.dir);
+        };
+        match scene.material(hit.material) {
+            Material::Diffuse(diffuse) => self.shade_diffuse(scene, ray, &hit, diffuse, stats),
+            Material::Mirror(mirror) => {
+                if !self.reflections.is_on() {
+                    return mirror.reflectance();
+                }
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                let direction = reflect(ray.dir, hit.normal);
+                let origin = self.offset_origin(ray, &hit, direction);
+                let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+                mirror.reflectance() * self.trace(scene, &reflected, stats)
+            }
+            Material::Dielectric(glass) => {
+                if ray.depth >= MAX_DEPTH {
+                    return Vec3::ZERO;
+                }
+                self.shade_dielectric(scene, ray, &hit, glass, stats)
+            }
+            untaught => not_taught_yet::<Self>(untaught),
+        }
+    }
+
+    fn run_instead(&self, context: &RunContext<'_>) -> Option<anyhow::Result<()>> {
+        if self.table {
+            return Some(run_table(self));
+        }
+        self.chart.then(|| run_charts(self, context))
+    }
+}
+
+impl Switches {
+    /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
+    /// on the side it travels into.
+    fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
+        offset_scaled(hit.point, hit.normal, direction, ray.origin)
+    }
+
+    /// Where a refracted ray leaving `hit` in `direction` starts, by `--refraction-offset`.
+    fn refraction_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
+        match self.refraction_offset {
+            // The far side: the side `direction` travels into, against the facing normal.
+            RefractionOffset::Inverted => self.offset_origin(ray, hit, direction),
+            RefractionOffset::Incident => self.offset_origin(ray, hit, -ray.dir),
+            RefractionOffset::None => hit.point,
+        }
+    }
+
+    /// The reflectance of a surface from index `n1` into `n2` at `cos_i`, by `--fresnel`.
+    pub fn reflectance(&self, cos_i: f32, n1: f32, n2: f32) -> f32 {
+        match self.fresnel {
+            FresnelModel::Exact => fresnel(cos_i, n1, n2).reflectance(),
+            FresnelModel::Schlick => schlick(cos_i, n1, n2),
+            FresnelModel::SchlickNaive => schlick_naive(cos_i, n1, n2),
+        }
+    }
+
+    /// The reflectance `R'` of a thin wall of index `n_wall` in a medium of index
+    /// `n_outside`: exactly, per polarisation; the Schlick forms have no polarisations, so
+    /// theirs is `2R/(1+R)` of their `R`.
+    pub fn thin_wall_reflectance(&self, cos_i: f32, n_outside: f32, n_wall: f32) -> f32 {
+        match self.fresnel {
+            FresnelModel::Exact => thin_wall_fresnel(cos_i, n_outside, n_wall),
+            _ => thin_wall_reflectance(self.reflectance(cos_i, n_outside, n_wall)),
+        }
+    }
+
+    /// A transparent surface: it reflects the fraction `R` of the light and lets `T = 1 − R`
+    /// through, bent by Snell's law (or straight, through a thin wall); both rays are traced.
+    /// The tint multiplies the light that crosses, not the light reflected.
+    fn shade_dielectric(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        glass: &Dielectric,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        let cos_i = -ray.dir.dot(hit.facing_normal(ray.dir));
+        let n1 = ray.media.ior();
+        if glass.thin_walled {
+            // Two interfaces an infinitesimal distance apart bend the ray and bend it back:
+            // it goes on in its own direction, in the medium it was in.
+            let r = self.thin_wall_reflectance(cos_i, n1, glass.ior);
+            let origin = self.refraction_origin(ray, hit, ray.dir);
+            let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
+            let transmitted = (1.0 - r) * glass.tint * self.trace(scene, &through, stats);
+            return transmitted + r * self.trace_reflection(scene, ray, hit, stats);
+        }
+        // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
+        let media = ray.media.crossing(hit.object, glass.ior);
+        let n2 = media.ior();
+        let Some(direction) = refract(ray.dir, hit.normal, n1 / n2) else {
+            // Beyond the critical angle no refracted ray exists: all the light is reflected
+            // (R = 1), back into the medium the ray is in.
+            stats.total_internal_reflections += 1;
+            if !self.tir.is_on() {
+                return Vec3::ZERO;
+            }
+            return self.trace_reflection(scene, ray, hit, stats);
+        };
+        let r = self.reflectance(cos_i, n1, n2);
+        let origin = self.refraction_origin(ray, hit, direction);
+        let refracted = ray
+            .spawn(RayKind::Refraction, origin, direction, hit.object)
+            .into_media(media);
+        let transmitted = (1.0 - r) * glass.tint * self.trace(scene, &refracted, stats);
+        transmitted + r * self.trace_reflection(scene, ray, hit, stats)
+    }
+
+    /// The radiance along the mirror reflection of `ray` at `hit`, which stays in the medium
+    /// the ray is in.
+    fn trace_reflection(&self, scene: &Scene, ray: &Ray, hit: &Hit, stats: &mut RayStats) -> Vec3 {
+        let direction = reflect(ray.dir, hit.normal);
+        let origin = self.offset_origin(ray, hit, direction);
+        let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
+        self.trace(scene, &reflected, stats)
+    }
+
+    /// What a shadow ray keeps of a light's radiance crossing a surface of `material` at
+    /// `cos` (`--glass-shadows transmit`): `T` of a solid dielectric (taken from vacuum into
+    /// it, at both its sides: the straight ray meets both at the same angle), `T'` of a thin
+    /// wall, times the tint; `None` for opaque surfaces.
+    fn shadow_weight(&self, material: &Material, cos: f32) -> Option<Vec3> {
+        let Material::Dielectric(glass) = material else {
+            return None;
+        };
+        let r = if glass.thin_walled {
+            self.thin_wall_reflectance(cos, 1.0, glass.ior)
+        } else {
+            self.reflectance(cos, 1.0, glass.ior)
+        };
+        Some((1.0 - r) * glass.tint)
+    }
+
+    /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
+    fn shade_diffuse(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        hit: &Hit,
+        diffuse: &Diffuse,
+        stats: &mut RayStats,
+    ) -> Vec3 {
+        let albedo = diffuse.albedo(hit.local);
+        let normal = hit.facing_normal(ray.dir);
+        let mut radiance = albedo * scene.ambient;
+        for light in &scene.lights {
+            let Some((to_light, distance)) = light.direction_from(hit.point) else {
+                continue; // the point is at the light: no direction to it
+            };
+            let cosine = normal.dot(to_light);
+            if cosine <= 0.0 {
+                continue;
+            }
+            let origin = self.offset_origin(ray, hit, to_light);
+            let shadow = ray.spawn(RayKind::Shadow, origin, to_light, hit.object);
+            let visible = match self.glass_shadows {
+                GlassShadows::Opaque => {
+                    if scene.occluded(&shadow, distance, stats) {
+                        Vec3::ZERO
+                    } else {
+                        Vec3::ONE
+                    }
+                }
+                GlassShadows::Transmit => {
+                    scene.transmittance(&shadow, distance, stats, |material, cos| {
+                        self.shadow_weight(material, cos)
+                    })
+                }
+            };
+            radiance += albedo * light.intensity * cosine * visible;
+        }
+        radiance
+    }
+}
+
+/// "water (1.333) -> vacuum (1): critical angle 48.6°" for every pair of distinct indices among
+/// the scene's solid dielectrics and vacuum, denser first (the other way round has none).
+pub fn critical_angles(scene: &Scene) -> Vec<String> {
+    let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
+    for (name, material) in scene.material_names.iter().zip(&scene.materials) {
+        if let Material::Dielectric(glass) = material
+            && !glass.thin_walled
+            && !media.iter().any(|(_, ior)| *ior == glass.ior)
+        {
+            media.push((name.clone(), glass.ior));
+        }
+    }
+    media.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut lines = Vec::new();
+    for (i, (dense, n1)) in media.iter().enumerate() {
+        for (thin, n2) in &media[i + 1..] {
+            if let Some(angle) = critical_angle(*n1, *n2) {
+                lines.push(format!(
+                    "{dense} ({n1}) -> {thin} ({n2}): critical angle {:.1} degrees",
+                    angle.to_degrees()
+                ));
+            }
+        }
+    }
+    lines
+}
