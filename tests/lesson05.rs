@@ -1,1 +1,396 @@
-//! Lesson 05
+//! Lesson 05, Fresnel: what the lesson teaches, measured on its renders and its tracer, its
+//! `--table`, and its snapshots.
+//!
+//! The concept tests use a trick: a dielectric with a black tint lets nothing through, so in
+//! front of a constant white background a pixel's radiance *is* the reflectance `R` the
+//! tracer applied at that angle.
+
+use common::Vec3;
+use common::cli::parse;
+use common::image_io::to_rgb8;
+use common::lesson::{Lesson, default_scene, render_lesson};
+use common::ray::Ray;
+use common::render::{RenderSettings, Renderer};
+use common::scene::Scene;
+use common::snapshot::{DEFAULT_TOLERANCE, check};
+use common::stats::RayStats;
+use lesson04_tir::Switches as Tir;
+use lesson05_fresnel::{FresnelModel, GlassShadows, Switches as Fresnel, table, write_table};
+
+const SMALL: RenderSettings = RenderSettings {
+    width: 160,
+    height: 90,
+    spp: 1,
+};
+
+/// A glass ball (1.5) of radius 1 at the origin that transmits nothing, seen from 10 away in
+/// front of a constant white background.
+const BLACK_GLASS_BALL: &str = r#"
+    [camera]
+    position = [0.0, 0.0, 10.0]
+    look_at  = [0.0, 0.0, 0.0]
+    vfov     = 14.0
+    [background]
+    kind  = "constant"
+    color = [1.0, 1.0, 1.0]
+    [[sphere]]
+    center   = [0.0, 0.0, 0.0]
+    radius   = 1.0
+    material = "glass"
+    [materials.glass]
+    kind = "dielectric"
+    ior  = 1.5
+    tint = [0.0, 0.0, 0.0]
+"#;
+
+/// Under a water surface (1.333, a half-space below y = 0) that transmits nothing, in an
+/// endless pool in front of a constant white background.
+const BLACK_WATER_SURFACE: &str = r#"
+    [camera]
+    position = [0.0, -1.0, 0.0]
+    look_at  = [0.0, 0.0, 0.0]
+    up       = [0.0, 0.0, -1.0]
+    vfov     = 120.0
+    [background]
+    kind  = "constant"
+    color = [1.0, 1.0, 1.0]
+    [[plane]]
+    point    = [0.0, 0.0, 0.0]
+    normal   = [0.0, 1.0, 0.0]
+    material = "water"
+    [materials.water]
+    kind = "dielectric"
+    ior  = 1.333
+    tint = [0.0, 0.0, 0.0]
+"#;
+
+fn scene(source: &str) -> Scene {
+    Scene::from_toml(source, "lesson05 test").unwrap()
+}
+
+fn default_lesson_scene() -> Scene {
+    common::cli::load_scene(&default_scene::<Fresnel>()).unwrap()
+}
+
+fn with_model(fresnel: FresnelModel) -> Fresnel {
+    Fresnel {
+        fresnel,
+        ..Fresnel::default()
+    }
+}
+
+/// The radiance the lesson traces along `dir` from `origin` (a camera ray, in the media there).
+fn trace(lesson: &Fresnel, scene: &Scene, origin: Vec3, dir: Vec3) -> Vec3 {
+    let ray = Ray::camera(origin, dir.normalize()).into_media(scene.media_at(origin));
+    lesson.trace(scene, &ray, &mut RayStats::default())
+}
+
+/// Along the middle row of the black glass ball, from its centre to its edge, the pixels (the
+/// reflectance) climb from R0 = 4 % head-on to well over half at the rim, never falling.
+#[test]
+fn the_rim_brightens_towards_grazing_angles() {
+    let settings = RenderSettings {
+        width: 201,
+        height: 201,
+        spp: 1,
+    };
+    let frame = render_lesson(
+        &Fresnel::default(),
+        &scene(BLACK_GLASS_BALL),
+        settings,
+        &Renderer::new(None).unwrap(),
+    );
+    let row = 100 * 201;
+    let along: Vec<f32> = (100..201)
+        .map(|x| frame.pixels[row + x].x)
+        .take_while(|&r| r < 1.0)
+        .collect();
+    // The ball spans 1/(10 tan 7°) of the half-height: about 81 of the 100 pixels.
+    assert!((75..=85).contains(&along.len()), "{}", along.len());
+    assert!((along[0] - 0.04).abs() < 1e-3, "head-on: {}", along[0]);
+    for pair in along.windows(2) {
+        assert!(pair[1] >= pair[0] - 1e-6, "the rim darkens: {along:?}");
+    }
+    let half_way = along[along.len() / 2];
+    assert!(half_way < 0.06, "half way out (30°): {half_way}");
+    let rim = *along.last().unwrap();
+    assert!(rim > 0.5, "at the rim: {rim}");
+}
+
+/// From under water, looking up at angle θ from the vertical: exact Fresnel climbs to 1 at the
+/// critical angle (48.6°); the naive Schlick form, using the incident cosine, stays near
+/// R0 = 2 % right up to it, so just inside Snell's window it is far too dark a mirror.
+#[test]
+fn naive_schlick_is_wrong_just_below_the_critical_angle() {
+    let scene = scene(BLACK_WATER_SURFACE);
+    let origin = Vec3::new(0.0, -1.0, 0.0);
+    let at = |lesson: &Fresnel, degrees: f32| {
+        let theta = degrees.to_radians();
+        trace(
+            lesson,
+            &scene,
+            origin,
+            Vec3::new(theta.sin(), theta.cos(), 0.0),
+        )
+        .x
+    };
+    let exact = with_model(FresnelModel::Exact);
+    let naive = with_model(FresnelModel::SchlickNaive);
+    let right = with_model(FresnelModel::Schlick);
+    // By hand, at 48.5°: cos θi = 0.6626, sin θt = 1.333 sin θi = 0.9984, cos θt = 0.0571;
+    // Rs = 0.772, Rp = 0.630, R = 0.70. Naive: 0.0204 + 0.9796 (1 − 0.6626)⁵ = 0.025.
+    assert!(
+        (at(&exact, 48.5) - 0.70).abs() < 0.02,
+        "{}",
+        at(&exact, 48.5)
+    );
+    assert!(
+        (at(&naive, 48.5) - 0.025).abs() < 0.002,
+        "{}",
+        at(&naive, 48.5)
+    );
+    let (mut worst, mut worst_at) = (0.0f32, 0.0f32);
+    for tenth in 0..=485 {
+        let degrees = tenth as f32 / 10.0;
+        let gap = at(&exact, degrees) - at(&naive, degrees);
+        if gap > worst {
+            (worst, worst_at) = (gap, degrees);
+        }
+        if degrees < 30.0 {
+            assert!(gap.abs() < 0.01, "{degrees}°: off by {gap}");
+        }
+        // Leaving water Schlick done right is off by up to 0.059, at 48.2° (`--table`).
+        let off = (at(&right, degrees) - at(&exact, degrees)).abs();
+        assert!(off < 0.06, "{degrees}°: Schlick done right off by {off}");
+    }
+    assert!(worst > 0.65, "worst gap {worst} at {worst_at}°");
+    assert!(
+        worst_at >= 48.0,
+        "worst gap {worst} at {worst_at}°, not just inside 48.6°"
+    );
+    // Beyond the critical angle there is no refracted ray: every model reflects all.
+    for lesson in [&exact, &naive, &right] {
+        assert_eq!(at(lesson, 50.0), 1.0);
+    }
+}
+
+/// The floor point where the shadow of a sphere's centre falls, from the scene's one light.
+fn shadow_of(scene: &Scene, center: Vec3) -> Vec3 {
+    let light = scene.lights[0].position;
+    let t = light.y / (light.y - center.y);
+    light + t * (center - light)
+}
+
+/// `--glass-shadows transmit` lights the floor in the shadows of the glass, water and diamond
+/// balls, and changes nothing in the matte ball's shadow, the mirror's, or in the open.
+#[test]
+fn glass_shadows_change_the_shadows_of_glass_only() {
+    let scene = default_lesson_scene();
+    let opaque = Fresnel::default();
+    let transmit = Fresnel {
+        glass_shadows: GlassShadows::Transmit,
+        ..Fresnel::default()
+    };
+    // Straight down onto the floor, from just above it.
+    let floor_at = |lesson: &Fresnel, scene: &Scene, point: Vec3| {
+        trace(lesson, scene, point + Vec3::new(0.0, 0.01, 0.0), -Vec3::Y)
+    };
+    // The same floor by ambient light only: what a point in full shadow looks like.
+    let mut unlit = scene.clone();
+    unlit.lights.clear();
+    let [glass, water, diamond, mirror, clay] = [0, 1, 2, 3, 4].map(|i| scene.spheres[i].center);
+    for ball in [glass, water, diamond] {
+        let point = shadow_of(&scene, ball);
+        let dark = floor_at(&opaque, &scene, point);
+        let lit = floor_at(&transmit, &scene, point);
+        assert_eq!(dark, floor_at(&opaque, &unlit, point), "opaque: in shadow");
+        assert!(
+            lit.x > 2.0 * dark.x,
+            "shadow of the ball at {ball}: {dark} opaque, {lit} transmit"
+        );
+    }
+    for ball in [clay, mirror] {
+        let point = shadow_of(&scene, ball);
+        let dark = floor_at(&opaque, &scene, point);
+        assert_eq!(
+            dark,
+            floor_at(&opaque, &unlit, point),
+            "in shadow of {ball}"
+        );
+        assert_eq!(dark, floor_at(&transmit, &scene, point), "shadow of {ball}");
+    }
+    let open = Vec3::new(0.0, 0.0, 3.0);
+    let lit = floor_at(&opaque, &scene, open);
+    assert!(
+        lit.x > 2.0 * floor_at(&opaque, &unlit, open).x,
+        "open floor is lit"
+    );
+    assert_eq!(lit, floor_at(&transmit, &scene, open), "open floor");
+}
+
+/// Every ray that meets the glass ball (no total internal reflection can happen in a ball)
+/// spawns one reflected and one refracted ray; lesson 04 spawned the refracted one only.
+#[test]
+fn glass_spawns_both_a_reflected_and_a_refracted_ray() {
+    let scene = scene(BLACK_GLASS_BALL);
+    let renderer = Renderer::new(None).unwrap();
+    for thin_walled in [false, true] {
+        let lesson = Fresnel {
+            thin_walled,
+            ..Fresnel::default()
+        };
+        let fresnel = render_lesson(&lesson, &scene, SMALL, &renderer);
+        let stats = fresnel.stats;
+        assert!(stats.reflection > 1000, "{stats:?}");
+        assert_eq!(
+            stats.reflection, stats.refraction,
+            "thin walled {thin_walled}"
+        );
+        assert_eq!(stats.total_internal_reflections, 0);
+        assert_eq!(stats.by_depth[1] % 2, 0, "two rays per hit");
+        let tir = Tir {
+            thin_walled,
+            ..Tir::default()
+        };
+        let snell = render_lesson(&tir, &scene, SMALL, &renderer).stats;
+        assert_eq!(snell.reflection, 0, "lesson 04 reflects nothing off a ball");
+        assert_eq!(2 * snell.by_depth[1], stats.by_depth[1]);
+    }
+}
+
+/// Rs and Rp, written out here in f64 from the textbook (Hecht, Optics, 4.42 and 4.43, with
+/// the s/p labels of the electric field perpendicular/parallel to the plane of incidence).
+/// The same index on both sides is no interface: nothing is reflected.
+fn by_hand(degrees: f64, n1: f64, n2: f64) -> (f64, f64) {
+    if n1 == n2 {
+        return (0.0, 0.0);
+    }
+    let (sin_i, cos_i) = degrees.to_radians().sin_cos();
+    let sin_t = n1 / n2 * sin_i;
+    if sin_t >= 1.0 {
+        return (1.0, 1.0);
+    }
+    let cos_t = (1.0 - sin_t * sin_t).sqrt();
+    let rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+    let rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+    (rs * rs, rp * rp)
+}
+
+fn csv(ior: f32, from_inside: bool, step: f64) -> String {
+    let mut out = Vec::new();
+    write_table(&table(ior, from_inside, step), &mut out).unwrap();
+    String::from_utf8(out).unwrap()
+}
+
+#[test]
+fn the_table_matches_the_formulas_at_several_indices() {
+    for ior in [1.333f32, 1.52, 2.42, 1.0] {
+        for from_inside in [false, true] {
+            let text = csv(ior, from_inside, 1.0);
+            let mut lines = text.lines();
+            assert_eq!(lines.next(), Some("angle_deg,rs,rp,r_exact,r_schlick"));
+            let rows: Vec<Vec<f64>> = lines
+                .map(|line| line.split(',').map(|v| v.parse().unwrap()).collect())
+                .collect();
+            assert_eq!(rows.len(), 91, "0 to 90 degrees");
+            let (n1, n2) = if from_inside {
+                (ior as f64, 1.0)
+            } else {
+                (1.0, ior as f64)
+            };
+            let r0 = ((n1 - n2) / (n1 + n2)).powi(2);
+            for (i, row) in rows.iter().enumerate() {
+                let angle = row[0];
+                assert_eq!(angle, i as f64);
+                let (rs, rp) = by_hand(angle, n1, n2);
+                let what = format!("n {ior}, inside {from_inside}, {angle}°: {row:?}");
+                // Six decimals printed, f32 computed: within 2e-6 but for the last degree
+                // before the critical angle or grazing, where R is steepest.
+                let tolerance = if angle >= 89.0 { 1e-4 } else { 2e-5 };
+                assert!((row[1] - rs).abs() < tolerance, "rs {rs}: {what}");
+                assert!((row[2] - rp).abs() < tolerance, "rp {rp}: {what}");
+                assert!((row[3] - 0.5 * (rs + rp)).abs() < tolerance, "R: {what}");
+                if !from_inside && ior != 1.0 {
+                    let schlick = r0 + (1.0 - r0) * (1.0 - angle.to_radians().cos()).powi(5);
+                    assert!((row[4] - schlick).abs() < tolerance, "Schlick: {what}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_table_steps_as_asked_and_refuses_bad_values_with_exit_code_2() {
+    assert_eq!(csv(1.5, false, 0.5).lines().count(), 1 + 181);
+    assert_eq!(
+        csv(1.5, false, 7.0).lines().count(),
+        1 + 13,
+        "0, 7, ..., 84"
+    );
+    let tenths = csv(1.5, false, 0.1);
+    assert_eq!(tenths.lines().count(), 1 + 901);
+    assert!(tenths.lines().any(|l| l.starts_with("0.3,")), "no drift");
+    assert!(tenths.ends_with("\n90,1.000000,1.000000,1.000000,1.000000\n"));
+    let parsed = parse::<Fresnel, _, _>(["lesson05_fresnel", "--table", "--ior", "water"]);
+    assert_eq!(parsed.unwrap().lesson.ior, Some(1.333));
+    for bad in [
+        &["--table", "--step", "0"][..],
+        &["--table", "--step", "91"],
+        &["--table", "--step", "x"],
+        &["--table", "--ior", "0"],
+        &["--table", "--ior", "11"],
+        &["--table", "--ior", "unobtainium"],
+        &["--from-inside"],
+        &["--step", "5"],
+        &["--fresnel", "fast"],
+        &["--glass-shadows", "half"],
+    ] {
+        let argv = std::iter::once("lesson05_fresnel").chain(bad.iter().copied());
+        let err = parse::<Fresnel, _, _>(argv).expect_err(&format!("{bad:?}"));
+        assert_eq!(err.exit_code(), 2, "{bad:?}: {err}");
+    }
+}
+
+fn snapshot(name: &str, lesson: &Fresnel) {
+    let frame = render_lesson(
+        lesson,
+        &default_lesson_scene(),
+        SMALL,
+        &Renderer::new(None).unwrap(),
+    );
+    assert_eq!(frame.nan_pixels(), 0);
+    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+}
+
+#[test]
+fn snapshot_default() {
+    snapshot("lesson05_fresnel", &Fresnel::default());
+}
+
+#[test]
+fn snapshot_schlick_naive() {
+    snapshot(
+        "lesson05_fresnel_schlick_naive",
+        &with_model(FresnelModel::SchlickNaive),
+    );
+}
+
+#[test]
+fn snapshot_glass_shadows_transmit() {
+    let lesson = Fresnel {
+        glass_shadows: GlassShadows::Transmit,
+        ..Fresnel::default()
+    };
+    snapshot("lesson05_fresnel_glass_shadows_transmit", &lesson);
+}
+
+#[test]
+fn snapshot_thin_walled() {
+    let lesson = Fresnel {
+        thin_walled: true,
+        ..Fresnel::default()
+    };
+    snapshot("lesson05_fresnel_thin_walled", &lesson);
+}

@@ -48,7 +48,8 @@ pub enum FresnelModel {
     /// `R = (Rs + Rp)/2` from Fresnel's equations.
     Exact,
     /// Schlick's `R0 + (1 − R0)(1 − cos θ)⁵` with the cosine on the less dense side: within
-    /// 0.04 of exact entering glass, within 0.04 leaving it.
+    /// 0.035 of exact for glass, 0.059 for water, 0.076 for diamond, the same entering and
+    /// leaving (at the angles that correspond by Snell's law).
     Schlick,
     /// Schlick's formula with the incident cosine always: too dark leaving a dense medium,
     /// off by up to 0.9 just inside the critical angle.
