@@ -1,13 +1,434 @@
-//! `--chart`: placeholder.
+//! `--chart`: the Fresnel curves, the error of each approximation, and speed against accuracy.
+//!
+//! Three PNG files, beside `--out` (its name with `_curves`, `_errors`, `_speed` added) or in
+//! `out/`:
+//! 1. Rs, Rp, R, Schlick and naive Schlick against the angle, entering and leaving glass, with
+//!    Brewster's angle and the critical angle drawn as vertical lines;
+//! 2. the error of each approximation against the angle; a thin wall's R' per polarisation
+//!    against 2R/(1+R) of the averaged R, and their difference;
+//! 3. the cost of one evaluation of each formula against its largest error, and the render
+//!    time of the default scene with each `--fresnel` against its image error.
+//!
+//! Costs are measured, not estimated: [`measure_costs`] evaluates each formula over
+//! [`INPUTS`] inputs read from an array the optimiser cannot see into (`black_box`), sums the
+//! results (also black-boxed, so no evaluation can be dropped), and takes the median time of
+//! [`REPEATS`] runs. The renders take the median of [`RENDER_REPEATS`] runs on the renderer's
+//! threads. The machine and its load change the numbers; their order is what matters.
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
 use anyhow::Result;
-use common::lesson::RunContext;
+use common::chart::{Axis, Chart, Series, save_chart_rows};
+use common::image_io::to_rgb8;
+use common::lesson::{Lesson, RunContext, display_path, render_lesson};
+use common::optics::{
+    critical_angle, fresnel, refractive_index, schlick, schlick_naive, thin_wall_fresnel,
+    thin_wall_reflectance,
+};
+use common::render::{RenderSettings, Renderer};
+use common::scene::Scene;
+use common::snapshot::compare;
 
-use crate::Switches;
+use crate::{FresnelModel, Switches};
 
-pub struct Cost;
-pub fn charts() {}
-pub fn measure_costs() {}
-pub fn render_costs() {}
-pub fn run_charts(_switches: &Switches, _context: &RunContext<'_>) -> Result<()> {
-    anyhow::bail!("not yet")
+/// How many inputs each timing run evaluates.
+pub const INPUTS: usize = 1 << 16;
+/// How many timing runs the median is taken of.
+pub const REPEATS: usize = 15;
+/// How many renders the median render time is taken of.
+pub const RENDER_REPEATS: usize = 5;
+/// The size the speed chart renders the default scene at.
+pub const RENDER_SIZE: RenderSettings = RenderSettings {
+    width: 480,
+    height: 270,
+    spp: 1,
+};
+
+/// The glass the curves are drawn for.
+fn glass() -> f32 {
+    refractive_index("glass").unwrap_or(1.52)
+}
+
+/// One formula's measured cost and accuracy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cost {
+    pub method: &'static str,
+    /// Median time of one evaluation, in nanoseconds.
+    pub nanoseconds: f64,
+    /// Largest error against exact Fresnel, over every angle both ways through glass.
+    pub max_error: f64,
+}
+
+/// The formulas timed, each as a function of `(cos θi, n1, n2)`.
+fn formulas() -> [(&'static str, fn(f32, f32, f32) -> f32); 5] {
+    [
+        ("exact", |c, a, b| fresnel(c, a, b).reflectance()),
+        ("schlick", schlick),
+        ("schlick-naive", schlick_naive),
+        ("thin, per pol.", thin_wall_fresnel),
+        ("thin, averaged", |c, a, b| {
+            thin_wall_reflectance(fresnel(c, a, b).reflectance())
+        }),
+    ]
+}
+
+/// What each formula approximates: exact Fresnel for the single surfaces, the per-polarisation
+/// thin wall for the thin walls.
+fn reference(method: &str, cos: f32, n1: f32, n2: f32) -> f32 {
+    if method.starts_with("thin") {
+        thin_wall_fresnel(cos, n1, n2)
+    } else {
+        fresnel(cos, n1, n2).reflectance()
+    }
+}
+
+/// Angles from 0 to 90 degrees in steps of `step`.
+fn angles(step: f64) -> impl Iterator<Item = f64> {
+    let count = (90.0 / step).round() as usize;
+    (0..=count).map(move |i| i as f64 * step)
+}
+
+fn cos(degrees: f64) -> f32 {
+    degrees.to_radians().cos() as f32
+}
+
+/// The largest error of `formula` against its reference over every 0.01° entering and leaving
+/// glass (a thin wall only has an outside: entering).
+fn max_error(method: &str, formula: fn(f32, f32, f32) -> f32) -> f64 {
+    let n = glass();
+    let directions: &[(f32, f32)] = if method.starts_with("thin") {
+        &[(1.0, n)]
+    } else {
+        &[(1.0, n), (n, 1.0)]
+    };
+    let mut worst = 0.0f64;
+    for &(n1, n2) in directions {
+        for angle in angles(0.01) {
+            let c = cos(angle);
+            let error = (formula(c, n1, n2) - reference(method, c, n1, n2)).abs() as f64;
+            worst = worst.max(error);
+        }
+    }
+    worst
+}
+
+/// Measures every formula: the median time of one evaluation and its largest error.
+pub fn measure_costs() -> Vec<Cost> {
+    // Inputs spread over every angle and both directions through glass, fixed by a simple
+    // generator so every run times the same work.
+    let n = glass();
+    let mut state = 0x9e37_79b9u32;
+    let inputs: Vec<(f32, f32, f32)> = (0..INPUTS)
+        .map(|i| {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            let c = state as f32 / u32::MAX as f32;
+            if i % 2 == 0 { (c, 1.0, n) } else { (c, n, 1.0) }
+        })
+        .collect();
+    formulas()
+        .into_iter()
+        .map(|(method, formula)| {
+            let mut times: Vec<f64> = (0..REPEATS)
+                .map(|_| {
+                    let inputs = black_box(&inputs);
+                    let start = Instant::now();
+                    let mut sum = 0.0f32;
+                    for &(c, n1, n2) in inputs.iter() {
+                        sum += formula(black_box(c), n1, n2);
+                    }
+                    black_box(sum);
+                    start.elapsed().as_secs_f64() * 1e9 / INPUTS as f64
+                })
+                .collect();
+            times.sort_by(f64::total_cmp);
+            Cost {
+                method,
+                nanoseconds: times[REPEATS / 2],
+                max_error: max_error(method, formula),
+            }
+        })
+        .collect()
+}
+
+/// One `--fresnel` model's render of the default scene: median seconds, and how far its image
+/// is from exact Fresnel's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderCost {
+    pub model: FresnelModel,
+    pub seconds: f64,
+    /// Mean absolute difference from the exact render, per channel, in linear radiance.
+    pub mean_error: f64,
+    /// Fraction of pixels that differ from the exact render by more than 2 of 255 levels.
+    pub visible: f64,
+}
+
+/// Renders `scene` with each `--fresnel` model (the other switches as given), times it and
+/// compares it with the exact render.
+pub fn render_costs(
+    switches: &Switches,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+) -> Vec<RenderCost> {
+    let models = [
+        FresnelModel::Exact,
+        FresnelModel::Schlick,
+        FresnelModel::SchlickNaive,
+    ];
+    let frames: Vec<_> = models
+        .iter()
+        .map(|&model| {
+            let lesson = Switches {
+                fresnel: model,
+                ..switches.clone()
+            };
+            let mut times = Vec::new();
+            let mut last = None;
+            for _ in 0..RENDER_REPEATS {
+                let frame = render_lesson(&lesson, scene, settings, renderer);
+                times.push(frame.seconds);
+                last = Some(frame);
+            }
+            times.sort_by(f64::total_cmp);
+            (model, times[RENDER_REPEATS / 2], last)
+        })
+        .collect();
+    let Some(exact) = frames[0].2.as_ref() else {
+        return Vec::new();
+    };
+    let exact_image = to_rgb8(exact, false);
+    frames
+        .iter()
+        .filter_map(|(model, seconds, frame)| {
+            let frame = frame.as_ref()?;
+            let total: f64 = frame
+                .pixels
+                .iter()
+                .zip(&exact.pixels)
+                .map(|(a, b)| ((*a - *b).abs().element_sum() / 3.0) as f64)
+                .sum();
+            let pixels = frame.pixels.len() as f64;
+            let visible = compare(&to_rgb8(frame, false), &exact_image, 2)
+                .map(|c| c.differing_pixels as f64 / pixels)
+                .unwrap_or(1.0);
+            Some(RenderCost {
+                model: *model,
+                seconds: *seconds,
+                mean_error: total / pixels,
+                visible,
+            })
+        })
+        .collect()
+}
+
+/// A model as `--fresnel` writes it.
+fn model_name(model: FresnelModel) -> String {
+    clap::ValueEnum::to_possible_value(&model)
+        .map(|v| v.get_name().to_string())
+        .unwrap_or_default()
+}
+
+fn series(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+    Series {
+        name: name.into(),
+        points,
+    }
+}
+
+/// A vertical line from 0 to 1 at `x`, to mark an angle.
+fn marker(name: String, x: f64) -> Series {
+    series(name, vec![(x, 0.0), (x, 1.0)])
+}
+
+/// The curves against the angle, from `n1` into `n2`, every degree, and more densely just
+/// below the critical angle, where R climbs to 1 steeply.
+fn curves(n1: f32, n2: f32) -> Vec<Series> {
+    let mut at: Vec<f64> = angles(1.0).collect();
+    if let Some(critical) = critical_angle(n1, n2) {
+        let critical = critical.to_degrees() as f64;
+        let below = [0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.001, 0.0];
+        at.extend(below.iter().map(|d| critical - d));
+        at.sort_by(f64::total_cmp);
+    }
+    let by = |f: &dyn Fn(f32) -> f32| -> Vec<(f64, f64)> {
+        at.iter().map(|&a| (a, f(cos(a)) as f64)).collect()
+    };
+    let mut lines = vec![
+        series("Rs", by(&|c| fresnel(c, n1, n2).rs)),
+        series("Rp", by(&|c| fresnel(c, n1, n2).rp)),
+        series("R exact", by(&|c| fresnel(c, n1, n2).reflectance())),
+        series("Schlick", by(&|c| schlick(c, n1, n2))),
+        series("naive Schlick", by(&|c| schlick_naive(c, n1, n2))),
+    ];
+    let brewster = (n2 / n1).atan().to_degrees() as f64;
+    lines.push(marker(format!("Brewster {brewster:.1}°"), brewster));
+    if let Some(critical) = critical_angle(n1, n2) {
+        let critical = critical.to_degrees() as f64;
+        lines.push(marker(format!("critical {critical:.1}°"), critical));
+    }
+    lines
+}
+
+fn chart(title: String, x_label: &str, y_label: &str, y_axis: Axis, lines: Vec<Series>) -> Chart {
+    Chart {
+        title,
+        x_label: x_label.to_string(),
+        y_label: y_label.to_string(),
+        x_axis: Axis::Linear,
+        y_axis,
+        series: lines,
+    }
+}
+
+/// The curve and error charts (files 1 and 2), from the formulas alone.
+pub fn charts() -> (Vec<Vec<Chart>>, Vec<Vec<Chart>>) {
+    let n = glass();
+    let angle = "angle of incidence (degrees)";
+    let entering = chart(
+        format!("entering glass (n = {n}) from vacuum"),
+        angle,
+        "reflectance",
+        Axis::Linear,
+        curves(1.0, n),
+    );
+    let leaving = chart(
+        format!("leaving glass (n = {n}) into vacuum"),
+        angle,
+        "reflectance",
+        Axis::Linear,
+        curves(n, 1.0),
+    );
+    let error = |f: fn(f32, f32, f32) -> f32, n1: f32, n2: f32| -> Vec<(f64, f64)> {
+        angles(0.25)
+            .map(|a| {
+                let exact = fresnel(cos(a), n1, n2).reflectance();
+                (a, (f(cos(a), n1, n2) - exact).abs() as f64)
+            })
+            .collect()
+    };
+    let errors = chart(
+        format!("|approximation - exact|, glass (n = {n})"),
+        angle,
+        "error in R (0 at the floor)",
+        Axis::LogOrZero { zero_at: -6 },
+        vec![
+            series("Schlick, entering", error(schlick, 1.0, n)),
+            series("Schlick, leaving", error(schlick, n, 1.0)),
+            series("naive, leaving", error(schlick_naive, n, 1.0)),
+        ],
+    );
+    let thin = |f: &dyn Fn(f32) -> f32| -> Vec<(f64, f64)> {
+        angles(1.0).map(|a| (a, f(cos(a)) as f64)).collect()
+    };
+    let thin_walls = chart(
+        format!("thin wall of glass (n = {n})"),
+        angle,
+        "reflectance",
+        Axis::Linear,
+        vec![
+            series("R' per pol.", thin(&|c| thin_wall_fresnel(c, 1.0, n))),
+            series(
+                "2R/(1+R)",
+                thin(&|c| thin_wall_reflectance(fresnel(c, 1.0, n).reflectance())),
+            ),
+            series("one surface", thin(&|c| fresnel(c, 1.0, n).reflectance())),
+        ],
+    );
+    let difference = chart(
+        "thin wall: 2R/(1+R) of averaged R, minus R'".to_string(),
+        angle,
+        "overstatement of R'",
+        Axis::Linear,
+        vec![series(
+            "difference",
+            thin(&|c| {
+                thin_wall_reflectance(fresnel(c, 1.0, n).reflectance())
+                    - thin_wall_fresnel(c, 1.0, n)
+            }),
+        )],
+    );
+    (
+        vec![vec![entering, leaving]],
+        vec![vec![errors], vec![thin_walls, difference]],
+    )
+}
+
+/// The speed chart (file 3) from measured costs.
+pub fn speed_charts(costs: &[Cost], renders: &[RenderCost]) -> Vec<Vec<Chart>> {
+    let formula = chart(
+        "one evaluation: cost against largest error".to_string(),
+        &format!("ns per call (median of {REPEATS} runs of {INPUTS}, inputs black-boxed)"),
+        "largest error in R (0 at the floor)",
+        Axis::LogOrZero { zero_at: -7 },
+        costs
+            .iter()
+            .map(|c| series(c.method, vec![(c.nanoseconds, c.max_error)]))
+            .collect(),
+    );
+    let (w, h) = (RENDER_SIZE.width, RENDER_SIZE.height);
+    let render = chart(
+        format!("default scene {w}x{h}: time against error"),
+        &format!("seconds per render (median of {RENDER_REPEATS})"),
+        "mean |difference| from exact (0 at the floor)",
+        Axis::LogOrZero { zero_at: -6 },
+        renders
+            .iter()
+            .map(|r| {
+                let name = model_name(r.model);
+                series(name, vec![(r.seconds, r.mean_error)])
+            })
+            .collect(),
+    );
+    vec![vec![formula, render]]
+}
+
+/// The three files' paths: beside `--out`, or in `out/`.
+fn chart_paths(out: Option<&Path>) -> [PathBuf; 3] {
+    let (folder, stem) = match out {
+        Some(path) => (
+            common::image_io::parent_dir(path),
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "lesson05_fresnel".to_string()),
+        ),
+        None => (PathBuf::from("out"), "lesson05_fresnel".to_string()),
+    };
+    ["curves", "errors", "speed"].map(|part| folder.join(format!("{stem}_{part}.png")))
+}
+
+/// `--chart`: measures, prints the measurements, and draws the three files.
+pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
+    let [curves_path, errors_path, speed_path] = chart_paths(context.common.out.as_deref());
+    let (curves, errors) = charts();
+    save_chart_rows(&curves, &curves_path)?;
+    save_chart_rows(&errors, &errors_path)?;
+    let costs = measure_costs();
+    println!("method,ns_per_evaluation,max_error");
+    for cost in &costs {
+        println!(
+            "{},{:.2},{:.6}",
+            cost.method, cost.nanoseconds, cost.max_error
+        );
+    }
+    let scene = switches.prepare_scene(context.scene);
+    let renders = render_costs(switches, &scene, RENDER_SIZE, context.renderer);
+    println!("fresnel,render_seconds,mean_abs_error,visible_pixels");
+    for render in &renders {
+        println!(
+            "{},{:.4},{:.6},{:.4}",
+            model_name(render.model),
+            render.seconds,
+            render.mean_error,
+            render.visible
+        );
+    }
+    save_chart_rows(&speed_charts(&costs, &renders), &speed_path)?;
+    for path in [&curves_path, &errors_path, &speed_path] {
+        eprintln!("lesson05_fresnel: wrote {}", display_path(path));
+    }
+    Ok(())
 }
