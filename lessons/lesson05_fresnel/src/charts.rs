@@ -61,8 +61,11 @@ pub struct Cost {
     pub max_error: f64,
 }
 
-/// The formulas timed, each as a function of `(cos θi, n1, n2)`.
-fn formulas() -> [(&'static str, fn(f32, f32, f32) -> f32); 5] {
+/// A reflectance formula of `(cos θi, n1, n2)`.
+type Formula = fn(f32, f32, f32) -> f32;
+
+/// The formulas timed.
+fn formulas() -> [(&'static str, Formula); 5] {
     [
         ("exact", |c, a, b| fresnel(c, a, b).reflectance()),
         ("schlick", schlick),
@@ -96,7 +99,7 @@ fn cos(degrees: f64) -> f32 {
 
 /// The largest error of `formula` against its reference over every 0.01° entering and leaving
 /// glass (a thin wall only has an outside: entering).
-fn max_error(method: &str, formula: fn(f32, f32, f32) -> f32) -> f64 {
+fn max_error(method: &str, formula: Formula) -> f64 {
     let n = glass();
     let directions: &[(f32, f32)] = if method.starts_with("thin") {
         &[(1.0, n)]
@@ -302,7 +305,7 @@ pub fn charts() -> (Vec<Vec<Chart>>, Vec<Vec<Chart>>) {
         Axis::Linear,
         curves(n, 1.0),
     );
-    let error = |f: fn(f32, f32, f32) -> f32, n1: f32, n2: f32| -> Vec<(f64, f64)> {
+    let error = |f: Formula, n1: f32, n2: f32| -> Vec<(f64, f64)> {
         angles(0.25)
             .map(|a| {
                 let exact = fresnel(cos(a), n1, n2).reflectance();
