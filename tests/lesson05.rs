@@ -403,12 +403,18 @@ fn the_measured_formulas_have_their_known_largest_errors() {
     let costs = lesson05_fresnel::measure_costs();
     let error = |method: &str| {
         let cost = costs.iter().find(|c| c.method == method).unwrap();
-        assert!(cost.nanoseconds > 0.0 && cost.nanoseconds < 1000.0, "{cost:?}");
+        assert!(
+            cost.nanoseconds > 0.0 && cost.nanoseconds < 1000.0,
+            "{cost:?}"
+        );
         cost.max_error
     };
     assert_eq!(error("exact"), 0.0);
     assert_eq!(error("thin, per pol."), 0.0);
     assert!((0.03..0.035).contains(&error("schlick")), "{costs:?}");
     assert!(error("schlick-naive") > 0.9, "{costs:?}");
-    assert!((0.02..0.025).contains(&error("thin, averaged")), "{costs:?}");
+    assert!(
+        (0.02..0.025).contains(&error("thin, averaged")),
+        "{costs:?}"
+    );
 }
