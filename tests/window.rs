@@ -22,6 +22,7 @@ use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
 use lesson03_snell::Switches as Snell;
 use lesson04_tir::Switches as Tir;
+use lesson05_fresnel::Switches as Fresnel;
 
 const CHILD_VAR: &str = "WORKBOOK_WINDOW_CHILD";
 const SIZE_ARGS: [&str; 4] = ["--width", "160", "--height", "90"];
@@ -39,6 +40,7 @@ fn main() -> ExitCode {
         Ok("lesson02_epsilon") => return common::cli::main::<Epsilon>(),
         Ok("lesson03_snell") => return common::cli::main::<Snell>(),
         Ok("lesson04_tir") => return common::cli::main::<Tir>(),
+        Ok("lesson05_fresnel") => return common::cli::main::<Fresnel>(),
         Ok(other) => {
             eprintln!("window test: unknown {CHILD_VAR}={other:?}");
             return ExitCode::from(2);
@@ -68,6 +70,7 @@ fn main() -> ExitCode {
             lesson01_scenario(&mut report, &xvfb.display, &dir);
             lesson03_scenario(&mut report, &xvfb.display, &dir);
             lesson04_scenario(&mut report, &xvfb.display, &dir);
+            lesson05_scenario(&mut report, &xvfb.display, &dir);
         }
         Err(err) => report.record("window: Xvfb starts", Err(format!("{err:#}"))),
     }
@@ -324,6 +327,56 @@ fn lesson04_scenario(report: &mut Report, display: &str, dir: &Path) {
         }),
     ];
     run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
+}
+
+fn lesson05_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let transmit = Fresnel {
+        glass_shadows: lesson05_fresnel::GlassShadows::Transmit,
+        ..Fresnel::default()
+    };
+    let schlick = Fresnel {
+        fresnel: lesson05_fresnel::FresnelModel::Schlick,
+        ..transmit.clone()
+    };
+    let opens = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.shoot_matching("1-opens", &headless(&Fresnel::default())?)?;
+        Ok(())
+    };
+    let shadows_key = |w: &mut LessonWindow| {
+        let line = w.press_for_render("g")?;
+        ensure!(
+            line.contains("glass-shadows transmit"),
+            "expected glass-shadows transmit, got: {line}"
+        );
+        w.shoot_matching("2-transmit", &headless(&transmit)?)?;
+        Ok(())
+    };
+    let fresnel_key = |w: &mut LessonWindow| {
+        let line = w.press_for_render("f")?;
+        ensure!(
+            line.contains("fresnel schlick,"),
+            "expected fresnel schlick, got: {line}"
+        );
+        w.shoot_matching("3-schlick", &headless(&schlick)?)?;
+        Ok(())
+    };
+    let steps: [Step; 4] = [
+        ("opens and matches the headless render", &opens),
+        (
+            "G lets shadow rays through glass: matches the headless render",
+            &shadows_key,
+        ),
+        (
+            "F switches to Schlick's approximation: matches the headless render",
+            &fresnel_key,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson05_fresnel", &SIZE_ARGS, &steps);
 }
 
 /// Pixels of exactly the acne highlight's colour.
