@@ -418,3 +418,34 @@ fn the_measured_formulas_have_their_known_largest_errors() {
         "{costs:?}"
     );
 }
+
+/// F and G are lesson 05's own keys: no other key of the lesson or the window uses them, and a
+/// press steps through the values in the order `--help` lists them.
+#[test]
+fn the_fresnel_and_shadow_keys_are_distinct_and_cycle() {
+    use common::switch::{Key, SwitchSet};
+    let keys: Vec<Key> = Fresnel::keys()
+        .iter()
+        .chain(common::window::COMMON_KEYS.iter())
+        .map(|binding| binding.key)
+        .collect();
+    for (i, key) in keys.iter().enumerate() {
+        assert!(!keys[i + 1..].contains(key), "{key:?} twice in {keys:?}");
+    }
+    let mut lesson = Fresnel::default();
+    let mut seen = Vec::new();
+    for _ in 0..3 {
+        seen.push(lesson.fresnel);
+        assert!(lesson.press(Key::F, false));
+    }
+    use FresnelModel::*;
+    assert_eq!(seen, [Exact, Schlick, SchlickNaive]);
+    assert_eq!(lesson.fresnel, Exact, "wraps around");
+    assert!(lesson.press(Key::G, false));
+    assert_eq!(lesson.glass_shadows, GlassShadows::Transmit);
+    assert!(
+        lesson
+            .describe()
+            .contains("fresnel exact, glass-shadows transmit")
+    );
+}
