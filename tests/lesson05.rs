@@ -449,3 +449,61 @@ fn the_fresnel_and_shadow_keys_are_distinct_and_cycle() {
             .contains("fresnel exact, glass-shadows transmit")
     );
 }
+
+/// The sky generator samples each texel at its centre, in the environment map's own mapping:
+/// the direction it uses for texel (i, j) maps back to ((i + ½)/W, (j + ½)/H).
+#[test]
+fn the_sky_is_sampled_at_texel_centres_of_the_map_s_mapping() {
+    use common::environment::EnvironmentMap;
+    let (w, h) = (lesson05_fresnel::SKY_WIDTH, lesson05_fresnel::SKY_HEIGHT);
+    for (i, j) in [
+        (0, 0),
+        (w - 1, 0),
+        (w / 4, h / 2),
+        (w / 2, h - 1),
+        (123, 45),
+    ] {
+        let dir = lesson05_fresnel::texel_direction(i, j, w, h);
+        assert!((dir.length() - 1.0).abs() < 1e-6);
+        let (u, v) = EnvironmentMap::uv(dir);
+        let (du, dv) = (
+            u - (i as f32 + 0.5) / w as f32,
+            v - (j as f32 + 0.5) / h as f32,
+        );
+        assert!(
+            du.abs() < 1e-5 && dv.abs() < 1e-5,
+            "texel ({i}, {j}): {u}, {v}"
+        );
+    }
+    // A quarter across the image looks along +X, the middle along +Z.
+    let quarter = lesson05_fresnel::texel_direction(w / 4, h / 2, w, h);
+    assert!(quarter.x > 0.99, "{quarter}");
+    let middle = lesson05_fresnel::texel_direction(w / 2, h / 2, w, h);
+    assert!(middle.z > 0.99, "{middle}");
+}
+
+/// The committed `scenes/envmaps/sky.hdr` is what the documented command makes, to within the
+/// 8-bit mantissas of the Radiance format (1 part in 128), and the sun is in it at full power.
+#[test]
+fn the_committed_sky_is_what_make_envmap_writes() {
+    use common::environment::EnvironmentMap;
+    let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
+    let map = EnvironmentMap::load(&path).unwrap();
+    let (w, h) = (lesson05_fresnel::SKY_WIDTH, lesson05_fresnel::SKY_HEIGHT);
+    let mut brightest = 0.0f32;
+    for j in (0..h).step_by(7) {
+        for i in (0..w).step_by(5) {
+            let dir = lesson05_fresnel::texel_direction(i, j, w, h);
+            let (stored, made) = (map.radiance(dir), lesson05_fresnel::sky_radiance(dir));
+            let off = (stored - made).abs().max_element();
+            assert!(
+                off <= made.max_element() / 64.0 + 1e-6,
+                "({i}, {j}): {stored} vs {made}"
+            );
+            brightest = brightest.max(stored.max_element());
+        }
+    }
+    let sun = Vec3::new(-0.35, 0.42, -0.84).normalize();
+    assert!(map.radiance(sun).x > 30.0, "{}", map.radiance(sun));
+    assert!(brightest > 1.0, "a linear image, not clipped: {brightest}");
+}

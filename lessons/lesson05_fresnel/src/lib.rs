@@ -39,7 +39,7 @@ use common::switch::{Cycle, Flip, Indices, Toggle};
 pub const MAX_DEPTH: u32 = 8;
 
 pub use charts::{Cost, RenderCost, charts, measure_costs, render_costs, run_charts, speed_charts};
-pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance};
+pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance, texel_direction};
 pub use table::{TableRow, parse_step, run_table, table, write_table};
 
 /// Which formula gives the reflectance `R` of a glass surface.
