@@ -52,7 +52,7 @@ pub enum FresnelModel {
     /// leaving (at the angles that correspond by Snell's law).
     Schlick,
     /// Schlick's formula with the incident cosine always: too dark leaving a dense medium,
-    /// off by up to 0.9 just inside the critical angle.
+    /// off by up to 0.96 just inside the critical angle leaving glass.
     SchlickNaive,
 }
 
@@ -121,7 +121,7 @@ common::switches! {
         #[arg(long, default_value_t = 1.0, requires = "table", value_parser = parse_step)]
         pub step: f64,
         /// Instead of rendering, draw the Fresnel charts (curves, errors, cost against
-        /// accuracy) into the folder --out names, or out/
+        /// accuracy): three PNGs named after --out FILE.png, beside it, or in out/
         #[arg(long)]
         pub chart: bool,
     }
