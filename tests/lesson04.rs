@@ -5,9 +5,9 @@ use std::path::Path;
 
 use common::Vec3;
 use common::cli::StatsReport;
-use common::object::ObjectId;
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson};
+use common::object::ObjectId;
 use common::ray::Ray;
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
