@@ -13,6 +13,7 @@ use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::Switches as Epsilon;
 use lesson03_snell::Switches as Snell;
 use lesson04_tir::Switches as Tir;
+use lesson05_fresnel::Switches as Fresnel;
 
 /// A camera between two facing planes: a mirror in front of it (z = -5) and a white diffuse
 /// wall behind it (z = +5), one light between them and one behind the mirror.
@@ -187,6 +188,7 @@ fn no_lesson_key_collides_with_another_key() {
     assert_keys_are_distinct(Epsilon::NAME, &Epsilon::keys());
     assert_keys_are_distinct(Snell::NAME, &Snell::keys());
     assert_keys_are_distinct(Tir::NAME, &Tir::keys());
+    assert_keys_are_distinct(Fresnel::NAME, &Fresnel::keys());
     assert!(Epsilon::keys().len() >= 4);
 }
 

@@ -115,6 +115,24 @@ mod tests {
     }
 
     #[test]
+    fn media_are_equal_when_inside_the_same_objects_in_the_same_order() {
+        let water = Media::VACUUM.entering(WATER, 1.333);
+        assert_ne!(water, Media::VACUUM);
+        assert_ne!(
+            water,
+            Media::VACUUM.entering(GLASS, 1.333),
+            "another object"
+        );
+        let both = water.entering(GLASS, 1.52);
+        assert_ne!(
+            both,
+            Media::VACUUM.entering(GLASS, 1.52).entering(WATER, 1.333)
+        );
+        // What is left over in the array from an object already left does not count.
+        assert_eq!(both.leaving(GLASS), water);
+    }
+
+    #[test]
     fn nested_objects_give_the_innermost_index() {
         let in_water = Media::VACUUM.crossing(WATER, 1.333);
         assert_eq!(in_water.ior(), 1.333);
