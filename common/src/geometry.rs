@@ -238,6 +238,26 @@ mod tests {
             assert_eq!(s.intersect(&ray, 4.0, 7.0, method), Some(6.0), "{method}");
             assert_eq!(s.intersect(&ray, 6.0, 7.0, method), None, "{method}");
             assert_eq!(s.intersect(&ray, 3.9, 4.1, method), Some(4.0), "{method}");
+            // The far hit exactly at t_max is excluded too.
+            assert_eq!(s.intersect(&ray, 4.0, 6.0, method), None, "{method}");
+        }
+    }
+
+    /// A ray that starts on the surface and goes in (a refracted ray) meets the far side one
+    /// diameter away, never its own start. Here `c = |oc|² − r² = 0` exactly: the stable form's
+    /// `q = −b − sign(b)√` is `2`, while `−b + sign(b)√` would be 0 and lose the far root.
+    #[test]
+    fn sphere_entered_from_its_surface_meets_the_far_side() {
+        let s = sphere();
+        let entering = Ray::camera(Vec3::new(0.0, 0.0, -4.0), -Vec3::Z);
+        assert_eq!(s.roots_textbook(&entering), Some((0.0, 2.0)));
+        assert_eq!(s.roots_stable(&entering), Some((0.0, 2.0)));
+        for method in METHODS {
+            assert_eq!(
+                s.intersect(&entering, 0.0, f32::INFINITY, method),
+                Some(2.0),
+                "{method}"
+            );
         }
     }
 
@@ -350,6 +370,10 @@ mod tests {
         assert_eq!(moved, Vec3::new(0.0, 0.0, -6.0));
         // The centre itself has no direction: left where it is.
         assert_eq!(s.onto_surface(s.center), s.center);
+        // Nor has a point whose distance overflows f32 (|p|² > 3.4e38): scaling by r/∞ = 0
+        // would move it to the centre.
+        let far = Vec3::new(3.0e38, 3.0e38, 0.0);
+        assert_eq!(s.onto_surface(far), far);
     }
 
     #[test]
@@ -413,6 +437,37 @@ mod tests {
         assert_eq!(p.intersect(&parallel, 0.0, f32::INFINITY), None);
         let away = Ray::camera(Vec3::new(0.0, 1.0, 0.0), Vec3::Y);
         assert_eq!(p.intersect(&away, 0.0, f32::INFINITY), None);
+    }
+
+    /// A slanted ray: distance 3 above the plane, going down at cos θ = 0.6 (a 3-4-5
+    /// triangle), meets it after 5 along the ray, not 3 · 0.6.
+    #[test]
+    fn plane_hit_along_a_slanted_ray_is_the_height_over_the_cosine() {
+        let p = Plane {
+            point: Vec3::new(1.0, 2.0, 0.0),
+            normal: Vec3::Y,
+            material: MaterialId(0),
+        };
+        let slanted = Ray::camera(Vec3::new(0.0, 5.0, 0.0), Vec3::new(0.8, -0.6, 0.0));
+        let t = p.intersect(&slanted, 0.0, f32::INFINITY).unwrap();
+        assert!((t - 5.0).abs() < 1e-5, "{t}");
+    }
+
+    /// Like the sphere: hits exactly at `t_min` (a ray starting on the plane) or at `t_max`
+    /// (a shadow ray ending on it) are excluded.
+    #[test]
+    fn plane_hits_exactly_at_t_min_or_t_max_are_excluded() {
+        let p = Plane {
+            point: Vec3::ZERO,
+            normal: Vec3::Y,
+            material: MaterialId(0),
+        };
+        let on_plane = Ray::camera(Vec3::ZERO, -Vec3::Y);
+        assert_eq!(p.intersect(&on_plane, 0.0, f32::INFINITY), None);
+        let down = Ray::camera(Vec3::new(0.0, 2.0, 0.0), -Vec3::Y);
+        assert_eq!(p.intersect(&down, 0.0, 2.0), None);
+        assert_eq!(p.intersect(&down, 0.0, 2.5), Some(2.0));
+        assert_eq!(p.intersect(&down, 2.0, 3.0), None);
     }
 
     #[test]
