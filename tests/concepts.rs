@@ -3,10 +3,10 @@
 //! at the scales where they should, and fail where they should.
 
 use common::Vec3;
-use common::object::ObjectId;
 use common::geometry::SphereIntersection;
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson};
+use common::object::ObjectId;
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
