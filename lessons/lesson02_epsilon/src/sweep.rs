@@ -417,3 +417,328 @@ fn telephoto_charts(rows: &[TelephotoRow], zero_at: i32) -> Vec<Chart> {
         panel(SphereIntersection::Stable, "Differ", |r| r.changed),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use common::lesson::default_scene;
+
+    /// 48 × 27 = 1296 pixels, one sample: enough for every method's acne to show.
+    const TINY: RenderSettings = RenderSettings {
+        width: 48,
+        height: 27,
+        spp: 1,
+    };
+    const TINY_PIXELS: f64 = 1296.0;
+
+    /// A fraction of `TINY`'s pixels: between 0 and 1, and a whole number of pixels.
+    fn assert_pixel_fraction(fraction: f64, what: &str) {
+        assert!((0.0..=1.0).contains(&fraction), "{what}: {fraction}");
+        let pixels = fraction * TINY_PIXELS;
+        assert!(
+            (pixels - pixels.round()).abs() < 1e-6,
+            "{what}: {pixels} pixels"
+        );
+    }
+
+    #[test]
+    fn the_methods_are_five_fixed_epsilons_then_ulps_then_scaled() {
+        let methods = methods();
+        let names: Vec<String> = methods.iter().map(method_name).collect();
+        assert_eq!(
+            names,
+            [
+                "fixed 0",
+                "fixed 1e-5",
+                "fixed 1e-4",
+                "fixed 1e-3",
+                "fixed 1e-2",
+                "ulps",
+                "scaled"
+            ]
+        );
+        let epsilons: Vec<f32> = methods.iter().map(|m| m.epsilon).collect();
+        assert_eq!(
+            epsilons,
+            [0.0, 1.0e-5, 1.0e-4, 1.0e-3, 1.0e-2, 1.0e-3, 1.0e-3]
+        );
+        let offsets: Vec<Offset> = methods.iter().map(|m| m.offset).collect();
+        assert_eq!(offsets[..5], [Offset::Fixed; 5]);
+        assert_eq!(offsets[5..], [Offset::Ulps, Offset::Scaled]);
+        let lesson = Switches {
+            intersection: SphereIntersection::Textbook,
+            ..methods[6].clone()
+        };
+        assert_eq!(telephoto_name(&lesson), "scaled, textbook");
+    }
+
+    /// Camera 2 in front of the origin, a sphere of radius 1.5 whose top is at (0, 2.5, −1.5).
+    fn displacement_scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 0.0, 2.0]
+            look_at  = [0.0, 1.0, -1.5]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [0.0, 1.0, -1.5]
+            radius   = 1.5
+            material = "m"
+            [materials.m]
+            kind  = "diffuse"
+            color = [0.5, 0.5, 0.5]
+        "#;
+        Scene::from_toml(source, "displacement.toml").unwrap()
+    }
+
+    fn moved(offset: Offset, epsilon: f32, scale: f32) -> f64 {
+        let lesson = Switches {
+            offset,
+            epsilon,
+            scale,
+            ..Switches::default()
+        };
+        displacement(&displacement_scene(), &lesson)
+    }
+
+    fn assert_close(value: f64, expected: f64) {
+        assert!(
+            (value - expected).abs() <= 1e-3 * expected,
+            "{value:e}, expected {expected:e}"
+        );
+    }
+
+    /// Measured at the sphere's top, relative to the scale: a fixed epsilon is epsilon / scale;
+    /// the scaled offset 2⁻¹⁵ × the largest coordinate of the top or of the camera, so the
+    /// same at every scale (2.5 at scale 1; at 1/4, 0.625 against the camera's 0.5); the
+    /// ulps offset 256 ulps of y = 2.5, 2⁻¹⁴.
+    #[test]
+    fn displacement_is_measured_at_the_top_of_the_first_sphere() {
+        assert_close(moved(Offset::Fixed, 1.0e-3, 1.0), 1.0e-3);
+        assert_close(moved(Offset::Fixed, 1.0e-3, 1.0e-2), 0.1);
+        let scaled = 2.5 / 32768.0;
+        assert_close(moved(Offset::Scaled, 0.0, 1.0), scaled);
+        assert_close(moved(Offset::Scaled, 0.0, 0.25), scaled);
+        assert_close(moved(Offset::Scaled, 0.0, 4.0), scaled);
+        assert_close(moved(Offset::Ulps, 0.0, 1.0), 1.0 / 16384.0);
+    }
+
+    #[test]
+    fn zero_sits_a_decade_below_one_pixel() {
+        // 1 / 1296 = 7.7e-4: one pixel is above 10⁻⁴, zero goes at 10⁻⁵.
+        assert_eq!(smallest_fraction(TINY), -5);
+        // 1 / 14400 = 6.9e-5.
+        let small = RenderSettings {
+            width: 160,
+            height: 90,
+            spp: 1,
+        };
+        assert_eq!(smallest_fraction(small), -6);
+    }
+
+    /// A scene of two spheres, a light, a checkered floor: what telephoto does to each.
+    fn telephoto_source() -> Scene {
+        let source = r#"
+            [camera]
+            position = [1.0, 2.0, 10.0]
+            look_at  = [1.0, 2.0, 0.0]
+            vfov     = 90.0
+            [[light]]
+            position  = [3.0, 4.0, 0.0]
+            intensity = [1.0, 1.0, 1.0]
+            [[sphere]]
+            center   = [1.0, 2.0, -10.0]
+            radius   = 2.0
+            material = "m"
+            [[sphere]]
+            center   = [11.0, 2.0, 0.0]
+            radius   = 1.0
+            material = "m"
+            [[plane]]
+            point    = [0.0, -1.0, 0.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "m"
+            [materials.m]
+            kind    = "diffuse"
+            color   = [1.0, 1.0, 1.0]
+            checker = { color = [0.0, 0.0, 0.0], size = 0.5 }
+        "#;
+        Scene::from_toml(source, "telephoto.toml").unwrap()
+    }
+
+    /// The first sphere is 20 = 10 radii from the camera; at 100 radii everything but the
+    /// camera shrinks by 20 / (100 × 2) = 0.1 about the point looked at, (1, 2, 0), and the
+    /// half field of view of 45° (tangent 1) becomes atan 0.1.
+    #[test]
+    fn telephoto_shrinks_all_but_the_camera_about_the_point_looked_at() {
+        let scene = telephoto_source();
+        let far = telephoto(&scene, 100.0);
+        let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-5;
+        assert_eq!(far.camera.position, scene.camera.position);
+        assert_eq!(far.camera.look_at, scene.camera.look_at);
+        let vfov = 2.0 * 0.1_f32.atan().to_degrees();
+        assert!((far.camera.vfov - vfov).abs() < 1e-4, "{}", far.camera.vfov);
+        assert!(close(far.spheres[0].center, Vec3::new(1.0, 2.0, -1.0)));
+        assert!((far.spheres[0].radius - 0.2).abs() < 1e-6);
+        assert!(close(far.spheres[1].center, Vec3::new(2.0, 2.0, 0.0)));
+        assert!((far.spheres[1].radius - 0.1).abs() < 1e-6);
+        assert!(close(far.lights[0].position, Vec3::new(1.2, 2.2, 0.0)));
+        assert!(close(far.planes[0].point, Vec3::new(0.9, 1.7, 0.0)));
+        assert_eq!(far.planes[0].normal, Vec3::Y);
+        let Material::Diffuse(floor) = &far.materials[0] else {
+            panic!("{:?}", far.materials[0]);
+        };
+        let size = floor.checker.map(|c| c.size).unwrap();
+        assert!((size - 0.05).abs() < 1e-7, "{size}");
+    }
+
+    fn scene_of_lesson() -> Scene {
+        common::cli::load_scene(&default_scene::<Switches>()).unwrap()
+    }
+
+    /// On the lesson's scene shrunk to 1/100 (where a fixed 10⁻³ moves shadows): the reference
+    /// is the scaled offset at scale 1, so that row differs nowhere; fixed 10⁻³ differs, fixed 0
+    /// has acne; every fraction counts whole pixels out of 1296; scale reaches each render.
+    #[test]
+    fn sweep_measures_each_method_at_each_scale_against_the_scaled_offset() {
+        let scene = scene_of_lesson().scaled(1.0e-2);
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let rows = sweep(&scene, TINY, &renderer, &[1.0, 1.0e2]);
+        assert_eq!(rows.len(), 14);
+        let row = |method: &str, scale: f32| {
+            rows.iter()
+                .find(|r| r.method == method && r.scale == scale)
+                .unwrap_or_else(|| panic!("no row for {method} at {scale}"))
+        };
+        for r in &rows {
+            assert_pixel_fraction(r.acne, &r.method);
+            assert_pixel_fraction(r.changed, &r.method);
+        }
+        let reference = row("scaled", 1.0);
+        assert_eq!((reference.acne, reference.changed), (0.0, 0.0));
+        assert!(row("fixed 1e-3", 1.0).changed > 0.0, "{:?}", rows);
+        assert!(row("fixed 0", 1.0).acne > 0.02, "{:?}", row("fixed 0", 1.0));
+        // At scale 100 the shrunk scene is back to its size: fixed 10⁻³ is right again.
+        let restored = row("fixed 1e-3", 1.0e2);
+        assert_eq!(restored.acne, 0.0);
+        assert!(
+            restored.changed < row("fixed 1e-3", 1.0).changed,
+            "{restored:?}"
+        );
+        assert_close(restored.displacement, 1.0e-5);
+        assert_eq!(row("fixed 1e-3", 1.0).offset, Offset::Fixed);
+        assert_eq!(row("fixed 1e-3", 1.0).epsilon, 1.0e-3);
+    }
+
+    /// On the telephoto scene at 100 radii (the reference) and 10⁴: the scaled offset with
+    /// the textbook intersection has acne far away, with the stable one it has none, and
+    /// the reference row differs nowhere.
+    #[test]
+    fn telephoto_sweep_measures_both_intersections_against_stable_scaled() {
+        let scene =
+            common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let rows = telephoto_sweep(&scene, TINY, &renderer, &[REFERENCE_RATIO, 1.0e4]);
+        assert_eq!(rows.len(), 28);
+        let row = |intersection: SphereIntersection, method: &str, ratio: f32| {
+            rows.iter()
+                .find(|r| {
+                    r.intersection == intersection
+                        && r.method == format!("{method}, {intersection}")
+                        && r.ratio == ratio
+                })
+                .unwrap_or_else(|| panic!("no row for {method}, {intersection} at {ratio}"))
+        };
+        for r in &rows {
+            assert_pixel_fraction(r.acne, &r.method);
+            assert_pixel_fraction(r.changed, &r.method);
+        }
+        let reference = row(SphereIntersection::Stable, "scaled", REFERENCE_RATIO);
+        assert_eq!((reference.acne, reference.changed), (0.0, 0.0));
+        let textbook = row(SphereIntersection::Textbook, "scaled", 1.0e4);
+        assert!(
+            textbook.acne > 0.0 || textbook.changed > 0.1,
+            "{textbook:?}"
+        );
+        assert!(textbook.changed > 0.0, "{textbook:?}");
+        let stable = row(SphereIntersection::Stable, "scaled", 1.0e4);
+        assert_eq!(stable.acne, 0.0, "{stable:?}");
+        assert!(stable.changed < textbook.changed, "{stable:?}");
+        assert!(row(SphereIntersection::Textbook, "fixed 0", 1.0e4).acne > 0.0);
+    }
+
+    fn sweep_row(method: &str, scale: f32, acne: f64) -> SweepRow {
+        SweepRow {
+            method: method.to_string(),
+            offset: Offset::Fixed,
+            epsilon: 0.0,
+            scale,
+            acne,
+            changed: acne / 2.0,
+            displacement: acne * 10.0,
+        }
+    }
+
+    #[test]
+    fn charts_draw_one_series_per_method_in_order_of_appearance() {
+        let rows = [
+            sweep_row("fixed 0", 1.0, 0.5),
+            sweep_row("scaled", 1.0, 0.0),
+            sweep_row("fixed 0", 10.0, 0.25),
+            sweep_row("scaled", 10.0, 0.125),
+        ];
+        let charts = charts(&rows, -5);
+        assert_eq!(charts.len(), 3);
+        for chart in &charts {
+            let names: Vec<&str> = chart.series.iter().map(|s| s.name.as_str()).collect();
+            assert_eq!(names, ["fixed 0", "scaled"], "{}", chart.title);
+            assert_eq!(chart.x_axis, Axis::Log);
+        }
+        assert_eq!(charts[0].series[0].points, [(1.0, 0.5), (10.0, 0.25)]);
+        assert_eq!(charts[0].series[1].points, [(1.0, 0.0), (10.0, 0.125)]);
+        assert_eq!(charts[1].series[0].points, [(1.0, 0.25), (10.0, 0.125)]);
+        assert_eq!(charts[2].series[1].points, [(1.0, 0.0), (10.0, 1.25)]);
+        assert_eq!(charts[0].y_axis, Axis::LogOrZero { zero_at: -5 });
+        assert_eq!(charts[2].y_axis, Axis::Log);
+    }
+
+    #[test]
+    fn telephoto_charts_split_the_intersections_into_panels() {
+        let row = |intersection, offset, epsilon, ratio: f32, acne: f64| TelephotoRow {
+            method: String::new(),
+            offset,
+            epsilon,
+            intersection,
+            ratio,
+            acne,
+            changed: 2.0 * acne,
+        };
+        use SphereIntersection::{Stable, Textbook};
+        let rows = [
+            row(Textbook, Offset::Fixed, 1.0e-3, 10.0, 0.5),
+            row(Textbook, Offset::Scaled, 0.0, 10.0, 0.25),
+            row(Textbook, Offset::Fixed, 1.0e-3, 100.0, 0.125),
+            row(Stable, Offset::Scaled, 0.0, 10.0, 0.0625),
+        ];
+        let charts = telephoto_charts(&rows, -4);
+        let titles: Vec<&str> = charts.iter().map(|c| c.title.as_str()).collect();
+        assert_eq!(
+            titles,
+            [
+                "Acne, textbook intersection",
+                "Acne, stable intersection",
+                "Differ, textbook intersection",
+                "Differ, stable intersection"
+            ]
+        );
+        let textbook = &charts[0].series;
+        assert_eq!(textbook.len(), 2);
+        assert_eq!(textbook[0].name, "fixed 1e-3");
+        assert_eq!(textbook[0].points, [(10.0, 0.5), (100.0, 0.125)]);
+        assert_eq!(textbook[1].name, "scaled");
+        assert_eq!(textbook[1].points, [(10.0, 0.25)]);
+        assert_eq!(charts[1].series.len(), 1);
+        assert_eq!(charts[1].series[0].points, [(10.0, 0.0625)]);
+        assert_eq!(charts[3].series[0].points, [(10.0, 0.125)]);
+        assert_eq!(charts[2].y_axis, Axis::LogOrZero { zero_at: -4 });
+    }
+}
