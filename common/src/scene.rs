@@ -362,6 +362,89 @@ mod tests {
         assert!(!scene.is_self_hit(&slanted, SPHERE, 1.6));
     }
 
+    /// A ray that left the sphere inwards and touches it at a tangent point
+    /// (`dir · (point − centre) = 0`) has not found the near side again: only a front-face hit
+    /// (`< 0`) is.
+    #[test]
+    fn an_inward_ray_touching_the_sphere_is_not_a_self_hit() {
+        let scene = scene();
+        let towards_tangent = leaving(SPHERE, Vec3::new(-2.0, 1.0, 0.0), Vec3::X);
+        assert!(!scene.is_self_hit(&towards_tangent, SPHERE, 2.0));
+    }
+
+    /// A water half-space (below y = 0.5), a glass ball in it, an air bubble in the ball, and
+    /// two objects that contain no medium: an opaque sphere and a thin-walled glass shell.
+    fn media_scene() -> Scene {
+        let source = r#"
+            [camera]
+            position = [0.0, 10.0, 10.0]
+            look_at  = [0.0, 0.0, 0.0]
+            vfov     = 40.0
+            [[sphere]]
+            center   = [1.0, -1.0, 0.0]
+            radius   = 1.0
+            material = "air"
+            [[sphere]]
+            center   = [0.0, -1.0, 0.0]
+            radius   = 4.0
+            material = "glass"
+            [[sphere]]
+            center   = [1.0, -1.0, 0.0]
+            radius   = 2.0
+            material = "opaque"
+            [[sphere]]
+            center   = [1.0, -1.0, 0.0]
+            radius   = 3.0
+            material = "shell"
+            [[plane]]
+            point    = [2.0, 0.5, 3.0]
+            normal   = [0.0, 1.0, 0.0]
+            material = "water"
+            [materials.air]
+            kind = "dielectric"
+            ior  = 1.0
+            [materials.glass]
+            kind = "dielectric"
+            ior  = 1.5
+            [materials.water]
+            kind = "dielectric"
+            ior  = 1.33
+            [materials.shell]
+            kind        = "dielectric"
+            ior         = 1.5
+            thin_walled = true
+            [materials.opaque]
+            kind  = "diffuse"
+            color = [0.5, 0.5, 0.5]
+        "#;
+        Scene::from_toml(source, "media.toml").unwrap()
+    }
+
+    fn media_at(scene: &Scene, point: Vec3) -> Vec<(ObjectId, f32)> {
+        scene.media_at(point).objects().collect()
+    }
+
+    #[test]
+    fn media_at_a_point_are_its_containers_outermost_first() {
+        let scene = media_scene();
+        let (water, glass, air) = (
+            (ObjectId::Plane(0), 1.33),
+            (ObjectId::Sphere(1), 1.5),
+            (ObjectId::Sphere(0), 1.0),
+        );
+        // In the bubble: water, then the larger ball, then the bubble (listed first).
+        assert_eq!(
+            media_at(&scene, Vec3::new(1.0, -1.2, 0.0)),
+            [water, glass, air]
+        );
+        // In the water only: above y = 0, but below the plane at y = 0.5.
+        assert_eq!(media_at(&scene, Vec3::new(0.0, 0.25, 20.0)), [water]);
+        // Above the water: nothing.
+        assert_eq!(media_at(&scene, Vec3::new(0.0, 5.0, 0.0)), []);
+        // On a surface is outside it: on the water's plane, on the glass ball's bottom.
+        assert_eq!(media_at(&scene, Vec3::new(0.0, 0.5, 20.0)), []);
+        assert_eq!(media_at(&scene, Vec3::new(0.0, -5.0, 0.0)), [water]);
+    }
     /// A shadow ray cast from `origin` straight up, leaving `from`, up to `distance`: whether
     /// it is blocked, and how many self-hits it counted.
     fn shadow_up(scene: &Scene, from: ObjectId, origin: Vec3, distance: f32) -> (bool, u64) {
