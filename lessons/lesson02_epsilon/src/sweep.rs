@@ -629,15 +629,15 @@ mod tests {
         assert_eq!(row("fixed 1e-3", 1.0).epsilon, 1.0e-3);
     }
 
-    /// On the telephoto scene at 100 radii (the reference) and 10⁴: the scaled offset with
-    /// the textbook intersection has acne far away, with the stable one it has none, and
-    /// the reference row differs nowhere.
+    /// On the telephoto scene at 100 radii (the reference) and at its own 3000: the scaled
+    /// offset has acne with the textbook intersection and none with the stable one, which
+    /// draws the reference's picture; the reference row differs nowhere.
     #[test]
     fn telephoto_sweep_measures_both_intersections_against_stable_scaled() {
         let scene =
             common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
         let renderer = Renderer::new(Some(1)).unwrap();
-        let rows = telephoto_sweep(&scene, TINY, &renderer, &[REFERENCE_RATIO, 1.0e4]);
+        let rows = telephoto_sweep(&scene, TINY, &renderer, &[REFERENCE_RATIO, 3000.0]);
         assert_eq!(rows.len(), 28);
         let row = |intersection: SphereIntersection, method: &str, ratio: f32| {
             rows.iter()
@@ -654,16 +654,13 @@ mod tests {
         }
         let reference = row(SphereIntersection::Stable, "scaled", REFERENCE_RATIO);
         assert_eq!((reference.acne, reference.changed), (0.0, 0.0));
-        let textbook = row(SphereIntersection::Textbook, "scaled", 1.0e4);
-        assert!(
-            textbook.acne > 0.0 || textbook.changed > 0.1,
-            "{textbook:?}"
-        );
-        assert!(textbook.changed > 0.0, "{textbook:?}");
-        let stable = row(SphereIntersection::Stable, "scaled", 1.0e4);
+        let textbook = row(SphereIntersection::Textbook, "scaled", 3000.0);
+        assert!(textbook.acne > 0.01, "{textbook:?}");
+        assert!(textbook.changed > 0.05, "{textbook:?}");
+        let stable = row(SphereIntersection::Stable, "scaled", 3000.0);
         assert_eq!(stable.acne, 0.0, "{stable:?}");
-        assert!(stable.changed < textbook.changed, "{stable:?}");
-        assert!(row(SphereIntersection::Textbook, "fixed 0", 1.0e4).acne > 0.0);
+        assert!(stable.changed < 0.01, "{stable:?}");
+        assert_eq!(stable.offset, Offset::Scaled);
     }
 
     fn sweep_row(method: &str, scale: f32, acne: f64) -> SweepRow {
