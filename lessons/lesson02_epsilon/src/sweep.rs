@@ -663,6 +663,57 @@ mod tests {
         assert_eq!(stable.offset, Offset::Scaled);
     }
 
+    /// Runs `--sweep` at 8 × 4 pixels with `out` and `stats`, in a fresh folder; returns the
+    /// result and the files it left there.
+    fn run_sweep_into(out: &str, stats: bool) -> (Result<()>, Vec<String>) {
+        let dir = std::env::temp_dir().join(format!(
+            "lesson02-sweep-{}-{out}-{stats}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        let common = common::args::CommonArgs {
+            out: Some(dir.join(out)),
+            stats,
+            ..common::switch::defaults()
+        };
+        let settings = RenderSettings {
+            width: 8,
+            height: 4,
+            spp: 1,
+        };
+        let scene = scene_of_lesson();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let context = RunContext {
+            scene: &scene,
+            settings,
+            renderer: &renderer,
+            common: &common,
+        };
+        let result = run_sweep(&context);
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        files.sort();
+        std::fs::remove_dir_all(&dir).unwrap();
+        (result, files)
+    }
+
+    /// The chart is a PNG: `--out` of another kind, and `--stats` (the sweep prints its own
+    /// table), are bad input, refused before any work; a `.png` gets the chart.
+    #[test]
+    fn run_sweep_draws_a_png_chart_and_refuses_what_it_cannot_honour() {
+        for (out, stats) in [("chart.exr", false), ("chart.png", true)] {
+            let (result, files) = run_sweep_into(out, stats);
+            let error = result.unwrap_err();
+            assert!(error.downcast_ref::<BadInput>().is_some(), "{error:#}");
+            assert!(files.is_empty(), "{files:?}");
+        }
+        let (result, files) = run_sweep_into("chart.png", false);
+        result.unwrap();
+        assert_eq!(files, ["chart.png"]);
+    }
+
     fn sweep_row(method: &str, scale: f32, acne: f64) -> SweepRow {
         SweepRow {
             method: method.to_string(),
