@@ -91,6 +91,8 @@ pub struct TelephotoRow {
 pub fn methods() -> Vec<Switches> {
     let fixed = EPSILONS.iter().map(|&epsilon| Switches {
         epsilon,
+        // The lesson's default offset is already `Fixed` (so deleting this line changes
+        // nothing); named so that the sweep does not depend on which default the lesson picks.
         offset: Offset::Fixed,
         ..Switches::default()
     });
@@ -663,6 +665,24 @@ mod tests {
         assert_eq!(stable.offset, Offset::Scaled);
     }
 
+    /// The telephoto axis's reference is the scaled offset (with the stable intersection), not
+    /// the lesson's default fixed 10⁻³: on the telephoto scene shrunk to 1/100, where 10⁻³ is
+    /// larger than the sphere's radius (2·10⁻⁵ × 30 = 6·10⁻⁴ at 100 radii), fixed 10⁻³ differs
+    /// from the reference and the scaled offset does not.
+    #[test]
+    fn telephoto_sweep_reference_is_the_scaled_offset() {
+        let scene =
+            common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let rows = telephoto_sweep(&scene.scaled(1.0e-2), TINY, &renderer, &[REFERENCE_RATIO]);
+        let changed = |method: &str| {
+            let name = format!("{method}, stable");
+            rows.iter().find(|r| r.method == name).unwrap().changed
+        };
+        assert_eq!(changed("scaled"), 0.0);
+        assert!(changed("fixed 1e-3") > 0.0, "{rows:?}");
+    }
+
     /// Runs `--sweep` at 8 × 4 pixels with `out` and `stats`, in a fresh folder; returns the
     /// result and the files it left there.
     fn run_sweep_into(out: &str, stats: bool) -> (Result<()>, Vec<String>) {
@@ -762,9 +782,9 @@ mod tests {
         };
         use SphereIntersection::{Stable, Textbook};
         let rows = [
-            row(Textbook, Offset::Fixed, 1.0e-3, 10.0, 0.5),
+            row(Textbook, Offset::Fixed, 1.0e-2, 10.0, 0.5),
             row(Textbook, Offset::Scaled, 0.0, 10.0, 0.25),
-            row(Textbook, Offset::Fixed, 1.0e-3, 100.0, 0.125),
+            row(Textbook, Offset::Fixed, 1.0e-2, 100.0, 0.125),
             row(Stable, Offset::Scaled, 0.0, 10.0, 0.0625),
         ];
         let charts = telephoto_charts(&rows, -4);
@@ -780,7 +800,7 @@ mod tests {
         );
         let textbook = &charts[0].series;
         assert_eq!(textbook.len(), 2);
-        assert_eq!(textbook[0].name, "fixed 1e-3");
+        assert_eq!(textbook[0].name, "fixed 1e-2");
         assert_eq!(textbook[0].points, [(10.0, 0.5), (100.0, 0.125)]);
         assert_eq!(textbook[1].name, "scaled");
         assert_eq!(textbook[1].points, [(10.0, 0.25)]);
