@@ -60,7 +60,7 @@ pub fn axis_label(axis: Axis, v: f64) -> String {
         }
     };
     match axis {
-        Axis::Linear => format!("{v:.3}")
+        Axis::Linear => format!("{v:.4}")
             .trim_end_matches('0')
             .trim_end_matches('.')
             .to_string(),
