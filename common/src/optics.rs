@@ -42,6 +42,8 @@ pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Option<Vec3> {
         // only to within an ulp (cos θt is recomputed from sin² θt).
         return Some(incident);
     }
+    // (`>=` would be as right: a ray exactly along the surface, d·n = 0, has no side to cross
+    // to, and either choice of side is a limit of nearby rays.)
     let facing = if incident.dot(normal) > 0.0 {
         -normal
     } else {
@@ -49,6 +51,8 @@ pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Option<Vec3> {
     };
     let cos_i = (-incident.dot(facing)).clamp(0.0, 1.0);
     let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    // Exactly at the critical angle (sin² θt = 1) the refracted ray runs along the surface;
+    // `>=` here would call that "none" instead, the other limit of the same boundary.
     if sin2_t > 1.0 {
         return None;
     }
