@@ -213,7 +213,10 @@ fn material_kinds_and_their_fields_are_checked() {
     rejects(
         &with("kind      = \"mirror\"", "kind      = \"glass\""),
         22,
-        &["unknown kind \"glass\"", "\"diffuse\" or \"mirror\""],
+        &[
+            "unknown kind \"glass\"",
+            "\"diffuse\", \"mirror\" or \"dielectric\"",
+        ],
     );
     rejects(
         &with(
