@@ -615,6 +615,24 @@ mod tests {
         );
     }
 
+    /// The self-hit rule measures from the sphere's own centre, not the world origin: on a
+    /// sphere at (5, 1, −10) of radius 2, a ray leaving its top into it at a shallow angle
+    /// (cos 0.0995 to the normal) meets the far side of a chord 4 · 0.0995 = 0.398 long, and
+    /// finding the top again at once is acne. (Measured from the origin, both would flip.)
+    #[test]
+    fn self_hits_of_a_sphere_away_from_the_origin() {
+        let scene = offset_scene();
+        let sphere = ObjectId::Sphere(0);
+        let into = leaving(
+            sphere,
+            Vec3::new(5.0, 3.0, -10.0),
+            Vec3::new(0.0, -0.1, -1.0),
+        );
+        let chord = 4.0 * 0.1 / 1.01_f32.sqrt();
+        assert!(!scene.is_self_hit(&into, sphere, chord));
+        assert!(scene.is_self_hit(&into, sphere, 1e-6));
+    }
+
     #[test]
     fn lights_give_direction_and_distance_except_at_themselves() {
         let light = PointLight {
