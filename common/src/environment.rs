@@ -87,9 +87,8 @@ impl EnvironmentMap {
 
     /// The image coordinates `(u, v)` of unit direction `dir`, each in [0, 1].
     pub fn uv(dir: Vec3) -> (f32, f32) {
-        let u = dir.x.atan2(-dir.z) / std::f32::consts::TAU;
-        // (`<=` here would be the same: 0 + 1 is 1, which the next line makes 0 again.)
-        let u = if u < 0.0 { u + 1.0 } else { u };
+        // In [0, 1]: `rem_euclid` adds 1 to the negative half.
+        let u = (dir.x.atan2(-dir.z) / std::f32::consts::TAU).rem_euclid(1.0);
         // `u` can round up to exactly 1 just below zero; 1 and 0 are the same meridian.
         let u = if u >= 1.0 { 0.0 } else { u };
         let v = dir.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI;
