@@ -300,6 +300,22 @@ mod tests {
     }
 
     #[test]
+    fn rays_carry_their_media_to_the_rays_they_spawn() {
+        use crate::medium::Media;
+        let water = Media::VACUUM.entering(ObjectId::Plane(0), 1.333);
+        let camera = Ray::camera(Vec3::ZERO, Vec3::Z);
+        assert_eq!(camera.media, Media::VACUUM);
+        let under_water = camera.into_media(water);
+        assert_eq!(under_water.media, water);
+        assert_eq!(
+            (under_water.origin, under_water.dir),
+            (camera.origin, camera.dir)
+        );
+        let child = under_water.spawn(RayKind::Refraction, Vec3::ONE, Vec3::X, ObjectId::Sphere(0));
+        assert_eq!(child.media, water);
+    }
+
+    #[test]
     fn spawned_rays_are_one_deeper_and_remember_their_surface() {
         let camera = Ray::camera(Vec3::ZERO, Vec3::Z);
         assert_eq!(
