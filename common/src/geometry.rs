@@ -103,14 +103,19 @@ impl Sphere {
         t_max: f32,
         method: SphereIntersection,
     ) -> Option<f32> {
-        let (near, far) = match method {
-            SphereIntersection::Textbook => self.roots_textbook(ray)?,
-            SphereIntersection::Stable => self.roots_stable(ray)?,
-        };
+        let (near, far) = self.roots(ray, method)?;
         if near > t_min && near < t_max {
             return Some(near);
         }
         (far > t_min && far < t_max).then_some(far)
+    }
+
+    /// Both roots, nearest first, solved by `method`; `None` when the ray misses.
+    pub fn roots(&self, ray: &Ray, method: SphereIntersection) -> Option<(f32, f32)> {
+        match method {
+            SphereIntersection::Textbook => self.roots_textbook(ray),
+            SphereIntersection::Stable => self.roots_stable(ray),
+        }
     }
 
     /// The two roots of the textbook quadratic `|o + t d − c|² = r²`, nearest first, or `None`

@@ -221,11 +221,7 @@ impl Scene {
             None => blocked_by_other = true,
         };
         for (i, sphere) in self.spheres.iter().enumerate() {
-            let roots = match self.sphere_intersection {
-                SphereIntersection::Textbook => sphere.roots_textbook(ray),
-                SphereIntersection::Stable => sphere.roots_stable(ray),
-            };
-            let Some((near, far)) = roots else {
+            let Some((near, far)) = sphere.roots(ray, self.sphere_intersection) else {
                 continue;
             };
             for t in [near, far] {
