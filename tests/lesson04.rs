@@ -347,7 +347,7 @@ fn parse_critical_angle(line: &str) -> (String, f64, String, f64, f64) {
 #[test]
 fn the_default_scene_lists_water_into_vacuum_only() {
     let scene = load(&default_scene::<Tir>());
-    let lines = lesson04_tir::critical_angles(&scene);
+    let lines = scene.critical_angles();
     assert_eq!(lines.len(), 1, "{lines:?}");
     let (dense, n1, thin, n2, angle) = parse_critical_angle(&lines[0]);
     assert_eq!(
@@ -410,7 +410,7 @@ ior         = 1.4
 thin_walled = true
 "#,
     );
-    let lines = lesson04_tir::critical_angles(&scene);
+    let lines = scene.critical_angles();
     let indices = [
         ("diamond", 2.42),
         ("glass", 1.52),

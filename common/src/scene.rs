@@ -1,6 +1,7 @@
 //! A scene in memory: camera, lights, background, objects and their materials, and the
 //! brute-force ray cast over all objects (a handful of spheres and planes needs no BVH).
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use glam::Vec3;
@@ -11,6 +12,7 @@ use crate::geometry::{Hit, Plane, Sphere, SphereIntersection};
 use crate::material::{Material, MaterialId};
 use crate::medium::Media;
 use crate::object::ObjectId;
+use crate::optics::critical_angle;
 use crate::ray::Ray;
 use crate::stats::RayStats;
 
@@ -300,6 +302,50 @@ impl Scene {
 
     pub fn material(&self, id: MaterialId) -> &Material {
         &self.materials[id.0 as usize]
+    }
+
+    /// The scene with every dielectric given index `ior` (when `Some`) and made thin-walled
+    /// (when `thin_walled`): what lessons 03 on do with `--ior` and `--thin-walled`. Borrowed,
+    /// not copied, when neither changes anything.
+    pub fn with_dielectrics(&self, ior: Option<f32>, thin_walled: bool) -> Cow<'_, Scene> {
+        if ior.is_none() && !thin_walled {
+            return Cow::Borrowed(self);
+        }
+        let mut scene = self.clone();
+        for material in &mut scene.materials {
+            if let Material::Dielectric(glass) = material {
+                glass.ior = ior.unwrap_or(glass.ior);
+                glass.thin_walled |= thin_walled;
+            }
+        }
+        Cow::Owned(scene)
+    }
+
+    /// "water (1.333) -> vacuum (1): critical angle 48.6 degrees" for every pair of distinct
+    /// indices among the scene's solid dielectrics and vacuum, denser first (the other way
+    /// round has none). Thin walls bend nothing and are left out.
+    pub fn critical_angles(&self) -> Vec<String> {
+        let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
+        for (name, material) in self.material_names.iter().zip(&self.materials) {
+            if let Some(ior) = material.solid_ior()
+                && !media.iter().any(|(_, known)| *known == ior)
+            {
+                media.push((name.clone(), ior));
+            }
+        }
+        media.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let mut lines = Vec::new();
+        for (i, (dense, n1)) in media.iter().enumerate() {
+            for (thin, n2) in &media[i + 1..] {
+                if let Some(angle) = critical_angle(*n1, *n2) {
+                    lines.push(format!(
+                        "{dense} ({n1}) -> {thin} ({n2}): critical angle {:.1} degrees",
+                        angle.to_degrees()
+                    ));
+                }
+            }
+        }
+        lines
     }
 
     /// The same scene with every length (camera, lights, objects, checker squares)

@@ -71,17 +71,7 @@ impl Lesson for Switches {
     const SCENE_FILE: &'static str = "lesson03_snell.toml";
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
-        if self.ior.is_none() && !self.thin_walled {
-            return Cow::Borrowed(scene);
-        }
-        let mut scene = scene.clone();
-        for material in &mut scene.materials {
-            if let Material::Dielectric(glass) = material {
-                glass.ior = self.ior.unwrap_or(glass.ior);
-                glass.thin_walled |= self.thin_walled;
-            }
-        }
-        Cow::Owned(scene)
+        scene.with_dielectrics(self.ior, self.thin_walled)
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {

@@ -16,7 +16,7 @@ use common::Vec3;
 use common::geometry::Hit;
 use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
-use common::optics::{critical_angle, parse_ior, reflect, refract};
+use common::optics::{parse_ior, reflect, refract};
 use common::ray::{Ray, RayKind, offset_scaled};
 use common::scene::Scene;
 use common::stats::RayStats;
@@ -72,22 +72,12 @@ impl Lesson for Switches {
     const SCENE_FILE: &'static str = "lesson04_tir.toml";
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
-        if self.ior.is_none() && !self.thin_walled {
-            return Cow::Borrowed(scene);
-        }
-        let mut scene = scene.clone();
-        for material in &mut scene.materials {
-            if let Material::Dielectric(glass) = material {
-                glass.ior = self.ior.unwrap_or(glass.ior);
-                glass.thin_walled |= self.thin_walled;
-            }
-        }
-        Cow::Owned(scene)
+        scene.with_dielectrics(self.ior, self.thin_walled)
     }
 
     /// Lists the critical angle of every pair of media in the scene, denser first.
     fn introduce(&self, scene: &Scene) {
-        for line in critical_angles(scene) {
+        for line in scene.critical_angles() {
             eprintln!("{}: {line}", Self::NAME);
         }
     }
@@ -206,32 +196,4 @@ impl Switches {
         }
         radiance
     }
-}
-
-/// "water (1.333) -> vacuum (1): critical angle 48.6 degrees" for every pair of distinct
-/// indices among the scene's solid dielectrics and vacuum, denser first (the other way round
-/// has none).
-pub fn critical_angles(scene: &Scene) -> Vec<String> {
-    let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
-    for (name, material) in scene.material_names.iter().zip(&scene.materials) {
-        if let Material::Dielectric(glass) = material
-            && !glass.thin_walled
-            && !media.iter().any(|(_, ior)| *ior == glass.ior)
-        {
-            media.push((name.clone(), glass.ior));
-        }
-    }
-    media.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut lines = Vec::new();
-    for (i, (dense, n1)) in media.iter().enumerate() {
-        for (thin, n2) in &media[i + 1..] {
-            if let Some(angle) = critical_angle(*n1, *n2) {
-                lines.push(format!(
-                    "{dense} ({n1}) -> {thin} ({n2}): critical angle {:.1} degrees",
-                    angle.to_degrees()
-                ));
-            }
-        }
-    }
-    lines
 }
