@@ -6,6 +6,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
+use clap::parser::ValueSource;
 use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
@@ -28,6 +29,10 @@ pub struct Cli<L: Lesson> {
     pub common: CommonArgs,
     #[command(flatten)]
     pub lesson: L,
+    /// The flags set on the command line, by id (a switch's field name): the window keeps
+    /// these as set where a lesson would start it otherwise ([`Lesson::for_window`]).
+    #[arg(skip)]
+    pub given: Vec<String>,
 }
 
 /// An error in what the user asked for (exit code 2), as opposed to a failure of the program
@@ -74,7 +79,13 @@ where
     T: Into<OsString> + Clone,
 {
     let matches = command::<L>().try_get_matches_from(args)?;
-    Cli::<L>::from_arg_matches(&matches)
+    let mut cli = Cli::<L>::from_arg_matches(&matches)?;
+    cli.given = matches
+        .ids()
+        .filter(|id| matches.value_source(id.as_str()) == Some(ValueSource::CommandLine))
+        .map(|id| id.to_string())
+        .collect();
+    Ok(cli)
 }
 
 /// A lesson's `main`: parse, run, and report an error as `error: ...` with the right exit
@@ -100,7 +111,11 @@ pub fn main<L: Lesson>() -> ExitCode {
 /// Runs a lesson: in a window when there is a display and no `--out` or `--no-window`,
 /// otherwise once to a file.
 pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
-    let Cli { common, lesson } = cli;
+    let Cli {
+        common,
+        lesson,
+        given,
+    } = cli;
     let scene_path = common.scene.clone().unwrap_or_else(default_scene::<L>);
     let scene = load_scene(&scene_path)?;
     let out = common
@@ -133,8 +148,10 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     lesson.introduce(&lesson.prepare_scene(&scene));
 
     if common.out.is_none() && !common.no_window {
+        let mut windowed = lesson.clone();
+        windowed.for_window(&|id| given.iter().any(|flag| flag == id));
         let shown = window::run(
-            lesson.clone(),
+            windowed,
             &scene,
             settings,
             &renderer,
@@ -184,6 +201,10 @@ pub struct StatsReport {
     pub self_hits: u64,
     /// Rays that met a surface beyond the critical angle (lessons 03 and 04).
     pub tir_events: u64,
+    /// Rays a bounce would have spawned past a depth limit, never cast (lesson 06).
+    pub out_of_depth: u64,
+    /// Rays a bounce would have spawned below `--min-weight`, never cast (lesson 06).
+    pub below_min_weight: u64,
     pub acne_pixels: usize,
     pub nan_pixels: usize,
     pub mrays_per_s: f64,
@@ -204,6 +225,8 @@ impl StatsReport {
             rays_by_depth: frame.stats.depths().to_vec(),
             self_hits: frame.stats.self_hits,
             tir_events: frame.stats.total_internal_reflections,
+            out_of_depth: frame.stats.out_of_depth,
+            below_min_weight: frame.stats.below_min_weight,
             acne_pixels: frame.acne_pixels(),
             nan_pixels: frame.nan_pixels(),
             mrays_per_s: frame.mrays_per_second(),

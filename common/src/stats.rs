@@ -28,6 +28,11 @@ pub struct RayStats {
     /// Rays that met a surface between two media beyond the critical angle, where no refracted
     /// ray exists (lesson 03 ends them; lesson 04 reflects them).
     pub total_internal_reflections: u64,
+    /// Rays a bounce would have spawned past a depth limit (lesson 06), so never cast.
+    pub out_of_depth: u64,
+    /// Rays a bounce would have spawned carrying less than the minimum weight of a branch
+    /// (lesson 06's `--min-weight`), so never cast.
+    pub below_min_weight: u64,
 }
 
 impl Default for RayStats {
@@ -40,6 +45,8 @@ impl Default for RayStats {
             by_depth: [0; DEPTHS],
             self_hits: 0,
             total_internal_reflections: 0,
+            out_of_depth: 0,
+            below_min_weight: 0,
         }
     }
 }
@@ -91,6 +98,8 @@ impl RayStats {
         }
         self.self_hits += other.self_hits;
         self.total_internal_reflections += other.total_internal_reflections;
+        self.out_of_depth += other.out_of_depth;
+        self.below_min_weight += other.below_min_weight;
         self
     }
 }
@@ -157,12 +166,16 @@ mod tests {
         a.count(&ray(RayKind::Shadow, 1));
         a.self_hits = 2;
         a.total_internal_reflections = 1;
+        a.out_of_depth = 10;
+        a.below_min_weight = 100;
         let mut b = RayStats::default();
         b.count(&ray(RayKind::Reflection, 1));
         b.count(&ray(RayKind::Refraction, 2));
         b.count(&ray(RayKind::Shadow, 2));
         b.self_hits = 5;
         b.total_internal_reflections = 3;
+        b.out_of_depth = 20;
+        b.below_min_weight = 200;
         let sum = a.merge(b);
         assert_eq!(
             (sum.camera, sum.reflection, sum.refraction, sum.shadow),
@@ -171,6 +184,7 @@ mod tests {
         assert_eq!(sum.depths(), [1, 2, 2]);
         assert_eq!(sum.self_hits, 7);
         assert_eq!(sum.total_internal_reflections, 4);
+        assert_eq!((sum.out_of_depth, sum.below_min_weight), (30, 300));
     }
 
     #[test]
