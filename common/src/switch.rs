@@ -247,6 +247,60 @@ impl Press<f32> for Decades {
     }
 }
 
+/// A press adds one to a count, up to `max`; with Shift, takes one off, down to 0.
+///
+/// On an `Option<u32>`, where `None` is "no limit", the steps go round: up from `max` comes
+/// `None`, up from `None` comes 0 (and down the other way), so one key reaches every limit and
+/// none.
+pub struct Steps {
+    pub max: u32,
+}
+
+impl Press<u32> for Steps {
+    fn press(&self, value: &mut u32, shift: bool) {
+        *value = if shift {
+            value.saturating_sub(1)
+        } else {
+            value.saturating_add(1).min(self.max)
+        };
+    }
+
+    fn action(&self, name: &str, key: &str) -> String {
+        format!("{name} +1, up to {} (Shift+{key}: -1)", self.max)
+    }
+
+    fn show(&self, value: &u32) -> String {
+        value.to_string()
+    }
+}
+
+impl Press<Option<u32>> for Steps {
+    fn press(&self, value: &mut Option<u32>, shift: bool) {
+        *value = match (*value, shift) {
+            (None, false) => Some(0),
+            (None, true) => Some(self.max),
+            (Some(n), false) if n >= self.max => None,
+            (Some(n), false) => Some(n + 1),
+            (Some(0), true) => None,
+            (Some(n), true) => Some(n.min(self.max + 1) - 1),
+        };
+    }
+
+    fn action(&self, name: &str, key: &str) -> String {
+        format!(
+            "{name} +1, after {} comes no limit (Shift+{key}: -1)",
+            self.max
+        )
+    }
+
+    fn show(&self, value: &Option<u32>) -> String {
+        match value {
+            Some(n) => n.to_string(),
+            None => "no limit".to_string(),
+        }
+    }
+}
+
 /// The name of an enum value as the command line writes it.
 fn value_name<T: clap::ValueEnum>(value: &T) -> String {
     value
@@ -540,6 +594,56 @@ mod tests {
         assert_eq!(
             demo.describe(),
             "light off, shape round, grain-size 1e-3, zoom 1e4"
+        );
+    }
+
+    #[test]
+    fn steps_count_up_and_down_within_their_range() {
+        let steps = Steps { max: 3 };
+        let mut n = 2u32;
+        steps.press(&mut n, false);
+        assert_eq!(n, 3);
+        steps.press(&mut n, false);
+        assert_eq!(n, 3, "no wrap at the top");
+        for expected in [2, 1, 0, 0] {
+            steps.press(&mut n, true);
+            assert_eq!(n, expected);
+        }
+        assert_eq!(Press::<u32>::show(&steps, &7), "7");
+        assert_eq!(
+            Press::<u32>::action(&steps, "max-depth", "D"),
+            "max-depth +1, up to 3 (Shift+D: -1)"
+        );
+    }
+
+    #[test]
+    fn optional_steps_go_round_through_no_limit() {
+        let steps = Steps { max: 2 };
+        let mut limit: Option<u32> = Some(1);
+        let mut seen = Vec::new();
+        for _ in 0..5 {
+            steps.press(&mut limit, false);
+            seen.push(limit);
+        }
+        assert_eq!(seen, [Some(2), None, Some(0), Some(1), Some(2)]);
+        let mut back = Vec::new();
+        for _ in 0..5 {
+            steps.press(&mut limit, true);
+            back.push(limit);
+        }
+        assert_eq!(back, [Some(1), Some(0), None, Some(2), Some(1)]);
+        // A limit set beyond `max` on the command line comes back into range.
+        let mut high = Some(9);
+        steps.press(&mut high, true);
+        assert_eq!(high, Some(2));
+        let mut high = Some(9);
+        steps.press(&mut high, false);
+        assert_eq!(high, None);
+        assert_eq!(Press::<Option<u32>>::show(&steps, &None), "no limit");
+        assert_eq!(Press::<Option<u32>>::show(&steps, &Some(4)), "4");
+        assert_eq!(
+            Press::<Option<u32>>::action(&steps, "reflect-depth", "E"),
+            "reflect-depth +1, after 2 comes no limit (Shift+E: -1)"
         );
     }
 }
