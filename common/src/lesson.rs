@@ -37,6 +37,12 @@ pub trait Lesson:
     /// (lesson 04 lists the critical angles of its media); by default nothing.
     fn introduce(&self, _scene: &Scene) {}
 
+    /// The switches a window starts with, changed from the command line's where a lesson
+    /// teaches better that way (lesson 06 starts by showing in magenta where the depth limit
+    /// bites); by default, unchanged. `given(id)` tells whether the flag of the switch named
+    /// `id` (its field name) was set on the command line: such a switch stays as set.
+    fn for_window(&mut self, _given: &dyn Fn(&str) -> bool) {}
+
     /// The radiance arriving along `ray`: the lesson's whole concept.
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3;
 
