@@ -1,0 +1,319 @@
+//! `--chart`: image error, render time and rays per pixel against the depth limit, and what
+//! `--min-weight` buys instead.
+//!
+//! The scene (the default one, or `--scene`) is rendered at [`RENDER_SIZE`] with every
+//! `--max-depth` from 0 to [`DEPTHS_CHARTED`], the other switches as given, and compared with
+//! a reference. Then with `--max-depth` at the reference's depth and each of [`MIN_WEIGHTS`]
+//! as `--min-weight`: the weight alone ends the branches.
+//!
+//! The reference is rendered at [`REFERENCE_DEPTH`], the deepest the switches go, with the
+//! tiny minimum weight [`REFERENCE_MIN_WEIGHT`]: without one, the default scene's tree grows
+//! about 1.3 times with every bounce (25 800 rays per camera ray at depth 48, a hundred
+//! seconds), nearly all of them carrying nothing visible. How much that weight changes the
+//! reference is measured, by rendering it again with a tenth of it, and printed.
+//!
+//! One PNG (beside `--out`, named after it with `_depth` added, or `out/lesson06_ray_depth_depth.png`):
+//! 1. error and time against depth, each as a fraction of the reference's (its mean radiance,
+//!    its render time), on one log axis: error falls and time climbs, and past the knee more
+//!    depth buys time and no picture;
+//! 2. the rays each camera ray spawns against depth, beside 2^(depth+1) − 1, the full binary
+//!    tree that a surface splitting every ray in two would grow;
+//! 3. error against time, for the fixed depths and for the minimum weights.
+//!
+//! Times are the median of [`RENDER_REPEATS`] renders on the renderer's threads: the machine
+//! and its load change them, their order is what matters.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use common::chart::{Axis, Chart, Series, save_chart_rows};
+use common::lesson::{Lesson, RunContext, display_path, render_lesson};
+use common::render::{Frame, RenderSettings, Renderer};
+use common::scene::Scene;
+
+use crate::{Switches, full_tree_rays};
+
+/// The depths charted: 0 to this.
+pub const DEPTHS_CHARTED: u32 = 16;
+/// The depth of the reference image every other is compared with.
+pub const REFERENCE_DEPTH: u32 = crate::DEEPEST;
+/// The minimum weight of the reference's branches.
+pub const REFERENCE_MIN_WEIGHT: f32 = 1.0e-6;
+/// The `--min-weight` values charted, with `--max-depth` at [`REFERENCE_DEPTH`].
+pub const MIN_WEIGHTS: [f32; 5] = [0.1, 0.03, 0.01, 0.003, 0.001];
+/// How many renders each time is the median of.
+pub const RENDER_REPEATS: usize = 5;
+/// The size the chart renders at.
+pub const RENDER_SIZE: RenderSettings = RenderSettings {
+    width: 480,
+    height: 270,
+    spp: 1,
+};
+
+/// One render's cost and accuracy against the reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepthPoint {
+    /// The `--max-depth` it was rendered with.
+    pub max_depth: u32,
+    /// The `--min-weight` it was rendered with.
+    pub min_weight: f32,
+    /// Median seconds per render.
+    pub seconds: f64,
+    /// Mean absolute difference from the reference, per channel, in linear radiance, as a
+    /// fraction of the reference's mean radiance.
+    pub error: f64,
+    /// Rays of the tree (camera, reflected, refracted: not shadow rays) per camera ray.
+    pub tree_rays: f64,
+    /// Rays that were not cast because they were deeper than the limits allow.
+    pub out_of_depth: u64,
+    /// Rays that were not cast because their branch weighed less than `--min-weight`.
+    pub below_min_weight: u64,
+}
+
+/// The mean absolute difference of `frame` from `reference`, per channel, as a fraction of
+/// the reference's mean (or the plain mean difference when the reference is black).
+pub fn relative_error(frame: &Frame, reference: &Frame) -> f64 {
+    let (mut difference, mut total) = (0.0f64, 0.0f64);
+    for (a, b) in frame.pixels.iter().zip(&reference.pixels) {
+        difference += (*a - *b).abs().element_sum() as f64;
+        total += b.element_sum() as f64;
+    }
+    if total > 0.0 {
+        difference / total
+    } else {
+        difference / (3 * reference.pixels.len().max(1)) as f64
+    }
+}
+
+/// Renders `lesson` `RENDER_REPEATS` times: the median time and the last frame.
+fn timed(
+    lesson: &Switches,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+) -> (f64, Frame) {
+    let mut times = Vec::with_capacity(RENDER_REPEATS);
+    let mut frame = render_lesson(lesson, scene, settings, renderer);
+    times.push(frame.seconds);
+    for _ in 1..RENDER_REPEATS {
+        frame = render_lesson(lesson, scene, settings, renderer);
+        times.push(frame.seconds);
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], frame)
+}
+
+/// Renders `lesson` and measures it against `reference`.
+fn measure(
+    lesson: &Switches,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    reference: &Frame,
+) -> DepthPoint {
+    let (seconds, frame) = timed(lesson, scene, settings, renderer);
+    point(lesson, seconds, &frame, reference)
+}
+
+/// What a render of `lesson` that took `seconds` and made `frame` cost, and its error.
+fn point(lesson: &Switches, seconds: f64, frame: &Frame, reference: &Frame) -> DepthPoint {
+    let stats = frame.stats;
+    let tree = stats.camera + stats.reflection + stats.refraction;
+    DepthPoint {
+        max_depth: lesson.max_depth,
+        min_weight: lesson.min_weight,
+        seconds,
+        error: relative_error(frame, reference),
+        tree_rays: tree as f64 / stats.camera.max(1) as f64,
+        out_of_depth: stats.out_of_depth,
+        below_min_weight: stats.below_min_weight,
+    }
+}
+
+/// What `--chart` measures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepthChart {
+    /// The reference, measured against itself (its time and rays).
+    pub reference: DepthPoint,
+    /// How far the reference moves when its minimum weight is divided by ten: the error
+    /// below which the other points cannot be told apart from it.
+    pub reference_uncertainty: f64,
+    /// `--max-depth` 0, 1, ...
+    pub depths: Vec<DepthPoint>,
+    /// Each minimum weight, at the reference's depth.
+    pub weighted: Vec<DepthPoint>,
+}
+
+/// Measures `switches` on `scene` at every depth from 0 to `deepest` and at every minimum
+/// weight of `weights`, each against the reference.
+pub fn measure_depths(
+    switches: &Switches,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    deepest: u32,
+    weights: &[f32],
+) -> DepthChart {
+    let scene = switches.prepare_scene(scene);
+    let with = |max_depth: u32, min_weight: f32| Switches {
+        max_depth,
+        min_weight,
+        ..switches.clone()
+    };
+    let reference_lesson = with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT);
+    let (seconds, reference) = timed(&reference_lesson, &scene, settings, renderer);
+    let finer = with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0);
+    let finer = render_lesson(&finer, &scene, settings, renderer);
+    DepthChart {
+        reference: point(&reference_lesson, seconds, &reference, &reference),
+        reference_uncertainty: relative_error(&reference, &finer),
+        depths: (0..=deepest)
+            .map(|d| measure(&with(d, 0.0), &scene, settings, renderer, &reference))
+            .collect(),
+        weighted: weights
+            .iter()
+            .map(|&w| {
+                measure(
+                    &with(REFERENCE_DEPTH, w),
+                    &scene,
+                    settings,
+                    renderer,
+                    &reference,
+                )
+            })
+            .collect(),
+    }
+}
+
+fn series(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+    Series {
+        name: name.into(),
+        points,
+    }
+}
+
+/// The three charts, from the measurements.
+pub fn chart_rows(measured: &DepthChart) -> Vec<Vec<Chart>> {
+    let DepthChart {
+        reference,
+        reference_uncertainty,
+        depths,
+        weighted,
+    } = measured;
+    let depth_axis = "--max-depth";
+    let against_depth = |f: &dyn Fn(&DepthPoint) -> f64| -> Vec<(f64, f64)> {
+        depths.iter().map(|p| (p.max_depth as f64, f(p))).collect()
+    };
+    let knee = Chart {
+        title: format!(
+            "error and time against depth (reference {:.3} s, within {:.0e})",
+            reference.seconds, reference_uncertainty
+        ),
+        x_label: depth_axis.to_string(),
+        y_label: "fraction of the reference's (0 at the floor)".to_string(),
+        x_axis: Axis::Linear,
+        y_axis: Axis::LogOrZero { zero_at: -6 },
+        series: vec![
+            series("error", against_depth(&|p| p.error)),
+            series(
+                "reference's own",
+                against_depth(&|_| *reference_uncertainty),
+            ),
+            series("time", against_depth(&|p| p.seconds / reference.seconds)),
+        ],
+    };
+    let tree = Chart {
+        title: "rays per camera ray against depth".to_string(),
+        x_label: depth_axis.to_string(),
+        y_label: "camera, reflected and refracted rays".to_string(),
+        x_axis: Axis::Linear,
+        y_axis: Axis::Log,
+        series: vec![
+            series("this scene", against_depth(&|p| p.tree_rays)),
+            series(
+                "2^(d+1) - 1",
+                against_depth(&|p| full_tree_rays(p.max_depth) as f64),
+            ),
+        ],
+    };
+    let mut cost_lines = vec![series(
+        "depth 0..16",
+        depths.iter().map(|p| (p.seconds, p.error)).collect(),
+    )];
+    cost_lines.extend(weighted.iter().map(|p| {
+        series(
+            format!("min-weight {}", p.min_weight),
+            vec![(p.seconds, p.error)],
+        )
+    }));
+    let cost = Chart {
+        title: format!("error against time; min-weight at depth {REFERENCE_DEPTH}"),
+        x_label: format!("seconds per render (median of {RENDER_REPEATS})"),
+        y_label: "error, fraction of the mean (0 at the floor)".to_string(),
+        x_axis: Axis::Log,
+        y_axis: Axis::LogOrZero { zero_at: -6 },
+        series: cost_lines,
+    };
+    vec![vec![knee, tree], vec![cost]]
+}
+
+/// The chart's path: beside `--out`, or in `out/`.
+fn chart_path(out: Option<&Path>) -> PathBuf {
+    let name = Switches::NAME;
+    match out {
+        Some(path) => {
+            let stem = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| name.to_string());
+            common::image_io::parent_dir(path).join(format!("{stem}_depth.png"))
+        }
+        None => Path::new("out").join(format!("{name}_depth.png")),
+    }
+}
+
+/// One CSV row.
+fn csv_row(kind: &str, point: &DepthPoint) -> String {
+    format!(
+        "{kind},{},{},{:.5},{:.6e},{:.3},{},{}",
+        point.max_depth,
+        point.min_weight,
+        point.seconds,
+        point.error,
+        point.tree_rays,
+        point.out_of_depth,
+        point.below_min_weight
+    )
+}
+
+/// `--chart`: measures, prints the measurements as CSV, and draws the chart.
+pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
+    let path = chart_path(context.common.out.as_deref());
+    common::image_io::check_output_path(&path)?;
+    let measured = measure_depths(
+        switches,
+        context.scene,
+        RENDER_SIZE,
+        context.renderer,
+        DEPTHS_CHARTED,
+        &MIN_WEIGHTS,
+    );
+    println!(
+        "run,max_depth,min_weight,seconds,relative_error,tree_rays_per_camera_ray,out_of_depth,below_min_weight"
+    );
+    println!("{}", csv_row("reference", &measured.reference));
+    for point in &measured.depths {
+        println!("{}", csv_row("depth", point));
+    }
+    for point in &measured.weighted {
+        println!("{}", csv_row("min-weight", point));
+    }
+    eprintln!(
+        "{}: the reference moves by {:.1e} of its mean with a tenth of its minimum weight",
+        Switches::NAME,
+        measured.reference_uncertainty
+    );
+    save_chart_rows(&chart_rows(&measured), &path)?;
+    eprintln!("{}: wrote {}", Switches::NAME, display_path(&path));
+    Ok(())
+}
