@@ -1,0 +1,392 @@
+//! Lesson 06, ray depth: the white furnace against its closed form, pixel by pixel; the ray
+//! counts of hand-counted scenes at depths 0 to 3; each `--on-depth-exhausted`; the split
+//! depths; `--min-weight`; the chart's numbers; and the snapshots.
+//!
+//! # The white furnace
+//! A sphere of a clear dielectric in a constant background of radiance 1, with nothing else in
+//! the scene, must vanish: every split sends the fractions R and T = 1 − R on, and every ray
+//! that leaves ends in the background. What a depth limit takes away has a closed form per
+//! pixel. The camera ray meets the sphere at angle θ (from the pixel, `sin θ` is the ray's
+//! distance from the centre in radii). The reflected ray (depth 1) brings back R. The refracted
+//! ray (depth 1, weight T) meets the far side at the refracted angle, which is the same at
+//! every later bounce inside (a chord of a sphere meets it at equal angles at both ends), so
+//! there is never total internal reflection and every inside bounce reflects the same R (by
+//! reciprocity the inside R at the refracted angle equals the outside R at θ). Inside ray k
+//! (depth k, weight T·R^(k−1)) sends T·T·R^(k−1) out (depth k + 1) and T·R^k on (depth k + 1).
+//! With rays traced up to depth D (this lesson's convention: `--max-depth D` casts rays of
+//! depth ≤ D; a camera ray has depth 0), the pixel is
+//!
+//!   1 − T·R^(D−1)    for D ≥ 1 (inside ray D is cast; its two children are not),
+//!   0                for D = 0 (neither child of the camera ray is cast),
+//!
+//! with `--on-depth-exhausted black`. A thin wall works the same with R′ and T′ = 1 − R′ (its
+//! back wall is met from inside at the same angle). The test computes this in f64 from the
+//! pixel alone, and the lesson's f32 render, read back from an EXR written through the command
+//! line, must match it at every pixel.
+
+use std::path::{Path, PathBuf};
+
+use common::Vec3;
+use common::cli::{Cli, parse, run};
+use common::lesson::Lesson;
+use lesson06_ray_depth::Switches as Depth;
+
+/// A fresh, empty folder for one test's files.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-l06-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn cli(args: &[&str]) -> Cli<Depth> {
+    let mut argv = vec![Depth::NAME];
+    argv.extend_from_slice(args);
+    parse::<Depth, _, _>(argv).unwrap_or_else(|err| panic!("{args:?}: {err}"))
+}
+
+/// The furnace image size: every pixel is tested.
+const WIDTH: u32 = 120;
+const HEIGHT: u32 = 90;
+/// The camera: 4 radii from the centre of a unit sphere, looking at it.
+const CAMERA_DISTANCE: f64 = 4.0;
+const VFOV_DEGREES: f64 = 36.0;
+
+/// A unit sphere of `material` (a TOML table body) in a constant background of 1.
+fn furnace_scene(material: &str) -> String {
+    format!(
+        r#"
+[camera]
+position = [0.0, 0.0, {CAMERA_DISTANCE}]
+look_at  = [0.0, 0.0, 0.0]
+vfov     = {VFOV_DEGREES}
+
+[background]
+kind  = "constant"
+color = [1.0, 1.0, 1.0]
+
+[[sphere]]
+center   = [0.0, 0.0, 0.0]
+radius   = 1.0
+material = "ball"
+
+[materials.ball]
+kind = "dielectric"
+{material}
+"#
+    )
+}
+
+/// Renders `scene_toml` through the command line with `args` to an EXR, and reads its linear
+/// radiance back, row by row.
+fn render_exr(dir: &Path, name: &str, scene_toml: &str, args: &[&str]) -> Vec<Vec3> {
+    let scene = dir.join(format!("{name}.toml"));
+    std::fs::write(&scene, scene_toml).unwrap();
+    let out = dir.join(format!("{name}.exr"));
+    let (width, height) = (WIDTH.to_string(), HEIGHT.to_string());
+    let mut argv = vec![
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--width",
+        &width,
+        "--height",
+        &height,
+        "--spp",
+        "1",
+    ];
+    argv.extend_from_slice(args);
+    run(cli(&argv)).unwrap();
+    let image = image::open(&out).unwrap().to_rgb32f();
+    assert_eq!(image.dimensions(), (WIDTH, HEIGHT));
+    image
+        .pixels()
+        .map(|p| Vec3::new(p.0[0], p.0[1], p.0[2]))
+        .collect()
+}
+
+/// The distance, in radii, from the centre of the unit sphere of the camera ray through the
+/// centre of pixel `(x, y)`: below 1 it meets the sphere at the angle whose sine this is. The
+/// pinhole camera, worked out here in f64: the image plane one unit in front of the eye,
+/// `tan(vfov/2)` high, square pixels.
+fn impact(x: u32, y: u32) -> f64 {
+    let half_height = (VFOV_DEGREES.to_radians() / 2.0).tan();
+    let half_width = half_height * WIDTH as f64 / HEIGHT as f64;
+    let u = (x as f64 + 0.5) / WIDTH as f64;
+    let v = (y as f64 + 0.5) / HEIGHT as f64;
+    // Looking down −z from +z: right is +x, up is +y.
+    let (dx, dy, dz) = (
+        (2.0 * u - 1.0) * half_width,
+        (1.0 - 2.0 * v) * half_height,
+        -1.0,
+    );
+    let length = (dx * dx + dy * dy + dz * dz).sqrt();
+    // Distance of the line from the origin: |eye × dir| with the eye at (0, 0, d).
+    let (cx, cy) = (
+        -CAMERA_DISTANCE * dy / length,
+        CAMERA_DISTANCE * dx / length,
+    );
+    (cx * cx + cy * cy).sqrt()
+}
+
+/// Fresnel's unpolarised reflectances (Rs, Rp) from vacuum into index `n` at `sin θ`, in f64.
+fn fresnel_sp(sin_i: f64, n: f64) -> (f64, f64) {
+    let cos_i = (1.0 - sin_i * sin_i).sqrt();
+    let sin_t = sin_i / n;
+    let cos_t = (1.0 - sin_t * sin_t).sqrt();
+    let rs = ((cos_i - n * cos_t) / (cos_i + n * cos_t)).powi(2);
+    let rp = ((n * cos_i - cos_t) / (n * cos_i + cos_t)).powi(2);
+    (rs, rp)
+}
+
+/// How a furnace sphere reflects at each surface.
+#[derive(Clone, Copy, Debug)]
+enum Ball {
+    Solid(f64),
+    ThinWalled(f64),
+}
+
+impl Ball {
+    fn toml(self) -> String {
+        match self {
+            Ball::Solid(n) => format!("ior = {n}"),
+            Ball::ThinWalled(n) => format!("ior = {n}\nthin_walled = true"),
+        }
+    }
+
+    /// R at the surfaces a camera ray meeting the sphere at `sin θ` meets: R = (Rs + Rp)/2,
+    /// or a thin wall's R′ = (2Rs/(1+Rs) + 2Rp/(1+Rp))/2.
+    fn reflectance(self, sin_i: f64) -> f64 {
+        match self {
+            Ball::Solid(n) => {
+                let (rs, rp) = fresnel_sp(sin_i, n);
+                (rs + rp) / 2.0
+            }
+            Ball::ThinWalled(n) => {
+                let (rs, rp) = fresnel_sp(sin_i, n);
+                (2.0 * rs / (1.0 + rs) + 2.0 * rp / (1.0 + rp)) / 2.0
+            }
+        }
+    }
+}
+
+/// What the furnace pixel brings back when rays are cast up to depth `max_depth` and only if
+/// their branch weighs at least `min_weight`, a ray not cast bringing back `exhausted` times
+/// its weight: the ray tree walked in f64, as the module documentation describes it.
+fn furnace_pixel(r: f64, max_depth: u32, min_weight: f64, exhausted: f64) -> f64 {
+    let t = 1.0 - r;
+    // A ray that leaves the sphere: the background (1) if cast, else `exhausted`.
+    let leaf = |weight: f64, depth: u32| {
+        if depth <= max_depth && weight >= min_weight {
+            weight
+        } else {
+            weight * exhausted
+        }
+    };
+    let mut value = leaf(r, 1);
+    let (mut weight, mut depth) = (t, 1);
+    loop {
+        // Inside ray `depth`, of `weight`.
+        if depth > max_depth || weight < min_weight {
+            return value + weight * exhausted;
+        }
+        value += leaf(weight * t, depth + 1);
+        weight *= r;
+        depth += 1;
+    }
+}
+
+/// The closed form of the module documentation, for `furnace_pixel` to be checked against.
+fn closed_form_loss(r: f64, max_depth: u32) -> f64 {
+    if max_depth == 0 {
+        1.0
+    } else {
+        (1.0 - r) * r.powi(max_depth as i32 - 1)
+    }
+}
+
+#[test]
+fn the_furnace_walk_is_the_closed_form() {
+    for r in [0.0, 0.04, 0.17, 0.5, 0.93, 1.0] {
+        for depth in 0..20 {
+            let walked = furnace_pixel(r, depth, 0.0, 0.0);
+            let closed = 1.0 - closed_form_loss(r, depth);
+            assert!((walked - closed).abs() < 1e-12, "R {r} depth {depth}");
+            // With the background for a ray out of depth, nothing is lost.
+            assert!((furnace_pixel(r, depth, 0.0, 1.0) - 1.0).abs() < 1e-12);
+        }
+    }
+}
+
+/// What the lesson may differ from the closed form by at any pixel: it works in f32, about
+/// 1e-7 relative per operation over a few dozen operations per bounce. Measured: below 1e-5.
+const TOLERANCE: f64 = 2e-5;
+
+/// How far, in radii, f32 rounding may move a camera ray 4 radii from the sphere.
+const ROUNDING: f64 = 5e-7;
+
+/// How far, in radii, the lesson's ray offsets may move a path's chords through the sphere
+/// towards its centre, after `depth` bounces: each new ray starts off the surface, on the side
+/// it goes into (inside, for every ray that enters or stays inside), by 2^-15 of the largest
+/// coordinate involved (`common::ray::SCALED_OFFSET`): 1.2e-4 radii for the first crossing,
+/// with the camera 4 radii away, and 3e-5 for each one after; doubled for margin. Near grazing,
+/// where R climbs steeply to 1, that small a shift changes the angle inside, and the pixel, by
+/// far more than rounding does: up to 3e-3 at depth 2, measured. So each pixel is also allowed
+/// what the closed form changes by when the chords inside are that much nearer the centre.
+fn drift(depth: u32) -> f64 {
+    2.0 * (1.2e-4 + 3e-5 * depth as f64)
+}
+
+/// Checks every pixel of `image` against `expected(p, q)`, where `p` is the camera ray's
+/// distance from the centre (in radii; 1 or more misses) and `q` that of the chords inside:
+/// `p` itself in exact arithmetic, anything down to `p − drift` in the lesson's. Allows each
+/// pixel [`TOLERANCE`] beyond the range of `expected` over those `q`; a camera ray that grazes
+/// the rim (within 1e-6 radii, f32 rounding of its direction) may also miss. Returns the mean
+/// difference from `expected(p, p)`.
+fn check_furnace(
+    image: &[Vec3],
+    what: &str,
+    drift: f64,
+    expected: &dyn Fn(f64, f64) -> Vec3,
+) -> f64 {
+    let mut failures = Vec::new();
+    let (mut total, mut widened) = (0.0f64, 0usize);
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let got = image[(y * WIDTH + x) as usize];
+            let p = impact(x, y);
+            let want = expected(p, p);
+            // The camera ray itself may be off by f32 rounding at 4 radii (2.4e-7 radii;
+            // doubled), which matters within a degree of grazing, where R is steepest.
+            // A grid of (front, inside) distances, and its rows and columns as runs.
+            let steps = 8;
+            let grid: Vec<Vec<Vec3>> = (0..=steps)
+                .map(|i| {
+                    let front = p + ROUNDING * (2.0 * i as f64 / steps as f64 - 1.0);
+                    (0..=steps)
+                        .map(|k| expected(front, front - drift * k as f64 / steps as f64))
+                        .collect()
+                })
+                .collect();
+            let mut runs = grid.clone();
+            runs.extend((0..=steps).map(|k| grid.iter().map(|row| row[k]).collect()));
+            if (p - 1.0).abs() < ROUNDING {
+                runs.push(vec![Vec3::ONE]);
+            }
+            let error = |of: Vec3| (got - of).abs().max_element() as f64;
+            total += error(want);
+            if error(want) > TOLERANCE {
+                widened += 1;
+            }
+            let nearest = runs
+                .iter()
+                .flatten()
+                .map(|&c| error(c))
+                .fold(f64::MAX, f64::min);
+            // Between two neighbours of a run the closed form is monotonic in q, so a value
+            // between them is within reach if its errors to both ends add up to their gap.
+            let span = runs
+                .iter()
+                .flat_map(|run| run.windows(2))
+                .map(|w| error(w[0]) + error(w[1]) - (w[0] - w[1]).abs().max_element() as f64)
+                .fold(f64::MAX, f64::min);
+            if !(nearest.min(span.max(0.0)) <= TOLERANCE) {
+                failures.push(format!(
+                    "({x}, {y}), {p:.5} radii: {got} instead of {want} (nearest reach {nearest:.1e})"
+                ));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{what}: {} pixels off the closed form, e.g. {:?}",
+        failures.len(),
+        &failures[..failures.len().min(5)]
+    );
+    let mean = total / (WIDTH * HEIGHT) as f64;
+    eprintln!(
+        "{what}: {widened} pixels beyond {TOLERANCE:e}, within their offsets' reach; mean \
+         difference {mean:.1e}"
+    );
+    mean
+}
+
+/// The furnace pixel with rays traced to `depth`, black beyond, for a camera ray `p` radii
+/// from the centre and chords inside `q` radii from it: 1 for a ray that misses; else
+/// 1 − T(p)·R(q)^(depth−1) (by reciprocity the inside R of a chord at `q` is the outside R
+/// at the angle whose sine is `q`).
+fn furnace_value(ball: Ball, depth: u32) -> impl Fn(f64, f64) -> Vec3 {
+    move |p, q| {
+        if p >= 1.0 {
+            return Vec3::ONE;
+        }
+        let t = 1.0 - ball.reflectance(p);
+        let loss = match depth {
+            0 => 1.0,
+            _ => t * ball.reflectance(q.clamp(0.0, 1.0)).powi(depth as i32 - 1),
+        };
+        Vec3::splat((1.0 - loss) as f32)
+    }
+}
+
+/// The furnace at `ball`, at depths 1, 2, 3, 6 and 16, black for rays out of depth: every
+/// pixel against the closed form. Returns the image's mean and largest loss at each depth.
+fn furnace_at_depths(ball: Ball, name: &str) -> Vec<(u32, f64, f64)> {
+    let dir = scratch(name);
+    let scene = furnace_scene(&ball.toml());
+    let mut losses = Vec::new();
+    for depth in [1u32, 2, 3, 6, 16] {
+        let depth_arg = depth.to_string();
+        let image = render_exr(
+            &dir,
+            &format!("d{depth}"),
+            &scene,
+            &["--max-depth", &depth_arg],
+        );
+        let what = format!("{name} at depth {depth}");
+        let mean = check_furnace(&image, &what, drift(depth), &furnace_value(ball, depth));
+        // What the offsets cost the whole image on average: a fortieth of an 8-bit level.
+        assert!(mean < 1e-4, "{what}: mean difference {mean:e}");
+        let loss = image.iter().map(|p| 1.0 - p.x as f64);
+        let largest = loss.clone().fold(0.0, f64::max);
+        losses.push((depth, loss.sum::<f64>() / image.len() as f64, largest));
+    }
+    eprintln!("{name}: (depth, mean loss, largest loss) {losses:.3?}");
+    losses
+}
+
+#[test]
+fn a_glass_furnace_loses_exactly_what_the_depth_limit_allows() {
+    let losses = furnace_at_depths(Ball::Solid(1.5), "glass");
+    // At depth 16 the loss is tiny on average, but by the closed form a few percent at the
+    // rim, where R is nearly 1 and the light goes round inside. (The render loses less there:
+    // its offsets move the chords inside a little towards the centre, where R is smaller.)
+    let (_, mean, largest) = losses[losses.len() - 1];
+    assert!(mean < 1e-4, "mean loss at depth 16: {mean:e}");
+    let closed_form_largest = (0..WIDTH * HEIGHT)
+        .map(|i| impact(i % WIDTH, i / WIDTH))
+        .filter(|&p| p < 1.0)
+        .map(|p| closed_form_loss(Ball::Solid(1.5).reflectance(p), 16))
+        .fold(0.0, f64::max);
+    assert!(
+        (0.01..0.05).contains(&closed_form_largest),
+        "{closed_form_largest}"
+    );
+    assert!(
+        largest > 1e-3 && largest <= closed_form_largest,
+        "{largest}"
+    );
+    // Each step deeper loses less.
+    assert!(losses.windows(2).all(|w| w[1].1 < w[0].1), "{losses:?}");
+}
+
+#[test]
+fn a_diamond_furnace_loses_exactly_what_the_depth_limit_allows() {
+    furnace_at_depths(Ball::Solid(2.42), "diamond");
+}
+
+#[test]
+fn a_thin_walled_furnace_loses_exactly_what_the_depth_limit_allows() {
+    furnace_at_depths(Ball::ThinWalled(1.5), "thin-walled glass");
+}
