@@ -390,3 +390,555 @@ fn a_diamond_furnace_loses_exactly_what_the_depth_limit_allows() {
 fn a_thin_walled_furnace_loses_exactly_what_the_depth_limit_allows() {
     furnace_at_depths(Ball::ThinWalled(1.5), "thin-walled glass");
 }
+
+/// The furnace pixel through a chord `q` radii from the centre for a camera ray `p` from it,
+/// with the tree walked as [`furnace_pixel`] walks it but R at the front surface from `p` and
+/// inside from `q`.
+fn walked_value(
+    ball: Ball,
+    max_depth: u32,
+    min_weight: f64,
+    exhausted: f64,
+) -> impl Fn(f64, f64) -> Vec3 {
+    move |p, q| {
+        if p >= 1.0 {
+            return Vec3::ONE;
+        }
+        let (front, inside) = (ball.reflectance(p), ball.reflectance(q.clamp(0.0, 1.0)));
+        Vec3::splat(walk(front, inside, max_depth, min_weight, exhausted) as f32)
+    }
+}
+
+/// [`furnace_pixel`] with the front surface's R and the inside R apart.
+fn walk(front: f64, inside: f64, max_depth: u32, min_weight: f64, exhausted: f64) -> f64 {
+    let cast = |weight: f64, depth: u32| depth <= max_depth && weight >= min_weight;
+    let leaf = |weight: f64, depth: u32| {
+        if cast(weight, depth) {
+            weight
+        } else {
+            weight * exhausted
+        }
+    };
+    let mut value = leaf(front, 1);
+    let (mut weight, mut depth) = (1.0 - front, 1);
+    // Inside ray `depth`, of `weight`: it leaves with T and goes on with R.
+    while cast(weight, depth) {
+        value += leaf(weight * (1.0 - inside), depth + 1);
+        weight *= inside;
+        depth += 1;
+    }
+    value + weight * exhausted
+}
+
+#[test]
+fn the_walk_with_one_reflectance_is_the_furnace_pixel() {
+    for r in [0.04, 0.3, 0.9] {
+        for depth in [0, 1, 2, 5] {
+            for w in [0.0, 0.01, 0.2] {
+                let a = walk(r, r, depth, w, 0.0);
+                assert!((a - furnace_pixel(r, depth, w, 0.0)).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn out_of_depth_rays_bring_back_black_the_background_or_magenta() {
+    let dir = scratch("exhausted");
+    let scene = furnace_scene(&Ball::Solid(1.5).toml());
+    let args = |choice| ["--max-depth", "2", "--on-depth-exhausted", choice];
+    let black = render_exr(&dir, "black", &scene, &args("black"));
+    let background = render_exr(&dir, "background", &scene, &args("background"));
+    let magenta = render_exr(&dir, "magenta", &scene, &args("magenta"));
+    let value = furnace_value(Ball::Solid(1.5), 2);
+    check_furnace(&black, "black", drift(2), &value);
+    // With the background (1) for every ray not cast, every split passes on R + T = 1: the
+    // sphere vanishes whatever the depth, to rounding.
+    check_furnace(&background, "background", 0.0, &|_, _| Vec3::ONE);
+    for ((k, m), b) in black.iter().zip(&magenta).zip(&background) {
+        // Magenta is (1, 0, 1): green is what black leaves, red and blue what the
+        // background gives, bit for bit.
+        assert_eq!(m.y, k.y);
+        assert_eq!((m.x, m.z), (b.x, b.z));
+    }
+    assert!(
+        black
+            .iter()
+            .zip(&background)
+            .any(|(k, b)| (b.x - k.x) > 0.1)
+    );
+}
+
+#[test]
+fn a_minimum_weight_ends_exactly_the_branches_below_it() {
+    let dir = scratch("min-weight");
+    let ball = Ball::Solid(1.5);
+    let scene = furnace_scene(&ball.toml());
+    for (weight, exhausted) in [(0.05, "black"), (0.3, "black"), (0.05, "background")] {
+        let w = weight.to_string();
+        let image = render_exr(
+            &dir,
+            &format!("w{w}-{exhausted}"),
+            &scene,
+            &[
+                "--max-depth",
+                "16",
+                "--min-weight",
+                &w,
+                "--on-depth-exhausted",
+                exhausted,
+            ],
+        );
+        let value = f64::from(exhausted == "background");
+        let what = format!("min-weight {w}, {exhausted}");
+        check_furnace(
+            &image,
+            &what,
+            drift(16),
+            &walked_value(ball, 16, weight, value),
+        );
+    }
+}
+
+use common::lesson::render_lesson;
+use common::render::{RenderSettings, Renderer};
+use common::scene::Scene;
+use common::stats::RayStats;
+use lesson06_ray_depth::{OnDepthExhausted, TirCountsAs};
+
+const ONE_PIXEL: RenderSettings = RenderSettings {
+    width: 1,
+    height: 1,
+    spp: 1,
+};
+
+/// The ray counts of a one-pixel render of `scene` with `lesson`, and the pixel.
+fn one_pixel(lesson: &Depth, scene: &Scene) -> (RayStats, Vec3) {
+    let frame = render_lesson(lesson, scene, ONE_PIXEL, &Renderer::new(Some(1)).unwrap());
+    (frame.stats, frame.pixels[0])
+}
+
+fn depth(max_depth: u32) -> Depth {
+    Depth {
+        max_depth,
+        ..Depth::default()
+    }
+}
+
+/// (camera, reflection, refraction, rays by depth, out of depth).
+type Counts = (u64, u64, u64, Vec<u64>, u64);
+
+fn counts(stats: &RayStats) -> Counts {
+    (
+        stats.camera,
+        stats.reflection,
+        stats.refraction,
+        stats.depths().to_vec(),
+        stats.out_of_depth,
+    )
+}
+
+/// The camera ray meets the furnace's glass ball head-on. Counted by hand: at depth 1 the
+/// reflection (which leaves) and the refraction (in); every later depth one ray out through
+/// the far side and one reflected inside, back across; and the two children of the deepest
+/// ray inside are not cast.
+#[test]
+fn a_head_on_glass_ball_casts_two_rays_per_depth() {
+    let scene = Scene::from_toml(&furnace_scene("ior = 1.5"), "head-on").unwrap();
+    let expected: [Counts; 4] = [
+        (1, 0, 0, vec![1], 2),
+        (1, 1, 1, vec![1, 2], 2),
+        (1, 2, 2, vec![1, 2, 2], 2),
+        (1, 3, 3, vec![1, 2, 2, 2], 2),
+    ];
+    for (d, want) in expected.into_iter().enumerate() {
+        let (stats, _) = one_pixel(&depth(d as u32), &scene);
+        assert_eq!(counts(&stats), want, "max-depth {d}");
+        assert_eq!(stats.below_min_weight, 0);
+    }
+}
+
+/// The same ball at `--max-depth 3`, with the reflective or refractive depth cut short: each
+/// limit stops rays of its own kind only (and what they would have spawned). Counted by hand,
+/// as (reflections, refractions) used up by each ray: d1 reflection (1, 0) and refraction
+/// (0, 1); d2 out (0, 2) and inside (1, 1); d3 out (1, 2) and inside (2, 1); d4 (3, 1), (2, 2).
+#[test]
+fn the_split_depths_stop_only_their_own_kind() {
+    let scene = Scene::from_toml(&furnace_scene("ior = 1.5"), "split").unwrap();
+    let split = |reflect_depth, refract_depth| Depth {
+        reflect_depth,
+        refract_depth,
+        ..depth(3)
+    };
+    let cases: [(Option<u32>, Option<u32>, Counts); 5] = [
+        (None, None, (1, 3, 3, vec![1, 2, 2, 2], 2)),
+        // No reflection at all: in, and out through the far side.
+        (Some(0), None, (1, 0, 2, vec![1, 1, 1], 2)),
+        // One: the first reflection inside is the last.
+        (Some(1), None, (1, 2, 3, vec![1, 2, 2, 1], 1)),
+        // No refraction: only the reflection off the front.
+        (None, Some(0), (1, 1, 0, vec![1, 1], 1)),
+        // One: in, but never out again.
+        (None, Some(1), (1, 3, 1, vec![1, 2, 1, 1], 4)),
+    ];
+    for (reflect, refract, want) in cases {
+        let (stats, _) = one_pixel(&split(reflect, refract), &scene);
+        assert_eq!(
+            counts(&stats),
+            want,
+            "reflect {reflect:?}, refract {refract:?}"
+        );
+    }
+}
+
+/// Under a glass surface (a half-space, y < 0), looking up at 60 degrees from its normal, past
+/// glass's critical angle of 41.8: the ray is totally reflected, down into the glass and away.
+const UNDER_GLASS: &str = r#"
+[camera]
+position = [0.0, -1.0, 0.0]
+look_at  = [1.7320508, 0.0, 0.0]
+vfov     = 10.0
+
+[background]
+kind  = "constant"
+color = [1.0, 1.0, 1.0]
+
+[[plane]]
+point    = [0.0, 0.0, 0.0]
+normal   = [0.0, 1.0, 0.0]
+material = "glass"
+
+[materials.glass]
+kind = "dielectric"
+ior  = 1.5
+"#;
+
+#[test]
+fn total_internal_reflection_uses_up_the_depth_it_is_said_to() {
+    let scene = Scene::from_toml(UNDER_GLASS, "under glass").unwrap();
+    let case = |tir_counts_as, reflect_depth, refract_depth| Depth {
+        tir_counts_as,
+        reflect_depth,
+        refract_depth,
+        ..Depth::default()
+    };
+    use TirCountsAs::{Reflection, Refraction};
+    // (counted as, --reflect-depth, --refract-depth, traced)
+    for (counted, reflect, refract, traced) in [
+        (Reflection, None, None, true),
+        (Reflection, Some(0), None, false),
+        (Reflection, None, Some(0), true),
+        (Refraction, Some(0), None, true),
+        (Refraction, None, Some(0), false),
+    ] {
+        let (stats, pixel) = one_pixel(&case(counted, reflect, refract), &scene);
+        let what = format!("{counted:?}, reflect {reflect:?}, refract {refract:?}");
+        assert_eq!(stats.total_internal_reflections, 1, "{what}");
+        assert_eq!(stats.reflection, u64::from(traced), "{what}");
+        assert_eq!(stats.out_of_depth, u64::from(!traced), "{what}");
+        // Traced, the reflected ray leaves into the white background; not, it is black.
+        assert_eq!(pixel, Vec3::splat(f32::from(u8::from(traced))), "{what}");
+    }
+}
+
+/// Two parallel mirrors facing each other, and a camera ray between them along their normal:
+/// it bounces for ever, one ray per depth, until the limit.
+const FACING_MIRRORS: &str = r#"
+[camera]
+position = [0.0, 0.0, 0.0]
+look_at  = [1.0, 0.0, 0.0]
+vfov     = 1.0
+
+[background]
+kind  = "constant"
+color = [1.0, 1.0, 1.0]
+
+[[plane]]
+point    = [2.0, 0.0, 0.0]
+normal   = [-1.0, 0.0, 0.0]
+material = "mirror"
+
+[[plane]]
+point    = [-2.0, 0.0, 0.0]
+normal   = [1.0, 0.0, 0.0]
+material = "mirror"
+
+[materials.mirror]
+kind      = "mirror"
+intensity = 0.5
+"#;
+
+#[test]
+fn facing_mirrors_cast_one_ray_per_depth_and_a_minimum_weight_ends_them() {
+    let scene = Scene::from_toml(FACING_MIRRORS, "facing mirrors").unwrap();
+    for d in 0..=3u32 {
+        let (stats, pixel) = one_pixel(&depth(d), &scene);
+        let by_depth = vec![1; d as usize + 1];
+        assert_eq!(
+            counts(&stats),
+            (1, d as u64, 0, by_depth, 1),
+            "max-depth {d}"
+        );
+        assert_eq!(pixel, Vec3::ZERO, "nothing but the mirrors, then black");
+        // Magenta at the end, weighed by 0.5 per bounce.
+        let magenta = Depth {
+            on_depth_exhausted: OnDepthExhausted::Magenta,
+            ..depth(d)
+        };
+        let (_, pixel) = one_pixel(&magenta, &scene);
+        let weight = 0.5f32.powi(d as i32 + 1);
+        assert_eq!(pixel, Vec3::new(weight, 0.0, weight), "max-depth {d}");
+        // Refraction limits change nothing where nothing refracts.
+        let no_refraction = Depth {
+            refract_depth: Some(0),
+            ..depth(d)
+        };
+        assert_eq!(one_pixel(&no_refraction, &scene).0, stats);
+        // A reflective depth of d is a total depth of d here.
+        let reflective = Depth {
+            reflect_depth: Some(d),
+            ..depth(40)
+        };
+        assert_eq!(one_pixel(&reflective, &scene).0, stats);
+    }
+    // The weight halves at each bounce: a minimum of 0.1 casts the rays of weight 0.5, 0.25
+    // and 0.125, and not the fourth (0.0625).
+    let weighed = Depth {
+        min_weight: 0.1,
+        ..depth(40)
+    };
+    let (stats, _) = one_pixel(&weighed, &scene);
+    assert_eq!(
+        (stats.reflection, stats.below_min_weight, stats.out_of_depth),
+        (3, 1, 0)
+    );
+}
+
+/// Lesson 05 stopped every path at depth 8 with black; lesson 06's defaults are that limit,
+/// made a switch: on lesson 05's own scene the two render the same pixels.
+#[test]
+fn the_defaults_render_lesson_05_s_scene_as_lesson_05_does() {
+    use common::lesson::default_scene;
+    use lesson05_fresnel::Switches as Fresnel;
+    let scene = common::cli::load_scene(&default_scene::<Fresnel>()).unwrap();
+    let settings = RenderSettings {
+        width: 160,
+        height: 90,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    assert_eq!(Depth::default().max_depth, lesson05_fresnel::MAX_DEPTH);
+    let before = render_lesson(&Fresnel::default(), &scene, settings, &renderer);
+    let after = render_lesson(&Depth::default(), &scene, settings, &renderer);
+    assert!(
+        before.pixels == after.pixels,
+        "lesson 06 differs from lesson 05"
+    );
+    let rays = |s: &RayStats| (s.camera, s.reflection, s.refraction, s.shadow);
+    assert_eq!(rays(&before.stats), rays(&after.stats));
+    assert!(
+        after.stats.out_of_depth > 0,
+        "the limit is reached on this scene"
+    );
+}
+
+/// The chart's numbers on the furnace, where they are known: the error at depth d is the mean
+/// loss of the closed form (the reference has none to speak of), and every ball pixel casts
+/// 1 + 2d rays of the tree.
+#[test]
+fn the_chart_measures_the_furnace_as_the_closed_form_says() {
+    use lesson06_ray_depth::measure_depths;
+    let ball = Ball::Solid(1.5);
+    let scene = Scene::from_toml(&furnace_scene(&ball.toml()), "furnace chart").unwrap();
+    let settings = RenderSettings {
+        width: WIDTH,
+        height: HEIGHT,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    let measured = measure_depths(&Depth::default(), &scene, settings, &renderer, 4, &[0.1]);
+    assert!(measured.reference_uncertainty < 1e-6, "{measured:?}");
+    let impacts: Vec<f64> = (0..WIDTH * HEIGHT)
+        .map(|i| impact(i % WIDTH, i / WIDTH))
+        .collect();
+    let hits = impacts.iter().filter(|&&p| p < 1.0).count() as f64;
+    let pixels = impacts.len() as f64;
+    assert_eq!(measured.depths.len(), 5);
+    for (d, point) in measured.depths.iter().enumerate() {
+        assert_eq!(point.max_depth, d as u32);
+        let loss: f64 = impacts
+            .iter()
+            .filter(|&&p| p < 1.0)
+            .map(|&p| closed_form_loss(ball.reflectance(p), d as u32))
+            .sum();
+        // The reference is all but 1 everywhere, so the error is the mean loss; the offsets
+        // move it by the mean difference the furnace tests allow.
+        let expected = loss / pixels;
+        assert!(
+            (point.error - expected).abs() < 1e-4,
+            "depth {d}: error {} against {expected}",
+            point.error
+        );
+        assert_eq!(
+            point.tree_rays,
+            (pixels + 2.0 * d as f64 * hits) / pixels,
+            "depth {d}"
+        );
+        assert!(point.seconds > 0.0);
+    }
+    let weighted = &measured.weighted[0];
+    assert_eq!(
+        (weighted.min_weight, weighted.max_depth),
+        (0.1, lesson06_ray_depth::DEEPEST)
+    );
+    assert!(weighted.below_min_weight > 0 && weighted.out_of_depth == 0);
+}
+
+#[test]
+fn chart_writes_its_png_beside_out_and_prints_every_run() {
+    let dir = scratch("chart");
+    let scene = dir.join("furnace.toml");
+    std::fs::write(&scene, furnace_scene("ior = 1.5")).unwrap();
+    let out = dir.join("depth.png");
+    run(cli(&[
+        "--chart",
+        "--scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]))
+    .unwrap();
+    let chart = image::open(dir.join("depth_depth.png")).unwrap();
+    assert!(chart.width() >= 1000 && chart.height() >= 600);
+    assert!(!out.exists(), "--chart renders no image of its own");
+}
+
+#[test]
+fn bad_depth_flags_are_refused_with_exit_code_2() {
+    for bad in [
+        &["--max-depth", "64"][..],
+        &["--max-depth", "-1"],
+        &["--max-depth", "lots"],
+        &["--reflect-depth", "64"],
+        &["--refract-depth", "-2"],
+        &["--min-weight", "1.5"],
+        &["--min-weight", "-0.1"],
+        &["--min-weight", "NaN"],
+        &["--min-weight", "inf"],
+        &["--on-depth-exhausted", "grey"],
+        &["--tir-counts-as", "neither"],
+    ] {
+        let argv = std::iter::once(Depth::NAME).chain(bad.iter().copied());
+        let err = parse::<Depth, _, _>(argv).expect_err(&format!("{bad:?}"));
+        assert_eq!(err.exit_code(), 2, "{bad:?}: {err}");
+    }
+    let edge = cli(&[
+        "--max-depth",
+        "63",
+        "--min-weight",
+        "1",
+        "--reflect-depth",
+        "0",
+    ]);
+    assert_eq!(
+        (
+            edge.lesson.max_depth,
+            edge.lesson.min_weight,
+            edge.lesson.reflect_depth
+        ),
+        (63, 1.0, Some(0))
+    );
+}
+
+#[test]
+fn the_window_starts_in_magenta_unless_told_otherwise() {
+    let windowed = |args: &[&str]| {
+        let parsed = cli(args);
+        let mut lesson = parsed.lesson.clone();
+        lesson.for_window(&|id| parsed.given.iter().any(|flag| flag == id));
+        (parsed.lesson.on_depth_exhausted, lesson.on_depth_exhausted)
+    };
+    use OnDepthExhausted::{Background, Black, Magenta};
+    assert_eq!(windowed(&[]), (Black, Magenta));
+    assert_eq!(windowed(&["--max-depth", "3"]), (Black, Magenta));
+    for (flag, value) in [
+        ("black", Black),
+        ("background", Background),
+        ("magenta", Magenta),
+    ] {
+        assert_eq!(windowed(&["--on-depth-exhausted", flag]), (value, value));
+    }
+}
+
+#[test]
+fn the_depth_keys_count_up_and_down() {
+    use common::switch::{Key, SwitchSet};
+    let mut lesson = Depth::default();
+    assert!(lesson.press(Key::D, false));
+    assert_eq!(lesson.max_depth, 9);
+    lesson.press(Key::D, true);
+    lesson.press(Key::D, true);
+    assert_eq!(lesson.max_depth, 7);
+    lesson.press(Key::E, false);
+    assert_eq!(lesson.reflect_depth, Some(0));
+    lesson.press(Key::B, true);
+    assert_eq!(lesson.refract_depth, Some(lesson06_ray_depth::DEEPEST));
+    lesson.press(Key::X, false);
+    assert_eq!(lesson.on_depth_exhausted, OnDepthExhausted::Background);
+    lesson.press(Key::C, false);
+    assert_eq!(lesson.tir_counts_as, TirCountsAs::Refraction);
+    lesson.press(Key::W, false);
+    assert_eq!(lesson.min_weight, 1e-4);
+    let described = lesson.describe();
+    for part in [
+        "max-depth 7",
+        "reflect-depth 0",
+        "refract-depth 63",
+        "tir-counts-as refraction",
+        "on-depth-exhausted background",
+        "min-weight 1e-4",
+    ] {
+        assert!(described.contains(part), "{described}");
+    }
+}
+
+fn snapshot(name: &str, lesson: &Depth) {
+    use common::image_io::to_rgb8;
+    use common::lesson::default_scene;
+    use common::snapshot::{DEFAULT_TOLERANCE, check};
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let settings = RenderSettings {
+        width: 160,
+        height: 90,
+        spp: 1,
+    };
+    let frame = render_lesson(lesson, &scene, settings, &Renderer::new(None).unwrap());
+    assert_eq!(frame.nan_pixels(), 0);
+    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+}
+
+#[test]
+fn snapshot_default() {
+    snapshot("lesson06_ray_depth", &Depth::default());
+}
+
+#[test]
+fn snapshot_depth_2_in_magenta() {
+    let lesson = Depth {
+        on_depth_exhausted: OnDepthExhausted::Magenta,
+        ..depth(2)
+    };
+    snapshot("lesson06_ray_depth_depth2_magenta", &lesson);
+}
+
+#[test]
+fn snapshot_one_reflection() {
+    let lesson = Depth {
+        reflect_depth: Some(1),
+        on_depth_exhausted: OnDepthExhausted::Magenta,
+        ..depth(16)
+    };
+    snapshot("lesson06_ray_depth_reflect_depth1", &lesson);
+}
