@@ -942,3 +942,33 @@ fn snapshot_one_reflection() {
     };
     snapshot("lesson06_ray_depth_reflect_depth1", &lesson);
 }
+
+#[test]
+fn stats_report_the_rays_that_ran_out_of_depth_or_weight() {
+    use common::cli::StatsReport;
+    let scene_path = scratch("stats").join("mirrors.toml");
+    std::fs::write(&scene_path, FACING_MIRRORS).unwrap();
+    let scene = common::cli::load_scene(&scene_path).unwrap();
+    let renderer = Renderer::new(Some(1)).unwrap();
+    for (lesson, out_of_depth, below_min_weight) in [
+        (depth(2), 1, 0),
+        (
+            Depth {
+                min_weight: 0.3,
+                ..depth(9)
+            },
+            0,
+            1,
+        ),
+    ] {
+        let frame = render_lesson(&lesson, &scene, ONE_PIXEL, &renderer);
+        let report = StatsReport::new(&lesson, &frame, &scene_path, &renderer);
+        let json: serde_json::Value = serde_json::to_value(&report).unwrap();
+        assert_eq!(json["out_of_depth"], out_of_depth, "{json}");
+        assert_eq!(json["below_min_weight"], below_min_weight, "{json}");
+        assert_eq!(
+            json["rays_by_depth"].as_array().unwrap().len(),
+            1 + frame.stats.reflection as usize
+        );
+    }
+}

@@ -14,6 +14,7 @@ use lesson02_epsilon::Switches as Epsilon;
 use lesson03_snell::Switches as Snell;
 use lesson04_tir::Switches as Tir;
 use lesson05_fresnel::Switches as Fresnel;
+use lesson06_ray_depth::Switches as Depth;
 
 /// A camera between two facing planes: a mirror in front of it (z = -5) and a white diffuse
 /// wall behind it (z = +5), one light between them and one behind the mirror.
@@ -189,6 +190,7 @@ fn no_lesson_key_collides_with_another_key() {
     assert_keys_are_distinct(Snell::NAME, &Snell::keys());
     assert_keys_are_distinct(Tir::NAME, &Tir::keys());
     assert_keys_are_distinct(Fresnel::NAME, &Fresnel::keys());
+    assert_keys_are_distinct(Depth::NAME, &Depth::keys());
     assert!(Epsilon::keys().len() >= 4);
 }
 

@@ -23,6 +23,7 @@ use lesson02_epsilon::{Offset, Switches as Epsilon};
 use lesson03_snell::Switches as Snell;
 use lesson04_tir::Switches as Tir;
 use lesson05_fresnel::Switches as Fresnel;
+use lesson06_ray_depth::Switches as Depth;
 
 const CHILD_VAR: &str = "WORKBOOK_WINDOW_CHILD";
 const SIZE_ARGS: [&str; 4] = ["--width", "160", "--height", "90"];
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         Ok("lesson03_snell") => return common::cli::main::<Snell>(),
         Ok("lesson04_tir") => return common::cli::main::<Tir>(),
         Ok("lesson05_fresnel") => return common::cli::main::<Fresnel>(),
+        Ok("lesson06_ray_depth") => return common::cli::main::<Depth>(),
         Ok(other) => {
             eprintln!("window test: unknown {CHILD_VAR}={other:?}");
             return ExitCode::from(2);
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
             lesson03_scenario(&mut report, &xvfb.display, &dir);
             lesson04_scenario(&mut report, &xvfb.display, &dir);
             lesson05_scenario(&mut report, &xvfb.display, &dir);
+            lesson06_scenario(&mut report, &xvfb.display, &dir);
         }
         Err(err) => report.record("window: Xvfb starts", Err(format!("{err:#}"))),
     }
@@ -377,6 +380,70 @@ fn lesson05_scenario(report: &mut Report, display: &str, dir: &Path) {
         }),
     ];
     run_scenario(report, display, dir, "lesson05_fresnel", &SIZE_ARGS, &steps);
+}
+
+fn lesson06_scenario(report: &mut Report, display: &str, dir: &Path) {
+    // The window starts in magenta where the command line would start in black.
+    let magenta = Depth {
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Magenta,
+        ..Depth::default()
+    };
+    let shallower = Depth {
+        max_depth: magenta.max_depth - 1,
+        ..magenta.clone()
+    };
+    let black = Depth {
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Black,
+        ..shallower.clone()
+    };
+    let opens = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.shoot_matching("1-opens-magenta", &headless(&magenta)?)?;
+        Ok(())
+    };
+    let depth_key = |w: &mut LessonWindow| {
+        let line = w.press_for_render("shift+d")?;
+        ensure!(
+            line.contains(&format!("max-depth {},", shallower.max_depth)),
+            "expected max-depth {}, got: {line}",
+            shallower.max_depth
+        );
+        w.shoot_matching("2-shallower", &headless(&shallower)?)?;
+        Ok(())
+    };
+    let exhausted_key = |w: &mut LessonWindow| {
+        // Magenta is the last choice: the next one round is black.
+        let line = w.press_for_render("x")?;
+        ensure!(
+            line.contains("on-depth-exhausted black"),
+            "expected on-depth-exhausted black, got: {line}"
+        );
+        w.shoot_matching("3-black", &headless(&black)?)?;
+        Ok(())
+    };
+    let steps: [Step; 4] = [
+        ("opens in magenta and matches the headless render", &opens),
+        (
+            "Shift+D takes one bounce off: matches the headless render",
+            &depth_key,
+        ),
+        (
+            "X goes round to black: matches the headless render",
+            &exhausted_key,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(
+        report,
+        display,
+        dir,
+        "lesson06_ray_depth",
+        &SIZE_ARGS,
+        &steps,
+    );
 }
 
 /// Pixels of exactly the acne highlight's colour.
