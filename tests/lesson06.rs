@@ -458,7 +458,12 @@ fn out_of_depth_rays_bring_back_black_the_background_or_magenta() {
     for depth in ["0", "1", "16"] {
         let args = ["--max-depth", depth, "--on-depth-exhausted", "background"];
         let image = render_exr(&dir, &format!("background{depth}"), &scene, &args);
-        check_furnace(&image, &format!("background, depth {depth}"), 0.0, &|_, _| Vec3::ONE);
+        check_furnace(
+            &image,
+            &format!("background, depth {depth}"),
+            0.0,
+            &|_, _| Vec3::ONE,
+        );
     }
     for ((k, m), b) in black.iter().zip(&magenta).zip(&background) {
         // Magenta is (1, 0, 1): green is what black leaves, red and blue what the

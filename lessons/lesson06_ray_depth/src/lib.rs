@@ -46,34 +46,41 @@ pub const DEEPEST: u32 = DEPTHS as u32 - 1;
 /// What a ray that runs out of depth brings back with `--on-depth-exhausted magenta`.
 pub const EXHAUSTED_COLOR: Vec3 = Vec3::new(1.0, 0.0, 1.0);
 
-/// Which formula gives the reflectance `R` of a glass surface (lesson 05).
+/// Which formula gives the reflectance `R` of a glass surface.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FresnelModel {
     /// `R = (Rs + Rp)/2` from Fresnel's equations.
     Exact,
-    /// Schlick's `R0 + (1 − R0)(1 − cos θ)⁵`, the cosine on the less dense side.
+    /// Schlick's `R0 + (1 − R0)(1 − cos θ)⁵` with the cosine on the less dense side: within
+    /// 0.035 of exact for glass, 0.059 for water, 0.076 for diamond, the same entering and
+    /// leaving (at the angles that correspond by Snell's law).
     Schlick,
-    /// Schlick's formula with the incident cosine always: too dark leaving a dense medium.
+    /// Schlick's formula with the incident cosine always: too dark leaving a dense medium,
+    /// off by up to 0.96 just inside the critical angle leaving glass.
     SchlickNaive,
 }
 
-/// What a shadow ray does when it meets glass (lesson 05).
+/// What a shadow ray does when it meets glass.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GlassShadows {
-    /// Glass blocks it: glass casts a shadow as black as a stone's.
+    /// Glass blocks it, as lessons 03 and 04 do: glass casts a shadow as black as a stone's.
     Opaque,
-    /// It goes on straight through, weighted by `T` at each crossing.
+    /// It goes on straight through, weighted by `T` at each crossing: the shadow of glass is
+    /// only as dark as its reflections, but the light it would have bent and focused (the
+    /// bright caustic under a glass ball) is missing, and the shadow falls where a straight
+    /// line puts it.
     Transmit,
 }
 
-/// Where a refracted ray starts (lesson 03).
+/// Where a refracted ray starts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RefractionOffset {
     /// Off the surface on the far side, along the inverted normal: right.
     Inverted,
-    /// Off the surface on the side the ray came from: it finds the surface it is crossing again.
+    /// Off the surface on the side the ray came from, as for a reflected ray: the refracted
+    /// ray starts outside and finds the surface it is crossing again.
     Incident,
-    /// Exactly at the hit point: rounding puts it on either side.
+    /// Exactly at the hit point, as in lesson 01: rounding puts it on either side.
     None,
 }
 
@@ -136,7 +143,8 @@ common::switches! {
     /// The switches of lesson 06.
     #[derive(clap::Args, Clone, Debug)]
     pub struct Switches {
-        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity
+        /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
+        /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
         /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
@@ -151,7 +159,8 @@ common::switches! {
         /// Where a refracted ray starts
         #[arg(long, value_enum, default_value_t = RefractionOffset::Inverted)]
         pub refraction_offset: RefractionOffset => key(O, Cycle),
-        /// Reflect a ray that cannot refract back into its medium; `off` ends it in black
+        /// Reflect a ray that cannot refract back into its medium; `off` ends it in black,
+        /// as lesson 03 does
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub tir: Toggle => key(I, Flip),
         /// How the reflectance of glass is computed
