@@ -407,24 +407,27 @@ fn reference_image() -> Vec<D3> {
 // glass. Pixels with a channel outside `t × (1 + |reference|)`: 184 for t = 1e-3, 83 for
 // 2e-3, 24 for 5e-3, 5 for 1e-2, none for 2e-2.
 //
-// The tail is not f32 rounding but the lesson's ray origins: each spawned ray starts 1/32768
-// of the hit point's largest coordinate (4e-5 here) off the surface, which moves where it
-// meets the far side of the glass, so the normal there, so where it leaves; over many
-// internal bounces that reaches 1e-4 rad, enough to shift an exit direction across part of a
-// texel where the sky has an edge (the sun's disc, the checkered ground, the horizon
-// blocks), and bilinear filtering turns that into a difference of up to a few percent. With
-// the reference's origins displaced the same way (an experiment, not kept: the reference
-// stays exact), the 99th percentile falls from 2.1e-3 to 3.0e-5, the largest from 5.7e-2 to
-// 5.0e-3, and one pixel is outside t = 1e-3. No pixel centre here lies close enough to a
+// The tail is not f32 rounding but the lesson's ray origins: each spawned ray starts
+// 1/32768 of the largest coordinate of the hit point or of the ray's origin off the surface
+// (2e-4 at the first surface a camera ray meets, from 6.5 away; 3e-5 to 6e-5 after), which
+// moves where it meets the far side of the glass, so the normal there, so where it leaves;
+// over several internal bounces that turns into a change of direction of the same order, a
+// small part of a texel (0.70°, 0.012 rad), but enough to matter where the sky has an edge
+// (the sun's disc, the checkered ground, the horizon blocks), and bilinear filtering turns
+// that into a difference of up to a few percent. With the reference's origins displaced the
+// same way (an experiment, not kept: the reference stays exact), the relative difference's
+// 99th percentile falls from 2.1e-3 to 3.0e-5, its largest from 5.7e-2 to 5.0e-3, and one
+// pixel is outside t = 1e-3. No pixel centre here lies close enough to a
 // silhouette for the two tracers to disagree about hit or miss (none is outside 2e-2), but a
 // scene edit could put one there: that is also what the allowance of outside pixels is for.
 //
 // So t = 5e-3 with 120 pixels allowed outside (0.5 %; 24 measured) and a bound of 5e-2 for
-// all (the worst measured is 1.6e-2). The same comparison rejects `--fresnel schlick` (1215 pixels
-// outside) and `--max-depth 3` (796), and `--max-depth 4` (251); a depth of 8 (51) is below
-// what it can see: the white-furnace test measures the energy a depth limit loses.
+// all (the worst measured is 1.6e-2). The same comparison rejects `--fresnel schlick` (1215
+// pixels outside), `--max-depth 3` (796) and `--max-depth 4` (251); a depth of 8 (51) is
+// below what it can see, and so is 15 against 16: the white-furnace test measures the energy
+// a depth limit loses.
 
-/// Per channel, the part of the difference that is the lesson's.
+/// The tolerance per channel, in units of `1 + |reference|`.
 const TOLERANCE: f64 = 5.0e-3;
 /// Pixels allowed outside `TOLERANCE`: 0.5 % of the image.
 const MAX_OUTSIDE: usize = (WIDTH * HEIGHT / 200) as usize;
