@@ -284,4 +284,28 @@ mod tests {
         assert_eq!(d.get_pixel(0, 0), &Rgb([0, 0, 0]));
         assert_eq!(d.get_pixel(1, 0), &Rgb([255, 255, 51]));
     }
+
+    #[test]
+    fn diff_image_ramps_from_dark_blue_through_red_to_yellow() {
+        // Differences of 1, 16, 64 and 144 levels in one channel: t = sqrt(d/255) is 0.063,
+        // 0.2505, 0.501 and 0.7515. Worked out by hand: red = min(2t, 1), green = clamp(2t − 1),
+        // blue = 0.2 + 0.6·clamp(1 − 2t), each times 255, truncated.
+        let a = RgbImage::from_pixel(5, 1, Rgb([100, 100, 100]));
+        let mut b = a.clone();
+        for (x, d) in [(0, 1u8), (1, 16), (2, 64), (3, 144)] {
+            b.put_pixel(x, 0, Rgb([100, 100 + d, 100]));
+        }
+        let d = diff_image(&a, &b);
+        assert_eq!(d.get_pixel(0, 0), &Rgb([31, 0, 184]));
+        assert_eq!(d.get_pixel(1, 0), &Rgb([127, 0, 127]));
+        assert_eq!(d.get_pixel(2, 0), &Rgb([255, 0, 51]));
+        assert_eq!(d.get_pixel(3, 0), &Rgb([255, 128, 51]));
+        assert_eq!(d.get_pixel(4, 0), &Rgb([0, 0, 0]));
+        // Where the reference is smaller than the actual picture, the difference is the
+        // largest there is.
+        let small = RgbImage::from_pixel(1, 1, Rgb([100, 100, 100]));
+        let d = diff_image(&a, &small);
+        assert_eq!(d.get_pixel(0, 0), &Rgb([0, 0, 0]));
+        assert_eq!(d.get_pixel(1, 0), &Rgb([255, 255, 51]));
+    }
 }
