@@ -722,6 +722,35 @@ fn facing_mirrors_cast_one_ray_per_depth_and_a_minimum_weight_ends_them() {
         (stats.reflection, stats.below_min_weight, stats.out_of_depth),
         (3, 1, 0)
     );
+    // A branch of exactly the minimum weight is still traced.
+    let exactly = Depth {
+        min_weight: 0.125,
+        ..weighed
+    };
+    let (stats, _) = one_pixel(&exactly, &scene);
+    assert_eq!((stats.reflection, stats.below_min_weight), (3, 1));
+}
+
+#[test]
+fn the_lesson_says_how_large_the_tree_could_grow() {
+    use lesson06_ray_depth::full_tree_rays;
+    assert_eq!(
+        [0, 1, 2, 8, 16].map(full_tree_rays),
+        [1, 3, 7, 511, 131_071]
+    );
+    assert_eq!(full_tree_rays(62), u64::MAX / 2);
+    assert_eq!(full_tree_rays(63), u64::MAX, "2^64 - 1");
+    assert_eq!(full_tree_rays(64), u64::MAX, "saturates");
+    let scene = Scene::from_toml(&furnace_scene("ior = 1.5"), "introduction").unwrap();
+    let lines = depth(8).introduction(&scene);
+    assert_eq!(
+        lines,
+        [
+            "ball (1.5) -> vacuum (1): critical angle 41.8 degrees",
+            "max-depth 8: a tree that split in two at every surface would hold up to 511 ray(s) \
+             per camera ray",
+        ]
+    );
 }
 
 /// Lesson 05 stopped every path at depth 8 with black; lesson 06's defaults are that limit,

@@ -225,16 +225,9 @@ impl Lesson for Switches {
 
     /// Lists the critical angles of the scene's media, and how large the ray tree may grow.
     fn introduce(&self, scene: &Scene) {
-        for line in scene.critical_angles() {
+        for line in self.introduction(scene) {
             eprintln!("{}: {line}", Self::NAME);
         }
-        eprintln!(
-            "{}: max-depth {}: a tree that split in two at every surface would hold up to {} \
-             ray(s) per camera ray",
-            Self::NAME,
-            self.max_depth,
-            full_tree_rays(self.max_depth)
-        );
     }
 
     /// The window starts by showing, in magenta, where the depth limit bites, unless
@@ -260,6 +253,19 @@ pub fn full_tree_rays(depth: u32) -> u64 {
 }
 
 impl Switches {
+    /// What the lesson says when it starts: the critical angles of the scene's media, and how
+    /// many rays the tree of one camera ray could hold at `--max-depth`.
+    pub fn introduction(&self, scene: &Scene) -> Vec<String> {
+        let mut lines = scene.critical_angles();
+        lines.push(format!(
+            "max-depth {}: a tree that split in two at every surface would hold up to {} \
+             ray(s) per camera ray",
+            self.max_depth,
+            full_tree_rays(self.max_depth)
+        ));
+        lines
+    }
+
     /// The radiance arriving along `ray`, the tip of `branch`.
     fn radiance(&self, scene: &Scene, ray: &Ray, branch: Branch, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
@@ -284,8 +290,9 @@ impl Switches {
     }
 
     /// The radiance along `next`, spawned by a bounce of kind `bounce` at the tip of
-    /// `branch` and carrying `factor` of its weight: traced when the depth limits and
-    /// `--min-weight` allow, otherwise what `--on-depth-exhausted` says, and counted.
+    /// `branch` and carrying `factor` of its weight: traced when the depth limits allow and the
+    /// branch weighs at least `--min-weight`, otherwise what `--on-depth-exhausted` says, and
+    /// counted.
     fn follow(
         &self,
         scene: &Scene,
