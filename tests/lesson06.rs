@@ -291,7 +291,9 @@ fn check_furnace(
                 .flat_map(|run| run.windows(2))
                 .map(|w| error(w[0]) + error(w[1]) - (w[0] - w[1]).abs().max_element() as f64)
                 .fold(f64::MAX, f64::min);
-            if !(nearest.min(span.max(0.0)) <= TOLERANCE) {
+            // Written so that a NaN pixel fails.
+            let within_reach = nearest.min(span.max(0.0)) <= TOLERANCE;
+            if !within_reach {
                 failures.push(format!(
                     "({x}, {y}), {p:.5} radii: {got} instead of {want} (nearest reach {nearest:.1e})"
                 ));
