@@ -786,6 +786,108 @@ fn the_defaults_render_lesson_05_s_scene_as_lesson_05_does() {
 /// The chart's numbers on the furnace, where they are known: the error at depth d is the mean
 /// loss of the closed form (the reference has none to speak of), and every ball pixel casts
 /// 1 + 2d rays of the tree.
+/// A tinted solid glass ball and a tinted thin-walled one over a lit floor.
+const TINTED_GLASS: &str = r#"
+[camera]
+position = [0.0, 1.0, 6.0]
+look_at  = [0.0, 0.8, 0.0]
+vfov     = 40.0
+
+[background]
+kind   = "gradient"
+bottom = [1.0, 1.0, 1.0]
+top    = [0.4, 0.6, 1.0]
+
+[[light]]
+position  = [3.0, 6.0, 4.0]
+intensity = [1.0, 1.0, 1.0]
+
+[[sphere]]
+center   = [-1.1, 1.0, 0.0]
+radius   = 1.0
+material = "green"
+
+[[sphere]]
+center   = [1.1, 1.0, 0.0]
+radius   = 1.0
+material = "amber"
+
+[[plane]]
+point    = [0.0, 0.0, 0.0]
+normal   = [0.0, 1.0, 0.0]
+material = "floor"
+
+[materials.green]
+kind = "dielectric"
+ior  = 1.5
+tint = [0.5, 0.9, 0.6]
+
+[materials.amber]
+kind        = "dielectric"
+ior         = 1.5
+thin_walled = true
+tint        = [1.0, 0.7, 0.3]
+
+[materials.floor]
+kind    = "diffuse"
+color   = [0.6, 0.6, 0.6]
+checker = { color = [0.1, 0.1, 0.1], size = 0.5 }
+"#;
+
+/// And with every switch it carries over from lessons 03 to 05 set otherwise, on scenes with
+/// tinted thin walls (lesson 03's), a bubble (lesson 04's) and the Fresnel balls (lesson 05's):
+/// the same pixels.
+#[test]
+fn every_switch_carried_over_renders_as_in_lesson_05() {
+    use common::lesson::scenes_dir;
+    use lesson05_fresnel::Switches as Fresnel;
+    let settings = RenderSettings {
+        width: 80,
+        height: 45,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    let switches: [&[&str]; 10] = [
+        &[],
+        &["--refraction-offset", "incident"],
+        &["--refraction-offset", "none"],
+        &["--fresnel", "schlick"],
+        &["--fresnel", "schlick-naive"],
+        &["--glass-shadows", "transmit"],
+        &["--thin-walled"],
+        &["--tir", "off"],
+        &["--reflections", "off"],
+        &["--ior", "water", "--fresnel", "schlick"],
+    ];
+    let files = [
+        "lesson03_snell.toml",
+        "lesson04_bubble.toml",
+        "lesson05_fresnel.toml",
+    ];
+    let mut scenes: Vec<(&str, Scene)> = files
+        .into_iter()
+        .map(|file| {
+            (
+                file,
+                common::cli::load_scene(&scenes_dir().join(file)).unwrap(),
+            )
+        })
+        .collect();
+    scenes.push((
+        "tinted glass",
+        Scene::from_toml(TINTED_GLASS, "tinted").unwrap(),
+    ));
+    for (scene_file, scene) in &scenes {
+        for args in switches {
+            let five = parse::<Fresnel, _, _>(["lesson05_fresnel"].iter().chain(args)).unwrap();
+            let six = cli(args).lesson;
+            let before = render_lesson(&five.lesson, scene, settings, &renderer);
+            let after = render_lesson(&six, scene, settings, &renderer);
+            assert!(before.pixels == after.pixels, "{scene_file} with {args:?}");
+        }
+    }
+}
+
 #[test]
 fn the_chart_measures_the_furnace_as_the_closed_form_says() {
     use lesson06_ray_depth::measure_depths;
