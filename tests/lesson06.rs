@@ -1115,3 +1115,24 @@ fn stats_report_the_rays_that_ran_out_of_depth_or_weight() {
         );
     }
 }
+
+/// On the default scene the reference's own minimum weight changes it, a little: the chart
+/// measures by how much, with a tenth of that weight.
+#[test]
+fn the_reference_s_own_error_is_measured_and_small() {
+    use common::lesson::default_scene;
+    use lesson06_ray_depth::measure_depths;
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let settings = RenderSettings {
+        width: 96,
+        height: 54,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    let measured = measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[]);
+    let uncertainty = measured.reference_uncertainty;
+    assert!(uncertainty > 0.0 && uncertainty < 1e-4, "{uncertainty}");
+    // Depth 0 sees no mirror and no glass: a large error.
+    assert!(measured.depths[0].error > 0.1, "{:?}", measured.depths[0]);
+    assert!(measured.reference.below_min_weight > 0);
+}

@@ -99,8 +99,13 @@ fn timed(
         frame = render_lesson(lesson, scene, settings, renderer);
         times.push(frame.seconds);
     }
-    times.sort_by(f64::total_cmp);
-    (times[times.len() / 2], frame)
+    (median(times), frame)
+}
+
+/// The middle value of `values` (the upper of the two middle ones of an even count).
+pub fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
 /// Renders `lesson` and measures it against `reference`.
@@ -272,8 +277,12 @@ fn chart_path(out: Option<&Path>) -> PathBuf {
     }
 }
 
-/// One CSV row.
-fn csv_row(kind: &str, point: &DepthPoint) -> String {
+/// The CSV header `--chart` prints, for the rows of [`csv_row`].
+pub const CSV_HEADER: &str = "run,max_depth,min_weight,seconds,relative_error,\
+                              tree_rays_per_camera_ray,out_of_depth,below_min_weight";
+
+/// One CSV row: `kind` (reference, depth or min-weight) and the point's numbers.
+pub fn csv_row(kind: &str, point: &DepthPoint) -> String {
     format!(
         "{kind},{},{},{:.5},{:.6e},{:.3},{},{}",
         point.max_depth,
@@ -298,9 +307,7 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
         DEPTHS_CHARTED,
         &MIN_WEIGHTS,
     );
-    println!(
-        "run,max_depth,min_weight,seconds,relative_error,tree_rays_per_camera_ray,out_of_depth,below_min_weight"
-    );
+    println!("{CSV_HEADER}");
     println!("{}", csv_row("reference", &measured.reference));
     for point in &measured.depths {
         println!("{}", csv_row("depth", point));
@@ -316,4 +323,100 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     save_chart_rows(&chart_rows(&measured), &path)?;
     eprintln!("{}: wrote {}", Switches::NAME, display_path(&path));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use common::Vec3;
+    use common::stats::RayStats;
+
+    fn frame(pixels: Vec<Vec3>) -> Frame {
+        Frame {
+            width: pixels.len() as u32,
+            height: 1,
+            spp: 1,
+            acne: vec![false; pixels.len()],
+            pixels,
+            stats: RayStats::default(),
+            seconds: 0.0,
+        }
+    }
+
+    #[test]
+    fn relative_error_is_the_mean_difference_over_the_reference_s_mean() {
+        let reference = frame(vec![Vec3::splat(2.0), Vec3::ZERO]);
+        let image = frame(vec![Vec3::new(1.0, 2.0, 2.0), Vec3::new(0.0, 0.0, 3.0)]);
+        // |differences| 1 + 3 over a reference summing to 6.
+        assert_eq!(relative_error(&image, &reference), 4.0 / 6.0);
+        assert_eq!(relative_error(&reference, &reference), 0.0);
+        // Against black, the plain mean difference per channel: 3 over 2 pixels x 3.
+        let black = frame(vec![Vec3::ZERO, Vec3::ZERO]);
+        let grey = frame(vec![Vec3::ONE, Vec3::ZERO]);
+        assert_eq!(relative_error(&grey, &black), 0.5);
+        assert_eq!(relative_error(&black, &black), 0.0);
+    }
+
+    #[test]
+    fn the_median_is_the_middle_value() {
+        assert_eq!(median(vec![5.0, 1.0, 4.0, 2.0, 3.0]), 3.0);
+        assert_eq!(median(vec![0.3, 0.1, 0.2]), 0.2);
+        assert_eq!(median(vec![2.0, 1.0]), 2.0);
+        assert!(median(Vec::new()).is_nan());
+    }
+
+    fn point(max_depth: u32, min_weight: f32, seconds: f64, error: f64) -> DepthPoint {
+        DepthPoint {
+            max_depth,
+            min_weight,
+            seconds,
+            error,
+            tree_rays: 1.0 + max_depth as f64,
+            out_of_depth: 7,
+            below_min_weight: 0,
+        }
+    }
+
+    #[test]
+    fn the_csv_rows_hold_every_number() {
+        let row = csv_row("depth", &point(3, 0.0, 0.01, 1.2345e-3));
+        assert_eq!(row, "depth,3,0,0.01000,1.234500e-3,4.000,7,0");
+        assert_eq!(CSV_HEADER.split(',').count(), row.split(',').count());
+        assert!(CSV_HEADER.starts_with("run,max_depth,min_weight,seconds,relative_error,tree"));
+    }
+
+    #[test]
+    fn the_charts_plot_what_was_measured() {
+        let measured = DepthChart {
+            reference: point(63, 1e-6, 2.0, 0.0),
+            reference_uncertainty: 1e-6,
+            depths: vec![point(0, 0.0, 0.5, 0.1), point(1, 0.0, 1.0, 0.01)],
+            weighted: vec![point(63, 0.01, 0.7, 0.001)],
+        };
+        let rows = chart_rows(&measured);
+        assert_eq!(rows.iter().map(Vec::len).collect::<Vec<_>>(), [2, 1]);
+        let (knee, tree, cost) = (&rows[0][0], &rows[0][1], &rows[1][0]);
+        let points = |chart: &Chart, name: &str| {
+            let line = chart.series.iter().find(|s| s.name == name);
+            line.unwrap_or_else(|| panic!("{name} in {}", chart.title))
+                .points
+                .clone()
+        };
+        assert_eq!(points(knee, "error"), [(0.0, 0.1), (1.0, 0.01)]);
+        assert_eq!(
+            points(knee, "time"),
+            [(0.0, 0.25), (1.0, 0.5)],
+            "fractions of 2 s"
+        );
+        assert_eq!(points(knee, "reference's own"), [(0.0, 1e-6), (1.0, 1e-6)]);
+        assert_eq!(points(tree, "this scene"), [(0.0, 1.0), (1.0, 2.0)]);
+        assert_eq!(points(tree, "2^(d+1) - 1"), [(0.0, 1.0), (1.0, 3.0)]);
+        assert_eq!(points(cost, "depth 0..16"), [(0.5, 0.1), (1.0, 0.01)]);
+        assert_eq!(points(cost, "min-weight 0.01"), [(0.7, 0.001)]);
+        // Errors down to a millionth keep their height; zero sits on the floor below.
+        assert_eq!(knee.y_axis, Axis::LogOrZero { zero_at: -6 });
+        assert_eq!(cost.y_axis, Axis::LogOrZero { zero_at: -6 });
+        assert_eq!((tree.y_axis, cost.x_axis), (Axis::Log, Axis::Log));
+        assert!(knee.title.contains("2.000 s") && knee.title.contains("1e-6"));
+    }
 }
