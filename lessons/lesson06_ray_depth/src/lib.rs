@@ -224,6 +224,7 @@ impl Lesson for Switches {
     }
 
     /// Lists the critical angles of the scene's media, and how large the ray tree may grow.
+    /// (It only prints; what it prints, [`Switches::introduction`], is what is tested.)
     fn introduce(&self, scene: &Scene) {
         for line in self.introduction(scene) {
             eprintln!("{}: {line}", Self::NAME);
@@ -393,6 +394,8 @@ impl Switches {
         branch: Branch,
         stats: &mut RayStats,
     ) -> Vec3 {
+        // Positive: the incident direction points against the facing normal. (The formulas
+        // take |cos θi| as well, so a sign lost here would change nothing.)
         let cos_i = -ray.dir.dot(hit.facing_normal(ray.dir));
         let n1 = ray.media.ior();
         if glass.thin_walled {
