@@ -507,3 +507,67 @@ fn the_committed_sky_is_what_make_envmap_writes() {
     assert!(map.radiance(sun).x > 30.0, "{}", map.radiance(sun));
     assert!(brightest > 1.0, "a linear image, not clipped: {brightest}");
 }
+
+/// `--chart` draws its three files beside `--out` and renders no image of its own.
+#[test]
+fn chart_writes_three_pngs_beside_out_instead_of_rendering() {
+    let dir = std::env::temp_dir().join(format!("workbook-l05-chart-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("fresnel.png");
+    let argv = [
+        "lesson05_fresnel",
+        "--chart",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    common::cli::run(parse::<Fresnel, _, _>(argv).unwrap()).unwrap();
+    for part in ["curves", "errors", "speed"] {
+        let chart = image::open(dir.join(format!("fresnel_{part}.png"))).unwrap();
+        assert!(chart.width() >= 760, "{part}");
+    }
+    assert!(!out.exists(), "--chart renders no image of its own");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Under a glass surface, looking up beyond the critical angle: one total internal
+/// reflection, counted, and the reflected ray sent on down.
+#[test]
+fn total_internal_reflection_is_counted() {
+    let scene = scene(
+        r#"
+    [camera]
+    position = [0.0, -1.0, 0.0]
+    look_at  = [1.7320508, 0.0, 0.0]
+    vfov     = 10.0
+    [background]
+    kind  = "constant"
+    color = [1.0, 1.0, 1.0]
+    [[plane]]
+    point    = [0.0, 0.0, 0.0]
+    normal   = [0.0, 1.0, 0.0]
+    material = "glass"
+    [materials.glass]
+    kind = "dielectric"
+    ior  = 1.5
+"#,
+    );
+    let settings = RenderSettings {
+        width: 1,
+        height: 1,
+        spp: 1,
+    };
+    let frame = render_lesson(
+        &Fresnel::default(),
+        &scene,
+        settings,
+        &Renderer::new(Some(1)).unwrap(),
+    );
+    assert_eq!(frame.stats.total_internal_reflections, 1);
+    assert_eq!((frame.stats.reflection, frame.stats.refraction), (1, 0));
+    assert_eq!(
+        frame.pixels[0],
+        Vec3::ONE,
+        "all of it reflected, into the white"
+    );
+}

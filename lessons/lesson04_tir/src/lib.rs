@@ -75,7 +75,8 @@ impl Lesson for Switches {
         scene.with_dielectrics(self.ior, self.thin_walled)
     }
 
-    /// Lists the critical angle of every pair of media in the scene, denser first.
+    /// Lists the critical angle of every pair of media in the scene, denser first. (It only
+    /// prints; what it prints, `Scene::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
         for line in scene.critical_angles() {
             eprintln!("{}: {line}", Self::NAME);

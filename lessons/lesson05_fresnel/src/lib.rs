@@ -140,7 +140,8 @@ impl Lesson for Switches {
         scene.with_dielectrics(self.ior, self.thin_walled)
     }
 
-    /// Lists the critical angle of every pair of media in the scene, denser first.
+    /// Lists the critical angle of every pair of media in the scene, denser first. (It only
+    /// prints; what it prints, `Scene::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
         for line in scene.critical_angles() {
             eprintln!("{}: {line}", Self::NAME);
@@ -230,6 +231,8 @@ impl Switches {
         glass: &Dielectric,
         stats: &mut RayStats,
     ) -> Vec3 {
+        // Positive: the incident direction points against the facing normal. (The formulas
+        // take |cos θi| as well, so a sign lost here would change nothing.)
         let cos_i = -ray.dir.dot(hit.facing_normal(ray.dir));
         let n1 = ray.media.ior();
         if glass.thin_walled {

@@ -76,6 +76,7 @@ pub fn write_table(rows: &[TableRow], out: &mut impl Write) -> std::io::Result<(
 }
 
 /// `--table`: prints the table for the switches' `--ior` (glass when not given) on stdout.
+/// (Only the printing is here; the table and its text, `table` and `write_table`, are tested.)
 pub fn run_table(switches: &Switches) -> Result<()> {
     let ior = switches.ior.unwrap_or(TABLE_IOR);
     let rows = table(ior, switches.from_inside, switches.step);
