@@ -502,3 +502,43 @@ fn snapshot_lesson04_bubble() {
     let scene = common::lesson::scenes_dir().join("lesson04_bubble.toml");
     snapshot("lesson04_bubble", &Tir::default(), &scene);
 }
+
+/// Lesson 04 with `--tir off` ends a totally reflected ray in black, as lesson 03 does: with
+/// every switch it carries over from lesson 03 set otherwise too, on scenes with tinted glass
+/// and mirrors, thin walls and a bubble, the two render the same pixels.
+#[test]
+fn with_tir_off_every_switch_renders_as_in_lesson_03() {
+    use common::cli::parse;
+    use common::lesson::scenes_dir;
+    use lesson03_snell::Switches as Snell;
+    let settings = RenderSettings {
+        width: 80,
+        height: 45,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    let switches: [&[&str]; 6] = [
+        &[],
+        &["--refraction-offset", "incident"],
+        &["--refraction-offset", "none"],
+        &["--thin-walled"],
+        &["--reflections", "off"],
+        &["--ior", "water"],
+    ];
+    for scene_file in [
+        "lesson03_snell.toml",
+        "lesson04_bubble.toml",
+        "lesson04_tir.toml",
+        "tinted.toml",
+    ] {
+        let scene = common::cli::load_scene(&scenes_dir().join(scene_file)).unwrap();
+        for args in switches {
+            let three = parse::<Snell, _, _>(["lesson03_snell"].iter().chain(args)).unwrap();
+            let four = ["lesson04_tir", "--tir", "off"];
+            let four = parse::<Tir, _, _>(four.iter().chain(args)).unwrap();
+            let before = render_lesson(&three.lesson, &scene, settings, &renderer);
+            let after = render_lesson(&four.lesson, &scene, settings, &renderer);
+            assert!(before.pixels == after.pixels, "{scene_file} with {args:?}");
+        }
+    }
+}

@@ -786,57 +786,9 @@ fn the_defaults_render_lesson_05_s_scene_as_lesson_05_does() {
 /// The chart's numbers on the furnace, where they are known: the error at depth d is the mean
 /// loss of the closed form (the reference has none to speak of), and every ball pixel casts
 /// 1 + 2d rays of the tree.
-/// A tinted solid glass ball and a tinted thin-walled one over a lit floor.
-const TINTED_GLASS: &str = r#"
-[camera]
-position = [0.0, 1.0, 6.0]
-look_at  = [0.0, 0.8, 0.0]
-vfov     = 40.0
-
-[background]
-kind   = "gradient"
-bottom = [1.0, 1.0, 1.0]
-top    = [0.4, 0.6, 1.0]
-
-[[light]]
-position  = [3.0, 6.0, 4.0]
-intensity = [1.0, 1.0, 1.0]
-
-[[sphere]]
-center   = [-1.1, 1.0, 0.0]
-radius   = 1.0
-material = "green"
-
-[[sphere]]
-center   = [1.1, 1.0, 0.0]
-radius   = 1.0
-material = "amber"
-
-[[plane]]
-point    = [0.0, 0.0, 0.0]
-normal   = [0.0, 1.0, 0.0]
-material = "floor"
-
-[materials.green]
-kind = "dielectric"
-ior  = 1.5
-tint = [0.5, 0.9, 0.6]
-
-[materials.amber]
-kind        = "dielectric"
-ior         = 1.5
-thin_walled = true
-tint        = [1.0, 0.7, 0.3]
-
-[materials.floor]
-kind    = "diffuse"
-color   = [0.6, 0.6, 0.6]
-checker = { color = [0.1, 0.1, 0.1], size = 0.5 }
-"#;
-
 /// And with every switch it carries over from lessons 03 to 05 set otherwise, on scenes with
-/// tinted thin walls (lesson 03's), a bubble (lesson 04's) and the Fresnel balls (lesson 05's):
-/// the same pixels.
+/// tinted thin walls (lesson 03's), a bubble (lesson 04's), the Fresnel balls (lesson 05's)
+/// and tinted glass and mirrors: the same pixels.
 #[test]
 fn every_switch_carried_over_renders_as_in_lesson_05() {
     use common::lesson::scenes_dir;
@@ -863,21 +815,10 @@ fn every_switch_carried_over_renders_as_in_lesson_05() {
         "lesson03_snell.toml",
         "lesson04_bubble.toml",
         "lesson05_fresnel.toml",
+        "tinted.toml",
     ];
-    let mut scenes: Vec<(&str, Scene)> = files
-        .into_iter()
-        .map(|file| {
-            (
-                file,
-                common::cli::load_scene(&scenes_dir().join(file)).unwrap(),
-            )
-        })
-        .collect();
-    scenes.push((
-        "tinted glass",
-        Scene::from_toml(TINTED_GLASS, "tinted").unwrap(),
-    ));
-    for (scene_file, scene) in &scenes {
+    for scene_file in files {
+        let scene = &common::cli::load_scene(&scenes_dir().join(scene_file)).unwrap();
         for args in switches {
             let five = parse::<Fresnel, _, _>(["lesson05_fresnel"].iter().chain(args)).unwrap();
             let six = cli(args).lesson;
