@@ -403,8 +403,9 @@ fn the_measured_formulas_have_their_known_largest_errors() {
     let costs = lesson05_fresnel::measure_costs();
     let error = |method: &str| {
         let cost = costs.iter().find(|c| c.method == method).unwrap();
+        // A few nanoseconds: more than a tenth of one, less than a microsecond.
         assert!(
-            cost.nanoseconds > 0.0 && cost.nanoseconds < 1000.0,
+            cost.nanoseconds > 0.1 && cost.nanoseconds < 1000.0,
             "{cost:?}"
         );
         cost.max_error
@@ -570,4 +571,136 @@ fn total_internal_reflection_is_counted() {
         Vec3::ONE,
         "all of it reflected, into the white"
     );
+}
+
+/// The curve and error charts hold the formulas, sampled where they matter: every degree, more
+/// densely just below the critical angle, and markers at Brewster's angle (atan(n2/n1): 56.7°
+/// entering glass of 1.52, 33.3° leaving it) and at the critical angle (41.1°).
+#[test]
+fn the_curve_charts_hold_the_formulas_and_their_angles() {
+    use common::optics::fresnel;
+    let (curves, errors) = lesson05_fresnel::charts();
+    assert_eq!(curves.len(), 1);
+    let (entering, leaving) = (&curves[0][0], &curves[0][1]);
+    let line = |chart: &common::chart::Chart, name: &str| {
+        let found = chart.series.iter().find(|s| s.name.starts_with(name));
+        found
+            .unwrap_or_else(|| panic!("{name} in {}", chart.title))
+            .points
+            .clone()
+    };
+    let rs = line(entering, "Rs");
+    assert_eq!(rs.len(), 91, "every degree from 0 to 90");
+    assert_eq!((rs[0].0, rs[90].0), (0.0, 90.0));
+    let at = |degrees: f64| degrees.to_radians().cos() as f32;
+    assert_eq!(rs[30].1, fresnel(at(30.0), 1.0, 1.52).rs as f64);
+    assert_eq!(
+        line(entering, "Rp")[60].1,
+        fresnel(at(60.0), 1.0, 1.52).rp as f64
+    );
+    let brewster = |chart| line(chart, "Brewster")[0].0;
+    assert!(
+        (brewster(entering) - 56.66).abs() < 0.01,
+        "{}",
+        brewster(entering)
+    );
+    assert!(
+        (brewster(leaving) - 33.34).abs() < 0.01,
+        "{}",
+        brewster(leaving)
+    );
+    let critical = line(leaving, "critical")[0].0;
+    assert!((critical - 41.14).abs() < 0.01, "{critical}");
+    assert!(
+        entering
+            .series
+            .iter()
+            .all(|s| !s.name.starts_with("critical"))
+    );
+    // Leaving glass: extra points just below the critical angle, in order.
+    let exact = line(leaving, "R exact");
+    assert!(
+        exact
+            .iter()
+            .any(|&(a, _)| (critical - 0.001 - a).abs() < 1e-9)
+    );
+    assert!(exact.windows(2).all(|w| w[0].0 <= w[1].0));
+    assert!(exact.iter().all(|&(a, _)| a <= 90.0));
+    // The errors: Schlick's against exact, 0 at normal incidence, and the thin walls.
+    assert_eq!(
+        errors.iter().map(Vec::len).collect::<Vec<_>>(),
+        [1, 2],
+        "errors; thin walls and their difference"
+    );
+    let schlick = line(&errors[0][0], "Schlick, entering");
+    assert_eq!(schlick.len(), 361, "every quarter degree");
+    assert!(schlick[0].1 < 1e-6 && schlick.iter().all(|&(_, e)| e < 0.035));
+    let naive = line(&errors[0][0], "naive, leaving");
+    assert!(naive.iter().any(|&(_, e)| e > 0.9));
+    let difference = line(&errors[1][1], "difference");
+    assert!(difference.iter().all(|&(_, d)| (-1e-6..0.025).contains(&d)));
+}
+
+/// The renders of the speed chart: exact against itself is exact; Schlick done right is
+/// closer to it than the naive form; each model's name is its `--fresnel` value.
+#[test]
+fn the_render_costs_compare_each_model_with_exact() {
+    let scene = default_lesson_scene();
+    let settings = RenderSettings {
+        width: 96,
+        height: 54,
+        spp: 1,
+    };
+    let renderer = Renderer::new(None).unwrap();
+    let costs = lesson05_fresnel::render_costs(&Fresnel::default(), &scene, settings, &renderer);
+    let models: Vec<FresnelModel> = costs.iter().map(|c| c.model).collect();
+    use FresnelModel::{Exact, Schlick, SchlickNaive};
+    assert_eq!(models, [Exact, Schlick, SchlickNaive]);
+    assert_eq!((costs[0].mean_error, costs[0].visible), (0.0, 0.0));
+    assert!(costs[1].mean_error > 0.0 && costs[1].mean_error < costs[2].mean_error);
+    assert!(
+        costs[1].visible > 0.0 && costs[1].visible < costs[2].visible,
+        "{costs:?}"
+    );
+    assert!(
+        costs[2].visible < 0.2,
+        "a fraction of the pixels: {costs:?}"
+    );
+    assert!(costs.iter().all(|c| c.seconds > 0.0));
+    let speed = lesson05_fresnel::speed_charts(&[], &costs);
+    let names: Vec<&str> = speed[0][1].series.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["exact", "schlick", "schlick-naive"]);
+    let points = &speed[0][1].series[2].points;
+    assert_eq!(points, &[(costs[2].seconds, costs[2].mean_error)]);
+}
+
+/// The formulas are timed on cosines spread evenly over [0, 1], entering and leaving glass in
+/// turn, the same every run.
+#[test]
+fn the_timing_inputs_cover_every_angle_both_ways() {
+    let inputs = lesson05_fresnel::timing_inputs();
+    assert_eq!(inputs.len(), 1 << 16);
+    assert_eq!(inputs, lesson05_fresnel::timing_inputs(), "fixed");
+    let glass = common::optics::refractive_index("glass").unwrap();
+    for (i, &(c, n1, n2)) in inputs.iter().enumerate() {
+        assert!((0.0..=1.0).contains(&c), "{c}");
+        let expected = if i % 2 == 0 {
+            (1.0, glass)
+        } else {
+            (glass, 1.0)
+        };
+        assert_eq!((n1, n2), expected, "input {i}");
+    }
+    // Evenly spread: each tenth of [0, 1] holds about a tenth of them.
+    for tenth in 0..10 {
+        let low = tenth as f32 / 10.0;
+        let count = inputs
+            .iter()
+            .filter(|&&(c, _, _)| c >= low && c < low + 0.1)
+            .count();
+        let share = count as f64 / inputs.len() as f64;
+        assert!((0.09..0.11).contains(&share), "tenth {tenth}: {share}");
+    }
+    let distinct: std::collections::BTreeSet<u32> = inputs.iter().map(|i| i.0.to_bits()).collect();
+    assert!(distinct.len() > inputs.len() * 9 / 10, "{}", distinct.len());
 }

@@ -117,13 +117,13 @@ fn max_error(method: &str, formula: Formula) -> f64 {
     worst
 }
 
-/// Measures every formula: the median time of one evaluation and its largest error.
-pub fn measure_costs() -> Vec<Cost> {
-    // Inputs spread over every angle and both directions through glass, fixed by a simple
-    // generator so every run times the same work.
+/// The inputs each formula is timed on: [`INPUTS`] of `(cos θi, n1, n2)`, the cosines spread
+/// over [0, 1] by a xorshift generator (fixed, so that every run times the same work), entering
+/// and leaving glass in turn.
+pub fn timing_inputs() -> Vec<(f32, f32, f32)> {
     let n = glass();
     let mut state = 0x9e37_79b9u32;
-    let inputs: Vec<(f32, f32, f32)> = (0..INPUTS)
+    (0..INPUTS)
         .map(|i| {
             state ^= state << 13;
             state ^= state >> 17;
@@ -131,7 +131,12 @@ pub fn measure_costs() -> Vec<Cost> {
             let c = state as f32 / u32::MAX as f32;
             if i % 2 == 0 { (c, 1.0, n) } else { (c, n, 1.0) }
         })
-        .collect();
+        .collect()
+}
+
+/// Measures every formula: the median time of one evaluation and its largest error.
+pub fn measure_costs() -> Vec<Cost> {
+    let inputs = timing_inputs();
     formulas()
         .into_iter()
         .map(|(method, formula)| {
@@ -139,6 +144,8 @@ pub fn measure_costs() -> Vec<Cost> {
                 .map(|_| {
                     let inputs = black_box(&inputs);
                     let start = Instant::now();
+                    // Summed only so that no evaluation can be optimised away: its value is
+                    // never read.
                     let mut sum = 0.0f32;
                     for &(c, n1, n2) in inputs.iter() {
                         sum += formula(black_box(c), n1, n2);

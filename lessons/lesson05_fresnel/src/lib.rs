@@ -38,7 +38,9 @@ use common::switch::{Cycle, Flip, Indices, Toggle};
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
 pub const MAX_DEPTH: u32 = 8;
 
-pub use charts::{Cost, RenderCost, charts, measure_costs, render_costs, run_charts, speed_charts};
+pub use charts::{
+    Cost, RenderCost, charts, measure_costs, render_costs, run_charts, speed_charts, timing_inputs,
+};
 pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance, texel_direction};
 pub use table::{TableRow, parse_step, run_table, table, write_table};
 
