@@ -637,6 +637,11 @@ fn the_curve_charts_hold_the_formulas_and_their_angles() {
     assert!(schlick[0].1 < 1e-6 && schlick.iter().all(|&(_, e)| e < 0.035));
     let naive = line(&errors[0][0], "naive, leaving");
     assert!(naive.iter().any(|&(_, e)| e > 0.9));
+    // Errors down to a millionth keep their height above the floor that reads 0.
+    assert_eq!(
+        errors[0][0].y_axis,
+        common::chart::Axis::LogOrZero { zero_at: -6 }
+    );
     let difference = line(&errors[1][1], "difference");
     assert!(difference.iter().all(|&(_, d)| (-1e-6..0.025).contains(&d)));
 }
@@ -668,6 +673,9 @@ fn the_render_costs_compare_each_model_with_exact() {
     );
     assert!(costs.iter().all(|c| c.seconds > 0.0));
     let speed = lesson05_fresnel::speed_charts(&[], &costs);
+    use common::chart::Axis::LogOrZero;
+    assert_eq!(speed[0][0].y_axis, LogOrZero { zero_at: -7 });
+    assert_eq!(speed[0][1].y_axis, LogOrZero { zero_at: -6 });
     let names: Vec<&str> = speed[0][1].series.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["exact", "schlick", "schlick-naive"]);
     let points = &speed[0][1].series[2].points;
@@ -703,4 +711,42 @@ fn the_timing_inputs_cover_every_angle_both_ways() {
     }
     let distinct: std::collections::BTreeSet<u32> = inputs.iter().map(|i| i.0.to_bits()).collect();
     assert!(distinct.len() > inputs.len() * 9 / 10, "{}", distinct.len());
+}
+
+/// `make_envmap` writes the sky in the format its extension names, linear in EXR and HDR,
+/// sRGB in PNG, and refuses any other with exit code 2.
+#[test]
+fn make_envmap_writes_each_format_and_refuses_others() {
+    use common::environment::EnvironmentMap;
+    let dir = std::env::temp_dir().join(format!("workbook-l05-sky-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let sun = Vec3::new(-0.35, 0.42, -0.84).normalize();
+    let zenith = lesson05_fresnel::sky_radiance(Vec3::Y);
+    for (name, format) in [
+        ("sky.exr", image::ImageFormat::OpenExr),
+        ("sky.HDR", image::ImageFormat::Hdr),
+        ("sky.png", image::ImageFormat::Png),
+    ] {
+        let path = dir.join(name);
+        lesson05_fresnel::make_envmap(&path).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(image::guess_format(&bytes).unwrap(), format, "{name}");
+        let map = EnvironmentMap::load(&path).unwrap();
+        let up = map.radiance(Vec3::Y);
+        assert!(
+            (up - zenith).abs().max_element() < 0.02,
+            "{name}: {up} vs {zenith}"
+        );
+        let sun_x = map.radiance(sun).x;
+        if format == image::ImageFormat::Png {
+            assert!(sun_x <= 1.0, "{name}: clipped");
+        } else {
+            assert!(sun_x > 30.0, "{name}: linear, {sun_x}");
+        }
+    }
+    let err = lesson05_fresnel::make_envmap(&dir.join("sky.jpg")).unwrap_err();
+    assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
+    assert!(!dir.join("sky.jpg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -48,7 +48,8 @@ pub fn sky_radiance(dir: Vec3) -> Vec3 {
     let elevation = dir.y.clamp(-1.0, 1.0).asin().to_degrees();
     if elevation >= 0.0 {
         let azimuth = dir.x.atan2(-dir.z).to_degrees().rem_euclid(360.0);
-        // Blocks 12° wide, every 30°, 4°, 7° or 10° high in turn.
+        // Blocks 12° wide, every 30°, 4°, 7° or 10° high in turn. (Whether an edge itself
+        // belongs to a block or to the sky is a set of directions of measure zero.)
         let block = (azimuth / 30.0) as usize;
         let block_height = 4.0 + 3.0 * (block % 3) as f32;
         if elevation < block_height && azimuth.rem_euclid(30.0) < 12.0 {
@@ -68,7 +69,9 @@ pub fn sky_radiance(dir: Vec3) -> Vec3 {
         let glow = 1.5 * (-(to_sun - SUN_HALF_ANGLE_DEG) / 6.0).exp();
         return sky + Vec3::new(1.0, 0.85, 0.6) * glow;
     }
-    // The ground: where the ray meets the plane one unit below the eye.
+    // The ground: where the ray meets the plane one unit below the eye. (A checkerboard's
+    // parity is the same mirrored through the eye, and with the two floors subtracted instead
+    // of added: those changes are invisible.)
     let depth = -dir.y;
     let point = Vec3::new(dir.x, 0.0, dir.z) / depth;
     let parity = (point.x.floor() as i64 + point.z.floor() as i64) & 1;
