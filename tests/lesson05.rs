@@ -672,6 +672,22 @@ fn the_render_costs_compare_each_model_with_exact() {
         "a fraction of the pixels: {costs:?}"
     );
     assert!(costs.iter().all(|c| c.seconds > 0.0));
+    // The mean error is the mean over pixels and channels of |schlick - exact|.
+    let render = |fresnel| render_lesson(&with_model(fresnel), &scene, settings, &renderer);
+    let (exact, schlick) = (render(Exact), render(Schlick));
+    let channels = exact.pixels.len() as f64 * 3.0;
+    let mean: f64 = exact
+        .pixels
+        .iter()
+        .zip(&schlick.pixels)
+        .map(|(a, b)| (*a - *b).abs().element_sum() as f64)
+        .sum::<f64>()
+        / channels;
+    // (The chart divides each pixel's sum by 3 in f32: equal to a millionth.)
+    assert!(
+        (costs[1].mean_error - mean).abs() < 1e-6 * mean,
+        "{costs:?} vs {mean}"
+    );
     let speed = lesson05_fresnel::speed_charts(&[], &costs);
     use common::chart::Axis::LogOrZero;
     assert_eq!(speed[0][0].y_axis, LogOrZero { zero_at: -7 });

@@ -154,6 +154,7 @@ pub fn measure_costs() -> Vec<Cost> {
                     start.elapsed().as_secs_f64() * 1e9 / INPUTS as f64
                 })
                 .collect();
+            // The middle run (any run near the middle would summarise as well).
             times.sort_by(f64::total_cmp);
             Cost {
                 method,
@@ -203,6 +204,7 @@ pub fn render_costs(
                 times.push(frame.seconds);
                 last = Some(frame);
             }
+            // The middle render (any render near the middle would summarise as well).
             times.sort_by(f64::total_cmp);
             (model, times[RENDER_REPEATS / 2], last)
         })
