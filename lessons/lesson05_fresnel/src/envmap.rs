@@ -63,6 +63,7 @@ pub fn sky_radiance(dir: Vec3) -> Vec3 {
             .clamp(-1.0, 1.0)
             .acos()
             .to_degrees();
+        // (Its rim itself, like the blocks' edges, is a set of directions of measure zero.)
         if to_sun < SUN_HALF_ANGLE_DEG {
             return Vec3::new(1.0, 0.95, 0.85) * SUN_RADIANCE;
         }
