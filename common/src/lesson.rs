@@ -107,6 +107,31 @@ pub fn render_lesson<L: Lesson>(
     })
 }
 
+/// Renders `lesson` on `scene` `repeats` times (at least once): the median render time, for a
+/// chart's cost axis, and the last frame.
+pub fn render_median<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    repeats: usize,
+) -> (f64, Frame) {
+    let mut frame = render_lesson(lesson, scene, settings, renderer);
+    let mut times = vec![frame.seconds];
+    for _ in 1..repeats {
+        frame = render_lesson(lesson, scene, settings, renderer);
+        times.push(frame.seconds);
+    }
+    (median(times), frame)
+}
+
+/// The middle value of `values` (the upper of the two middle ones of an even count; NaN for
+/// none).
+pub fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
 /// The workbook's `scenes/` folder, wherever the command is run from.
 pub fn scenes_dir() -> PathBuf {
     workspace_dir().join("scenes")
@@ -138,6 +163,14 @@ pub fn display_path(path: &Path) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_median_is_the_middle_value() {
+        assert_eq!(median(vec![5.0, 1.0, 4.0, 2.0, 3.0]), 3.0);
+        assert_eq!(median(vec![0.3, 0.1, 0.2]), 0.2);
+        assert_eq!(median(vec![2.0, 1.0]), 2.0);
+        assert!(median(Vec::new()).is_nan());
+    }
 
     #[test]
     fn each_material_kind_is_announced_once() {

@@ -22,7 +22,7 @@ use std::time::Instant;
 use anyhow::Result;
 use common::chart::{Axis, Chart, Series, save_chart_rows};
 use common::image_io::to_rgb8;
-use common::lesson::{Lesson, RunContext, display_path, render_lesson};
+use common::lesson::{Lesson, RunContext, display_path, render_median};
 use common::optics::{
     critical_angle, fresnel, refractive_index, schlick, schlick_naive, thin_wall_fresnel,
     thin_wall_reflectance,
@@ -197,26 +197,16 @@ pub fn render_costs(
                 fresnel: model,
                 ..switches.clone()
             };
-            let mut times = Vec::new();
-            let mut last = None;
-            for _ in 0..RENDER_REPEATS {
-                let frame = render_lesson(&lesson, scene, settings, renderer);
-                times.push(frame.seconds);
-                last = Some(frame);
-            }
-            // The middle render (any render near the middle would summarise as well).
-            times.sort_by(f64::total_cmp);
-            (model, times[RENDER_REPEATS / 2], last)
+            let (seconds, frame) =
+                render_median(&lesson, scene, settings, renderer, RENDER_REPEATS);
+            (model, seconds, frame)
         })
         .collect();
-    let Some(exact) = frames[0].2.as_ref() else {
-        return Vec::new();
-    };
+    let exact = &frames[0].2;
     let exact_image = to_rgb8(exact, false);
     frames
         .iter()
-        .filter_map(|(model, seconds, frame)| {
-            let frame = frame.as_ref()?;
+        .map(|(model, seconds, frame)| {
             let total: f64 = frame
                 .pixels
                 .iter()
@@ -227,12 +217,12 @@ pub fn render_costs(
             let visible = compare(&to_rgb8(frame, false), &exact_image, 2)
                 .map(|c| c.differing_pixels as f64 / pixels)
                 .unwrap_or(1.0);
-            Some(RenderCost {
+            RenderCost {
                 model: *model,
                 seconds: *seconds,
                 mean_error: total / pixels,
                 visible,
-            })
+            }
         })
         .collect()
 }

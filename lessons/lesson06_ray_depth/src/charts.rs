@@ -12,7 +12,8 @@
 //! seconds), nearly all of them carrying nothing visible. How much that weight changes the
 //! reference is measured, by rendering it again with a tenth of it, and printed.
 //!
-//! One PNG (beside `--out`, named after it with `_depth` added, or `out/lesson06_ray_depth_depth.png`):
+//! One PNG, beside `--out` and named after it with `_depth` added, or
+//! `out/lesson06_ray_depth_depth.png`:
 //! 1. error and time against depth, each as a fraction of the reference's (its mean radiance,
 //!    its render time), on one log axis: error falls and time climbs, and past the knee more
 //!    depth buys time and no picture;
@@ -27,7 +28,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use common::chart::{Axis, Chart, Series, save_chart_rows};
-use common::lesson::{Lesson, RunContext, display_path, render_lesson};
+use common::lesson::{Lesson, RunContext, display_path, render_lesson, render_median};
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 
@@ -85,27 +86,14 @@ pub fn relative_error(frame: &Frame, reference: &Frame) -> f64 {
     }
 }
 
-/// Renders `lesson` `RENDER_REPEATS` times: the median time and the last frame.
+/// Renders `lesson` [`RENDER_REPEATS`] times: the median time and the last frame.
 fn timed(
     lesson: &Switches,
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
 ) -> (f64, Frame) {
-    let mut times = Vec::with_capacity(RENDER_REPEATS);
-    let mut frame = render_lesson(lesson, scene, settings, renderer);
-    times.push(frame.seconds);
-    for _ in 1..RENDER_REPEATS {
-        frame = render_lesson(lesson, scene, settings, renderer);
-        times.push(frame.seconds);
-    }
-    (median(times), frame)
-}
-
-/// The middle value of `values` (the upper of the two middle ones of an even count).
-pub fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
+    render_median(lesson, scene, settings, renderer, RENDER_REPEATS)
 }
 
 /// Renders `lesson` and measures it against `reference`.
@@ -355,14 +343,6 @@ mod tests {
         let grey = frame(vec![Vec3::ONE, Vec3::ZERO]);
         assert_eq!(relative_error(&grey, &black), 0.5);
         assert_eq!(relative_error(&black, &black), 0.0);
-    }
-
-    #[test]
-    fn the_median_is_the_middle_value() {
-        assert_eq!(median(vec![5.0, 1.0, 4.0, 2.0, 3.0]), 3.0);
-        assert_eq!(median(vec![0.3, 0.1, 0.2]), 0.2);
-        assert_eq!(median(vec![2.0, 1.0]), 2.0);
-        assert!(median(Vec::new()).is_nan());
     }
 
     fn point(max_depth: u32, min_weight: f32, seconds: f64, error: f64) -> DepthPoint {
