@@ -12,7 +12,8 @@
 //! every later bounce inside (a chord of a sphere meets it at equal angles at both ends), so
 //! there is never total internal reflection and every inside bounce reflects the same R (by
 //! reciprocity the inside R at the refracted angle equals the outside R at θ). Inside ray k
-//! (depth k, weight T·R^(k−1)) sends T·T·R^(k−1) out (depth k + 1) and T·R^k on (depth k + 1).
+//! (depth k, weight T·R^(k−1)) sends T·T·R^(k−1) out (depth k + 1) and T·R^k on (depth
+//! k + 1).
 //! With rays traced up to depth D (this lesson's convention: `--max-depth D` casts rays of
 //! depth ≤ D; a camera ray has depth 0), the pixel is
 //!
@@ -171,33 +172,7 @@ impl Ball {
     }
 }
 
-/// What the furnace pixel brings back when rays are cast up to depth `max_depth` and only if
-/// their branch weighs at least `min_weight`, a ray not cast bringing back `exhausted` times
-/// its weight: the ray tree walked in f64, as the module documentation describes it.
-fn furnace_pixel(r: f64, max_depth: u32, min_weight: f64, exhausted: f64) -> f64 {
-    let t = 1.0 - r;
-    // A ray that leaves the sphere: the background (1) if cast, else `exhausted`.
-    let leaf = |weight: f64, depth: u32| {
-        if depth <= max_depth && weight >= min_weight {
-            weight
-        } else {
-            weight * exhausted
-        }
-    };
-    let mut value = leaf(r, 1);
-    let (mut weight, mut depth) = (t, 1);
-    loop {
-        // Inside ray `depth`, of `weight`.
-        if depth > max_depth || weight < min_weight {
-            return value + weight * exhausted;
-        }
-        value += leaf(weight * t, depth + 1);
-        weight *= r;
-        depth += 1;
-    }
-}
-
-/// The closed form of the module documentation, for `furnace_pixel` to be checked against.
+/// The closed form of the module documentation, for [`walk`] to be checked against.
 fn closed_form_loss(r: f64, max_depth: u32) -> f64 {
     if max_depth == 0 {
         1.0
@@ -210,11 +185,11 @@ fn closed_form_loss(r: f64, max_depth: u32) -> f64 {
 fn the_furnace_walk_is_the_closed_form() {
     for r in [0.0, 0.04, 0.17, 0.5, 0.93, 1.0] {
         for depth in 0..20 {
-            let walked = furnace_pixel(r, depth, 0.0, 0.0);
+            let walked = walk(r, r, depth, 0.0, 0.0);
             let closed = 1.0 - closed_form_loss(r, depth);
             assert!((walked - closed).abs() < 1e-12, "R {r} depth {depth}");
             // With the background for a ray out of depth, nothing is lost.
-            assert!((furnace_pixel(r, depth, 0.0, 1.0) - 1.0).abs() < 1e-12);
+            assert!((walk(r, r, depth, 0.0, 1.0) - 1.0).abs() < 1e-12);
         }
     }
 }
@@ -393,9 +368,8 @@ fn a_thin_walled_furnace_loses_exactly_what_the_depth_limit_allows() {
     furnace_at_depths(Ball::ThinWalled(1.5), "thin-walled glass");
 }
 
-/// The furnace pixel through a chord `q` radii from the centre for a camera ray `p` from it,
-/// with the tree walked as [`furnace_pixel`] walks it but R at the front surface from `p` and
-/// inside from `q`.
+/// The furnace pixel for a camera ray `p` radii from the centre and chords inside `q` radii
+/// from it: [`walk`] with R at the front surface from `p` and inside from `q`.
 fn walked_value(
     ball: Ball,
     max_depth: u32,
@@ -411,7 +385,10 @@ fn walked_value(
     }
 }
 
-/// [`furnace_pixel`] with the front surface's R and the inside R apart.
+/// What the furnace pixel brings back when rays are cast up to depth `max_depth` and only if
+/// their branch weighs at least `min_weight`, a ray not cast bringing back `exhausted` times
+/// its weight: the ray tree of the module documentation walked in f64, with R `front` at the
+/// surface the camera ray meets and `inside` at every surface inside.
 fn walk(front: f64, inside: f64, max_depth: u32, min_weight: f64, exhausted: f64) -> f64 {
     let cast = |weight: f64, depth: u32| depth <= max_depth && weight >= min_weight;
     let leaf = |weight: f64, depth: u32| {
@@ -430,18 +407,6 @@ fn walk(front: f64, inside: f64, max_depth: u32, min_weight: f64, exhausted: f64
         depth += 1;
     }
     value + weight * exhausted
-}
-
-#[test]
-fn the_walk_with_one_reflectance_is_the_furnace_pixel() {
-    for r in [0.04, 0.3, 0.9] {
-        for depth in [0, 1, 2, 5] {
-            for w in [0.0, 0.01, 0.2] {
-                let a = walk(r, r, depth, w, 0.0);
-                assert!((a - furnace_pixel(r, depth, w, 0.0)).abs() < 1e-12);
-            }
-        }
-    }
 }
 
 #[test]
@@ -879,7 +844,7 @@ fn the_chart_measures_the_furnace_as_the_closed_form_says() {
 }
 
 #[test]
-fn chart_writes_its_png_beside_out_and_prints_every_run() {
+fn chart_writes_its_png_beside_out_and_renders_no_image() {
     let dir = scratch("chart");
     let scene = dir.join("furnace.toml");
     std::fs::write(&scene, furnace_scene("ior = 1.5")).unwrap();
