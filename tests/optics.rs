@@ -14,6 +14,14 @@ fn unit_vector() -> impl Strategy<Value = Vec3> {
 
 const TOLERANCE: f32 = 1.0e-5;
 
+/// How far a ray refracted into a slab and out again may end from where it started: the
+/// usual tolerance, plus 8 ε of rounding amplified by the round trip's conditioning,
+/// 1/(eta |cos θi|) (see `refraction_through_a_parallel_slab_gives_the_direction_back`).
+fn round_trip_tolerance(d: Vec3, n: Vec3, eta: f32) -> f32 {
+    let conditioning = (1.0 / eta).max(1.0) / d.dot(n).abs().max(1.0e-6);
+    2.0 * TOLERANCE + 8.0 * f32::EPSILON * conditioning
+}
+
 proptest! {
     #[test]
     fn keeps_the_length_of_the_incident_direction(d in unit_vector(), n in unit_vector()) {
@@ -160,14 +168,27 @@ proptest! {
 
     /// Into a slab with parallel faces and out of it again (eta, then 1/eta, at the same
     /// normal): the ray goes on in the direction it came in.
+    ///
+    /// Near grazing the round trip is ill-conditioned, whatever the implementation: leaving,
+    /// the ray's tangential part is the inside one's times 1/eta, and its normal part is
+    /// sqrt(1 − |t|²), whose slope is |t|/cos θ. So the f32 rounding of the inside ray (a few
+    /// ε) comes out multiplied by up to 1/(eta |cos θi|): at 89° from the normal, entering a
+    /// medium three times as dense, 2e-5 (found by this test: `a_grazing_round_trip_...`).
     #[test]
     fn refraction_through_a_parallel_slab_gives_the_direction_back(
         d in unit_vector(), n in unit_vector(), eta in eta()
     ) {
         if let Some(inside) = refract(d, n, eta) {
-            let out = refract(inside, n, 1.0 / eta);
-            prop_assert!(out.is_some(), "{inside} cannot leave");
-            prop_assert!((out.unwrap() - d).length() < 2.0 * TOLERANCE, "{:?} against {d}", out);
+            // A ray that came in grazing is inside at the critical angle itself, and rounding
+            // may put it just beyond. sin² θ on the way out is off by some 16 ε (the inputs'
+            // own lengths are off by a few ε; measured up to 14 ε), so within sqrt(32 ε), 2e-3,
+            // of grazing it may be totally reflected on the way out.
+            let Some(out) = refract(inside, n, 1.0 / eta) else {
+                prop_assert!(d.dot(n).abs() < 2.0e-3, "{inside} cannot leave: cos {}", d.dot(n));
+                return Ok(());
+            };
+            let allowed = round_trip_tolerance(d, n, eta);
+            prop_assert!((out - d).length() < allowed, "{out} against {d}");
         }
     }
 
@@ -221,4 +242,20 @@ fn from_inside_glass_41_5_degrees_refracts_and_42_2_does_not() {
     assert!(refract(at_angle(41.5f32.to_radians()), Vec3::Y, eta).is_some());
     assert!(refract(at_angle(42.2f32.to_radians()), Vec3::Y, eta).is_none());
     assert!(refract(at_angle(42.2f32.to_radians()), -Vec3::Y, eta).is_none());
+}
+
+/// The case that showed the round trip's conditioning: 89° from the normal into a medium three
+/// times as dense and out again, off by 2.4e-5, more than twice the plain tolerance.
+#[test]
+fn a_grazing_round_trip_is_within_its_conditioning() {
+    let d = Vec3::new(0.75030684, 0.65508324, 0.08891395);
+    let n = Vec3::new(0.5828146, -0.62168235, -0.52329546);
+    let eta = 1.0 / 3.0;
+    let out = refract(refract(d, n, eta).unwrap(), n, 1.0 / eta).unwrap();
+    let error = (out - d).length();
+    assert!(
+        error > 2.0 * TOLERANCE,
+        "{error}: the case no longer needs the conditioning"
+    );
+    assert!(error < round_trip_tolerance(d, n, eta), "{error}");
 }
