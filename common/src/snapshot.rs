@@ -175,7 +175,7 @@ pub fn check_files(
 ) -> Result<(), String> {
     if bless {
         write_png(actual, reference).map_err(|err| format!("{err:#}"))?;
-        eprintln!(
+        crate::note!(
             "snapshot {name}: wrote a new reference {}",
             reference.display()
         );

@@ -4,6 +4,8 @@
 use std::fmt;
 use std::ops::Range;
 
+use crate::console::printable;
+
 /// A scene file that could not be read or is not a valid scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneError {
@@ -69,14 +71,18 @@ fn excerpt(source: &str, span: &Range<usize>) -> String {
     let line_end = source[start..]
         .find('\n')
         .map_or(source.len(), |i| start + i);
-    let (line, column) = line_and_column(source, start);
-    let text = &source[line_start..line_end];
+    let (line, _) = line_and_column(source, start);
     let end = floor_char_boundary(source, span.end.clamp(start, line_end));
-    let width = source[start..end].chars().count().max(1);
+    // Shown with its control characters escaped (a tab, an ESC in a comment), and the carets
+    // counted on the line as shown, so that they stay under the value.
+    let before = printable(&source[line_start..start]);
+    let under = printable(&source[start..end]);
+    let after = printable(&source[end..line_end]);
+    let width = under.chars().count().max(1);
     let gutter = " ".repeat(line.to_string().len());
     format!(
-        "{gutter} |\n{line} | {text}\n{gutter} | {}{}",
-        " ".repeat(column - 1),
+        "{gutter} |\n{line} | {before}{under}{after}\n{gutter} | {}{}",
+        " ".repeat(before.chars().count()),
         "^".repeat(width)
     )
 }
@@ -110,5 +116,21 @@ mod tests {
         let source = "name = \"ñandú\" x";
         let err = SceneError::at("x.toml", source, 17..18, "bad".to_string());
         assert_eq!(err.location, Some((1, 16)));
+    }
+
+    #[test]
+    fn control_characters_in_the_line_are_escaped_and_the_carets_stay_under_the_value() {
+        let source = "# \u{1b}]0;pwned\u{7}\nior = \"\u{9b}x\" # \tend";
+        let quote = source.find('"').unwrap();
+        let err = SceneError::at("x.toml", source, quote..quote + 5, "bad".to_string());
+        let shown = err.to_string();
+        assert!(
+            !shown.chars().any(|c| c.is_control() && c != '\n'),
+            "{shown}"
+        );
+        assert_eq!(
+            shown,
+            "x.toml:2:7: bad\n  |\n2 | ior = \"\\u{9b}x\" # \\tend\n  |       ^^^^^^^^^"
+        );
     }
 }

@@ -46,7 +46,7 @@ common::switches! {
         /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
-        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
         /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
         /// [default: each material's own]
         #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
@@ -79,7 +79,7 @@ impl Lesson for Switches {
     /// prints; what it prints, `Scene::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
         for line in scene.critical_angles() {
-            eprintln!("{}: {line}", Self::NAME);
+            common::note!("{}: {line}", Self::NAME);
         }
     }
 

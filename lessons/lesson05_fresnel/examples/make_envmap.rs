@@ -12,13 +12,13 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let mut args = std::env::args_os().skip(1);
     let (Some(path), None) = (args.next(), args.next()) else {
-        eprintln!("usage: make_envmap PATH.exr|PATH.hdr|PATH.png");
+        common::note!("usage: make_envmap PATH.exr|PATH.hdr|PATH.png");
         return ExitCode::from(2);
     };
     match lesson05_fresnel::make_envmap(&PathBuf::from(path)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            common::note!("error: {err:#}");
             ExitCode::from(common::cli::exit_code(&err))
         }
     }

@@ -138,6 +138,6 @@ pub fn make_envmap(path: &Path) -> Result<()> {
     }
     .context("cannot encode the environment map")?;
     write_atomically(path, bytes.get_ref())?;
-    eprintln!("make_envmap: wrote {}", display_path(path));
+    common::note!("make_envmap: wrote {}", display_path(path));
     Ok(())
 }
