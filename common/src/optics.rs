@@ -81,8 +81,13 @@ pub const REFRACTIVE_INDICES: [(&str, f32); 9] = [
     ("diamond", 2.42),
 ];
 
-/// The largest refractive index accepted (the smallest is anything greater than 0).
-pub const MAX_IOR: f64 = 10.0;
+/// The largest refractive index accepted.
+pub const MAX_IOR: f32 = 10.0;
+/// The smallest refractive index accepted. No material has an index below 1 at visible
+/// wavelengths; one below 1 stands for a ratio (a bubble of air in water, alone in a scene, is
+/// a ball of 1/1.333 = 0.75). Below 0.1 the ratio against the densest medium would pass 100,
+/// and an index that rounds to 0 in `f32` (1e-300) would divide by zero.
+pub const MIN_IOR: f32 = 0.1;
 
 /// The index of refraction called `name` in [`REFRACTIVE_INDICES`].
 pub fn refractive_index(name: &str) -> Option<f32> {
@@ -98,29 +103,38 @@ pub fn refractive_index_names() -> String {
     names.join(", ")
 }
 
-/// An index of refraction as a flag or a scene writes it: a number in (0, 10] or a name from
-/// [`REFRACTIVE_INDICES`].
+/// An index of refraction as a flag or a scene writes it: a number from [`MIN_IOR`] to
+/// [`MAX_IOR`] or a name from [`REFRACTIVE_INDICES`].
 pub fn parse_ior(text: &str) -> Result<f32, String> {
     if let Some(ior) = refractive_index(text) {
         return Ok(ior);
     }
-    match text.parse::<f64>() {
+    match text.trim().parse::<f64>() {
         Ok(value) => check_ior(value),
         Err(_) => Err(format!(
-            "expected a number in (0, 10] or one of {}, found {text:?}",
+            "expected a number from {MIN_IOR} to {MAX_IOR} or one of {}, found {text:?}",
             refractive_index_names()
         )),
     }
 }
 
-/// An index of refraction given as a number: in (0, [`MAX_IOR`]].
+/// An index of refraction given as a number: from [`MIN_IOR`] to [`MAX_IOR`], checked as the
+/// `f32` the renderer will use (so that 1e-300, which is 0 in `f32`, is refused).
 pub fn check_ior(value: f64) -> Result<f32, String> {
-    if value > 0.0 && value <= MAX_IOR {
-        Ok(value as f32)
+    let ior = value as f32;
+    if (MIN_IOR..=MAX_IOR).contains(&ior) {
+        Ok(ior)
     } else {
         Err(format!(
-            "an index of refraction must be a number in (0, 10] or one of {}, found {value}",
-            refractive_index_names()
+            "an index of refraction must be a number from {MIN_IOR} to {MAX_IOR} or one of {}, \
+             found {}",
+            refractive_index_names(),
+            // 1e-300 as written, not as three hundred zeros.
+            if value != 0.0 && !(1e-4..1e7).contains(&value.abs()) {
+                format!("{value:e}")
+            } else {
+                format!("{value}")
+            }
         ))
     }
 }

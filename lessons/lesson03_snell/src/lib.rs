@@ -50,7 +50,7 @@ common::switches! {
         /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
-        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
         /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
         /// [default: each material's own]
         #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
