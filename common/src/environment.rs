@@ -9,28 +9,39 @@
 //! and lookups filter bilinearly, wrapping around in `u` and clamping in `v`.
 
 use std::path::Path;
+use std::sync::LazyLock;
 
 use anyhow::{Context, Result, bail};
 use glam::Vec3;
-use image::{DynamicImage, ImageReader};
+use image::{DynamicImage, ImageError, ImageReader, Limits};
 
-/// The largest environment map accepted, in texels (16384 × 8192, about 1.6 GB as floats).
+/// The largest environment map accepted, in texels (16384 × 8192, the size of the published
+/// "16K" skies: 1.5 GiB as the floats the workbook keeps).
 pub const MAX_TEXELS: u64 = 16384 * 8192;
+
+/// The most memory the image decoder may ask for: the largest map as four 32-bit float
+/// channels (an EXR with alpha, 2 GiB), and room for the decoder's own buffers. The decoder's
+/// default, 512 MiB, would refuse a 16K EXR long before [`MAX_TEXELS`].
+pub const MAX_DECODE_BYTES: u64 = MAX_TEXELS * 16 + (512 << 20);
 
 /// A latitude–longitude image of linear RGB radiance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvironmentMap {
     width: u32,
     height: u32,
-    /// Row-major, top row (straight up) first; linear radiance.
-    texels: Vec<Vec3>,
+    /// Row-major, top row (straight up) first; linear radiance, three floats a texel, each
+    /// finite and not negative.
+    texels: Vec<f32>,
+    /// The texel with the largest channel: its column, row and that channel.
+    brightest: (u32, u32, f32),
 }
 
 impl EnvironmentMap {
     /// A map from linear texels, row-major, top row first.
     ///
     /// # Errors
-    /// When the size is zero or does not match the texels.
+    /// When the size is zero or does not match the texels, or a texel is not a finite number
+    /// (a negative one is read as 0, as [`EnvironmentMap::load`] does, with no warning).
     pub fn new(width: u32, height: u32, texels: Vec<Vec3>) -> Result<Self> {
         if width == 0 || height == 0 || texels.len() as u64 != width as u64 * height as u64 {
             bail!(
@@ -38,51 +49,109 @@ impl EnvironmentMap {
                 texels.len()
             );
         }
-        Ok(EnvironmentMap {
+        let floats = texels.iter().flat_map(|t| t.to_array()).collect();
+        Self::from_floats(width, height, floats).map(|(map, _)| map)
+    }
+
+    /// A map from `width × height × 3` linear floats, checked: the first texel that is NaN
+    /// or infinite is an error naming it; negative channels become 0, and how many there were,
+    /// with the first, is handed back.
+    fn from_floats(
+        width: u32,
+        height: u32,
+        mut texels: Vec<f32>,
+    ) -> Result<(Self, Option<Negatives>)> {
+        let mut brightest = (0, 0, 0.0f32);
+        let mut negatives: Option<Negatives> = None;
+        let place = |i: usize| {
+            (
+                (i as u64 % width as u64) as u32,
+                (i as u64 / width as u64) as u32,
+            )
+        };
+        for (i, texel) in texels.chunks_exact_mut(3).enumerate() {
+            for channel in texel.iter_mut() {
+                if !channel.is_finite() {
+                    let (column, row) = place(i);
+                    bail!(
+                        "texel (column {column}, row {row}) is {channel}: every texel must be a \
+                         finite number"
+                    );
+                }
+                if *channel < 0.0 {
+                    let seen = negatives.get_or_insert(Negatives {
+                        count: 0,
+                        first: (place(i).0, place(i).1, *channel),
+                    });
+                    seen.count += 1;
+                    *channel = 0.0;
+                }
+                if *channel > brightest.2 {
+                    brightest = (place(i).0, place(i).1, *channel);
+                }
+            }
+        }
+        let map = EnvironmentMap {
             width,
             height,
             texels,
-        })
+            brightest,
+        };
+        Ok((map, negatives))
     }
 
     /// Reads an image file: OpenEXR and Radiance HDR hold linear radiance; PNG holds sRGB,
-    /// which is decoded to linear.
+    /// which is decoded to linear. A texel that is NaN or infinite is an error that names it;
+    /// negative channels (which some HDR tools leave near black) are read as 0, with a
+    /// warning on stderr. The map is converted in the decoder's own buffer where it can be
+    /// (32-bit float images), so a map costs about its own size in memory, not twice it.
     pub fn load(path: &Path) -> Result<Self> {
         let metadata = std::fs::metadata(path).context("cannot read it")?;
         if !metadata.is_file() {
             bail!("it is not a regular file");
         }
-        let reader = ImageReader::open(path)
-            .context("cannot open it")?
-            .with_guessed_format()
-            .context("cannot read it")?;
-        let (width, height) = reader
+        let reader = || -> Result<ImageReader<_>> {
+            let mut reader = ImageReader::open(path)
+                .context("cannot open it")?
+                .with_guessed_format()
+                .context("cannot read it")?;
+            let mut limits = Limits::default();
+            limits.max_image_width = Some(MAX_TEXELS as u32);
+            limits.max_image_height = Some(MAX_TEXELS as u32);
+            limits.max_alloc = Some(MAX_DECODE_BYTES);
+            reader.limits(limits);
+            Ok(reader)
+        };
+        let (width, height) = reader()?
             .into_dimensions()
             .context("not an image in a format the workbook reads (EXR, HDR or PNG)")?;
         check_size(width, height)?;
-        let image = ImageReader::open(path)
-            .context("cannot open it")?
-            .with_guessed_format()
-            .context("cannot read it")?
-            .decode()
-            .context("cannot decode it (EXR, HDR or PNG expected)")?;
-        let srgb = !matches!(
-            image,
-            DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_)
-        );
-        let rgb = image.into_rgb32f();
-        let texels = rgb
-            .pixels()
-            .map(|p| {
-                let c = Vec3::from_array(p.0);
-                if srgb {
-                    Vec3::new(srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z))
-                } else {
-                    c
-                }
-            })
-            .collect();
-        EnvironmentMap::new(rgb.width(), rgb.height(), texels)
+        let image = reader()?.decode().map_err(|err| match err {
+            ImageError::Limits(_) => anyhow::anyhow!(
+                "decoding it would take more than {} MiB, the most a map of {MAX_TEXELS} \
+                 texels (16384 x 8192) needs: {err}",
+                MAX_DECODE_BYTES >> 20
+            ),
+            err => anyhow::Error::new(err).context("cannot decode it (EXR, HDR or PNG expected)"),
+        })?;
+        let floats = linear_floats(image);
+        let (map, negatives) = Self::from_floats(width, height, floats)?;
+        if let Some(Negatives { count, first }) = negatives {
+            crate::note!(
+                "warning: {}: {count} texel channel(s) below 0 read as 0 (the first at column \
+                 {}, row {}: {})",
+                path.display(),
+                first.0,
+                first.1,
+                first.2
+            );
+        }
+        Ok(map)
+    }
+
+    /// The texel with the largest channel: `(column, row, channel)`.
+    pub fn brightest(&self) -> (u32, u32, f32) {
+        self.brightest
     }
 
     /// The image coordinates `(u, v)` of unit direction `dir`, each in [0, 1].
@@ -118,9 +187,75 @@ impl EnvironmentMap {
     }
 
     fn texel(&self, column: u32, row: u32) -> Vec3 {
-        self.texels[(row * self.width + column) as usize]
+        let i = 3 * (row as usize * self.width as usize + column as usize);
+        Vec3::from_slice(&self.texels[i..i + 3])
     }
 }
+
+/// How many texel channels were negative, and the first: `(column, row, value)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Negatives {
+    count: u64,
+    first: (u32, u32, f32),
+}
+
+/// A decoded image as three linear floats a texel, top row first. A 32-bit float image (EXR,
+/// HDR) is linear already and becomes the floats in its own buffer (an alpha channel is
+/// squeezed out in place); any other is sRGB and is decoded through a table, into one new
+/// buffer, while the smaller integer image is still held.
+fn linear_floats(image: DynamicImage) -> Vec<f32> {
+    match image {
+        DynamicImage::ImageRgb32F(image) => image.into_raw(),
+        DynamicImage::ImageRgba32F(image) => {
+            let mut floats = image.into_raw();
+            let texels = floats.len() / 4;
+            for i in 0..texels {
+                floats.copy_within(4 * i..4 * i + 3, 3 * i);
+            }
+            floats.truncate(3 * texels);
+            floats.shrink_to_fit();
+            floats
+        }
+        DynamicImage::ImageLuma8(image) => srgb_floats(image.as_raw(), 1, &SRGB8),
+        DynamicImage::ImageLumaA8(image) => srgb_floats(image.as_raw(), 2, &SRGB8),
+        DynamicImage::ImageRgb8(image) => srgb_floats(image.as_raw(), 3, &SRGB8),
+        DynamicImage::ImageRgba8(image) => srgb_floats(image.as_raw(), 4, &SRGB8),
+        DynamicImage::ImageLuma16(image) => srgb_floats(image.as_raw(), 1, &SRGB16),
+        DynamicImage::ImageLumaA16(image) => srgb_floats(image.as_raw(), 2, &SRGB16),
+        DynamicImage::ImageRgb16(image) => srgb_floats(image.as_raw(), 3, &SRGB16),
+        DynamicImage::ImageRgba16(image) => srgb_floats(image.as_raw(), 4, &SRGB16),
+        // A layout a future decoder might add: converted the simple way.
+        other => srgb_floats(other.to_rgb16().as_raw(), 3, &SRGB16),
+    }
+}
+
+/// sRGB-encoded samples, `channels` a texel (grey, grey and alpha, RGB, RGBA), as linear RGB
+/// floats through `table` (the linear value of every code).
+fn srgb_floats<T: Copy + Into<usize>>(samples: &[T], channels: usize, table: &[f32]) -> Vec<f32> {
+    let linear = |sample: T| table[sample.into()];
+    let mut floats = Vec::with_capacity(samples.len() / channels * 3);
+    for texel in samples.chunks_exact(channels) {
+        if channels < 3 {
+            floats.extend([linear(texel[0]); 3]);
+        } else {
+            floats.extend(texel[..3].iter().map(|&sample| linear(sample)));
+        }
+    }
+    floats
+}
+
+/// The linear value of every 8-bit sRGB code.
+static SRGB8: LazyLock<Vec<f32>> = LazyLock::new(|| {
+    (0..=255u16)
+        .map(|code| srgb_decode(code as f32 / 255.0))
+        .collect()
+});
+/// The linear value of every 16-bit sRGB code.
+static SRGB16: LazyLock<Vec<f32>> = LazyLock::new(|| {
+    (0..=65535u32)
+        .map(|code| srgb_decode(code as f32 / 65535.0))
+        .collect()
+});
 
 /// Refuses images over [`MAX_TEXELS`] before they are decoded.
 fn check_size(width: u32, height: u32) -> Result<()> {

@@ -475,10 +475,30 @@ impl BackgroundFile {
         };
         let file = folder.join(path.get_ref());
         match EnvironmentMap::load(&file) {
-            Ok(map) => Ok(Background::Environment {
-                map: Arc::new(map),
-                intensity,
-            }),
+            Ok(map) => {
+                // Every radiance the scene gives is at most MAX_RADIANCE, texels times
+                // intensity too: past it, products in shading overflow to infinity.
+                let (column, row, brightest) = map.brightest();
+                let radiance = brightest as f64 * intensity as f64;
+                if radiance > MAX_RADIANCE {
+                    return invalid(
+                        path.span(),
+                        format!(
+                            "background: path: {}: the texel at column {column}, row {row} is \
+                             {}, which times intensity {} is {}: a radiance must be at most {}",
+                            file.display(),
+                            number(brightest as f64),
+                            number(intensity as f64),
+                            number(radiance),
+                            number(MAX_RADIANCE)
+                        ),
+                    );
+                }
+                Ok(Background::Environment {
+                    map: Arc::new(map),
+                    intensity,
+                })
+            }
             Err(err) => invalid(
                 path.span(),
                 format!(
