@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::render::MAX_RAYS;
+
 /// Flags shared by every lesson.
 #[derive(clap::Args, Clone, Debug)]
 pub struct CommonArgs {
@@ -34,8 +36,35 @@ pub struct CommonArgs {
     /// Print one line of JSON on stdout when done: ray counts, time, rays per second
     #[arg(long)]
     pub stats: bool,
+    /// Refuse a render estimated (from a sample of its pixels) to cast more rays than this
+    #[arg(long, value_name = "RAYS", default_value_t = MAX_RAYS, value_parser = parse_max_rays)]
+    pub max_rays: f64,
     /// Paint pixels where a ray hit its own surface (acne) in magenta (window and PNG; an EXR
     /// keeps the radiance)
     #[arg(long)]
     pub show_acne: bool,
+}
+
+/// `--max-rays`: a number of rays, at least 1 (`1e12` is a million million).
+pub fn parse_max_rays(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(rays) if (1.0..=f64::MAX).contains(&rays) => Ok(rays),
+        _ => Err(format!(
+            "expected a number of rays, at least 1 (such as 1e10), found {text:?}"
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn max_rays_is_a_finite_count_of_at_least_one() {
+        assert_eq!(parse_max_rays("1e10"), Ok(1e10));
+        assert_eq!(parse_max_rays(" 1 "), Ok(1.0));
+        for bad in ["0", "0.5", "-3", "inf", "NaN", "many", "1e999"] {
+            assert!(parse_max_rays(bad).is_err(), "{bad}");
+        }
+    }
 }

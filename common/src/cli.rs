@@ -11,9 +11,10 @@ use clap::{CommandFactory, FromArgMatches};
 use serde::Serialize;
 
 use crate::args::CommonArgs;
+use crate::console::{print_lines, printable};
 use crate::image_io::{check_output_path, remove_temporary_files_on_signals, write_frame};
-use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson};
-use crate::render::{Frame, RenderSettings, Renderer};
+use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson_within};
+use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::scene_file::SceneError;
 use crate::stats::RayStats;
@@ -48,11 +49,12 @@ impl fmt::Display for BadInput {
 
 impl std::error::Error for BadInput {}
 
-/// 2 when the error is bad input (a scene file, a flag's value), 1 otherwise.
+/// 2 when the error is bad input (a scene file, a flag's value, a render refused for its cost
+/// before it started), 1 otherwise.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
     let bad_input = err
         .chain()
-        .any(|cause| cause.is::<BadInput>() || cause.is::<SceneError>());
+        .any(|cause| cause.is::<BadInput>() || cause.is::<SceneError>() || cause.is::<TooCostly>());
     if bad_input { 2 } else { 1 }
 }
 
@@ -70,6 +72,15 @@ pub fn command<L: Lesson>() -> clap::Command {
         .bin_name(L::NAME)
         .about(L::TITLE)
         .after_help(keys)
+        // `--ior -1` is a value out of range, to be told so by the flag's own check, not an
+        // unknown flag `-1`.
+        .mut_args(|arg| {
+            if arg.get_action().takes_values() {
+                arg.allow_negative_numbers(true)
+            } else {
+                arg
+            }
+        })
 }
 
 /// Parses a lesson's command line (the first item is the program name).
@@ -97,12 +108,12 @@ pub fn main<L: Lesson>() -> ExitCode {
     };
     // Interrupted (Ctrl-C, `kill`), a run leaves no `.partial` file behind.
     if let Err(err) = remove_temporary_files_on_signals() {
-        eprintln!("warning: {err:#}; an interrupted run may leave a .partial file");
+        crate::note!("warning: {err:#}; an interrupted run may leave a .partial file");
     }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            crate::note!("error: {err:#}");
             ExitCode::from(exit_code(&err))
         }
     }
@@ -117,12 +128,6 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         given,
     } = cli;
     let scene_path = common.scene.clone().unwrap_or_else(default_scene::<L>);
-    let scene = load_scene(&scene_path)?;
-    let out = common
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(format!("{}.png", L::NAME)));
-    check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
     let pixels = common.width as u64 * common.height as u64;
     if pixels > MAX_PIXELS {
         return Err(BadInput(format!(
@@ -130,47 +135,49 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         ))
         .into());
     }
-    let renderer = Renderer::new(common.threads.map(|t| t as usize))?;
+    let renderer = Renderer::new(common.threads.map(|t| t as usize))?.reporting_progress(L::NAME);
     let settings = RenderSettings {
         width: common.width,
         height: common.height,
         spp: common.spp,
     };
-    let context = RunContext {
-        scene: &scene,
-        settings,
-        renderer: &renderer,
-        common: &common,
-    };
+    let context = RunContext::new(scene_path.clone(), settings, &renderer, &common);
     if let Some(result) = lesson.run_instead(&context) {
         return result;
     }
-    lesson.introduce(&lesson.prepare_scene(&scene));
+    let scene = context.scene()?;
+    let out = common
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{}.png", L::NAME)));
+    check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
+    lesson.introduce(&lesson.prepare_scene(scene));
 
     if common.out.is_none() && !common.no_window {
         let mut windowed = lesson.clone();
         windowed.for_window(&|id| given.iter().any(|flag| flag == id));
         let shown = window::run(
             windowed,
-            &scene,
+            scene,
             settings,
             &renderer,
             common.show_acne,
+            common.max_rays,
             &out,
         )?;
         if let Some((frame, lesson)) = shown {
             if common.stats {
-                print_stats(&lesson, &frame, &scene_path, &renderer);
+                print_stats(&lesson, &frame, &scene_path, &renderer)?;
             }
             return Ok(());
         }
         // No display: render to a file instead.
     }
-    let frame = render_lesson(&lesson, &scene, settings, &renderer);
+    let frame = render_lesson_within(&lesson, scene, settings, &renderer, common.max_rays)?;
     write_frame(&frame, &out, common.show_acne)?;
-    eprintln!("{}: wrote {}", L::NAME, display_path(&out));
+    crate::note!("{}: wrote {}", L::NAME, display_path(&out));
     if common.stats {
-        print_stats(&lesson, &frame, &scene_path, &renderer);
+        print_stats(&lesson, &frame, &scene_path, &renderer)?;
     }
     Ok(())
 }
@@ -215,7 +222,8 @@ impl StatsReport {
         StatsReport {
             lesson: L::NAME.to_string(),
             switches: lesson.describe(),
-            scene: display_path(scene),
+            // The one text from outside in the line (JSON leaves C1 controls as they are).
+            scene: printable(&display_path(scene)).into_owned(),
             width: frame.width,
             height: frame.height,
             spp: frame.spp,
@@ -234,10 +242,15 @@ impl StatsReport {
     }
 }
 
-fn print_stats<L: Lesson>(lesson: &L, frame: &Frame, scene: &Path, renderer: &Renderer) {
+/// Prints the `--stats` line; a stdout that cannot take it is an error (the image is written
+/// already).
+fn print_stats<L: Lesson>(
+    lesson: &L,
+    frame: &Frame,
+    scene: &Path,
+    renderer: &Renderer,
+) -> Result<()> {
     let report = StatsReport::new(lesson, frame, scene, renderer);
-    match serde_json::to_string(&report) {
-        Ok(line) => println!("{line}"),
-        Err(err) => eprintln!("error: cannot write the statistics: {err}"),
-    }
+    let line = serde_json::to_string(&report).context("cannot write the statistics")?;
+    print_lines([line])
 }

@@ -3,15 +3,15 @@
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use glam::Vec3;
 
 use crate::args::CommonArgs;
 use crate::material::Material;
 use crate::ray::Ray;
-use crate::render::{Frame, RenderSettings, Renderer};
+use crate::render::{Frame, PROGRESS_AFTER, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::stats::RayStats;
 use crate::switch::SwitchSet;
@@ -61,7 +61,7 @@ pub const UNTAUGHT_COLOR: Vec3 = Vec3::new(1.0, 0.0, 1.0);
 /// Says once per run and material kind, on stderr, which lesson introduces it.
 pub fn not_taught_yet<L: Lesson>(material: &Material) -> Vec3 {
     if first_sighting(material.kind()) {
-        eprintln!(
+        crate::note!(
             "{}: {} surfaces are drawn flat magenta: {} introduces them",
             L::NAME,
             material.kind(),
@@ -87,11 +87,59 @@ fn first_sighting(kind: &'static str) -> bool {
 
 /// What a lesson's [`Lesson::run_instead`] gets to work with.
 pub struct RunContext<'a> {
-    pub scene: &'a Scene,
+    /// The scene file, read only when [`RunContext::scene`] is first asked for (lesson 05's
+    /// `--table` needs no scene, and does not read one or its environment map).
+    scene_path: PathBuf,
+    scene: OnceLock<Scene>,
     pub settings: RenderSettings,
     pub renderer: &'a Renderer,
     /// The shared flags as given (`--out`, `--stats`, ...).
     pub common: &'a CommonArgs,
+}
+
+impl<'a> RunContext<'a> {
+    /// A context whose scene is read from `scene_path` when first asked for.
+    pub fn new(
+        scene_path: PathBuf,
+        settings: RenderSettings,
+        renderer: &'a Renderer,
+        common: &'a CommonArgs,
+    ) -> Self {
+        RunContext {
+            scene_path,
+            scene: OnceLock::new(),
+            settings,
+            renderer,
+            common,
+        }
+    }
+
+    /// A context with its scene already at hand.
+    pub fn with_scene(
+        scene: Scene,
+        settings: RenderSettings,
+        renderer: &'a Renderer,
+        common: &'a CommonArgs,
+    ) -> Self {
+        RunContext {
+            scene_path: PathBuf::new(),
+            scene: OnceLock::from(scene),
+            settings,
+            renderer,
+            common,
+        }
+    }
+
+    /// The scene, read on first use; a bad scene file is bad input.
+    pub fn scene(&self) -> Result<&Scene> {
+        if let Some(scene) = self.scene.get() {
+            return Ok(scene);
+        }
+        let scene = Scene::load(&self.scene_path)
+            .map_err(anyhow::Error::new)
+            .context("bad scene")?;
+        Ok(self.scene.get_or_init(|| scene))
+    }
 }
 
 /// Renders `lesson` on `scene` as the lesson prepares it.
@@ -105,6 +153,29 @@ pub fn render_lesson<L: Lesson>(
     renderer.render(&scene, settings, |scene, ray, stats| {
         lesson.trace(scene, ray, stats)
     })
+}
+
+/// Renders `lesson` on `scene` as [`render_lesson`] does, once an estimate of its cost
+/// ([`Renderer::estimate`]) has found it within `max_rays`: past that, it is refused before
+/// it starts. A render estimated to take longer than [`PROGRESS_AFTER`] says so first.
+pub fn render_lesson_within<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    max_rays: f64,
+) -> Result<Frame, TooCostly> {
+    let prepared = lesson.prepare_scene(scene);
+    let estimate = renderer.estimate(&prepared, settings, |scene, ray, stats| {
+        lesson.trace(scene, ray, stats)
+    });
+    if estimate.rays > max_rays {
+        return Err(TooCostly { estimate, max_rays });
+    }
+    if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
+        crate::note!("{}: [{}] will cast {estimate}", L::NAME, lesson.describe());
+    }
+    Ok(render_lesson(lesson, scene, settings, renderer))
 }
 
 /// Renders `lesson` on `scene` `repeats` times (at least once): the median render time, for a

@@ -1,7 +1,10 @@
 //! The parallel renderer: pixels spread over all cores, the same pixels whatever the number
 //! of threads, and counts of every ray cast.
 
-use std::time::Instant;
+use std::fmt;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use glam::Vec3;
@@ -56,9 +59,79 @@ impl Frame {
     }
 }
 
+/// How many pixels [`Renderer::estimate`] samples (spread evenly over the image).
+pub const ESTIMATE_SAMPLES: u64 = 1024;
+/// The most rays [`Renderer::estimate`] casts: a fraction of a second. A sample that needs
+/// more only shows that the render costs at least what was seen.
+pub const ESTIMATE_RAYS: u64 = 4_000_000;
+/// The default `--max-rays`: a render estimated to cast more is refused. At the 15 to 30 million
+/// rays per second of two cores, ten minutes or so.
+pub const MAX_RAYS: f64 = 1.0e10;
+/// A render that runs longer than this reports its progress on stderr, and one estimated to
+/// take longer says so before it starts.
+pub const PROGRESS_AFTER: Duration = Duration::from_secs(3);
+/// How often a long render reports its progress.
+pub const PROGRESS_EVERY: Duration = Duration::from_secs(5);
+
+/// What a render will cost, judged from a sample of its pixels before it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostEstimate {
+    /// Rays the whole render will cast (at least this many when `at_least`).
+    pub rays: f64,
+    /// Seconds at the rate the sample ran at, shared among the renderer's threads.
+    pub seconds: f64,
+    /// The sample ran out of [`ESTIMATE_RAYS`] before its last pixel: the render costs at
+    /// least `rays`, and likely far more.
+    pub at_least: bool,
+}
+
+impl fmt::Display for CostEstimate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let about = if self.at_least { "at least" } else { "about" };
+        write!(
+            f,
+            "{about} {:.1e} rays, {about} {}",
+            self.rays,
+            duration_words(self.seconds)
+        )
+    }
+}
+
+/// A render refused before it started because its estimate is past `--max-rays`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TooCostly {
+    pub estimate: CostEstimate,
+    pub max_rays: f64,
+}
+
+impl fmt::Display for TooCostly {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "this render would cast {} on this machine, past --max-rays {:.0e}: lower the \
+             depth, the size or --spp, or raise --max-rays to go ahead",
+            self.estimate, self.max_rays
+        )
+    }
+}
+
+impl std::error::Error for TooCostly {}
+
+/// `seconds` in the unit a person would use: "12 s", "4.5 min", "3.1 h", "2.0 days".
+pub fn duration_words(seconds: f64) -> String {
+    match seconds {
+        s if s < 60.0 => format!("{s:.1} s"),
+        s if s < 3600.0 => format!("{:.1} min", s / 60.0),
+        s if s < 86400.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86400.0),
+    }
+}
+
 /// Renders with a pool of worker threads, made once and reused for every frame.
 pub struct Renderer {
     pool: rayon::ThreadPool,
+    /// The name long renders report their progress under; none, no reports.
+    progress: Option<&'static str>,
 }
 
 impl Renderer {
@@ -69,7 +142,69 @@ impl Renderer {
             builder = builder.num_threads(threads);
         }
         let pool = builder.build().context("cannot start the render threads")?;
-        Ok(Renderer { pool })
+        Ok(Renderer {
+            pool,
+            progress: None,
+        })
+    }
+
+    /// The same renderer, reporting on stderr, under `name`, the progress of every render that
+    /// runs longer than [`PROGRESS_AFTER`].
+    pub fn reporting_progress(mut self, name: &'static str) -> Self {
+        self.progress = Some(name);
+        self
+    }
+
+    /// Estimates what `render` with these arguments will cost, by tracing one sample in each
+    /// of about [`ESTIMATE_SAMPLES`] pixels spread evenly over the image, on this thread,
+    /// casting at most [`ESTIMATE_RAYS`] rays. The rays per sample, times the samples of the
+    /// whole image, is the estimate; the rate the sample ran at, times the threads, its time.
+    pub fn estimate<F>(&self, scene: &Scene, settings: RenderSettings, trace: F) -> CostEstimate
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    {
+        let RenderSettings { width, height, spp } = settings;
+        let camera = Camera::new(&scene.camera, width, height);
+        let camera_media = scene.media_at(scene.camera.position);
+        let pixels = width as u64 * height as u64;
+        let stride = ((pixels as f64 / ESTIMATE_SAMPLES as f64).sqrt().ceil() as u32).max(1);
+        let mut stats = RayStats {
+            ray_limit: ESTIMATE_RAYS,
+            ..RayStats::default()
+        };
+        // The sample pixels in an order that jumps all over the image, so that a sample cut
+        // short by its budget has seen every part of the image alike, not only its top rows.
+        let mut sample: Vec<(u32, u32)> = (stride / 2..height)
+            .step_by(stride as usize)
+            .flat_map(|y| {
+                (stride / 2..width)
+                    .step_by(stride as usize)
+                    .map(move |x| (x, y))
+            })
+            .collect();
+        sample.sort_by_key(|&(x, y)| hash(hash(x) ^ y.rotate_left(16)));
+        let (mut traced, mut at_least) = (0u64, false);
+        let start = Instant::now();
+        for (x, y) in sample {
+            let (dx, dy) = sample_offset(x, y, 0, spp);
+            let u = (x as f32 + dx) / width as f32;
+            let v = (y as f32 + dy) / height as f32;
+            let ray = camera.ray(u, v).into_media(camera_media);
+            trace(scene, &ray, &mut stats);
+            traced += 1;
+            if stats.total() >= ESTIMATE_RAYS {
+                at_least = true;
+                break;
+            }
+        }
+        let seconds = start.elapsed().as_secs_f64();
+        let rays_seen = stats.total().max(1) as f64;
+        let rays = rays_seen / traced.max(1) as f64 * (pixels * spp as u64) as f64;
+        CostEstimate {
+            rays,
+            seconds: rays * (seconds / rays_seen) / self.threads() as f64,
+            at_least,
+        }
     }
 
     pub fn threads(&self) -> usize {
@@ -91,29 +226,51 @@ impl Renderer {
         let start = Instant::now();
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
-        let stats = self.pool.install(|| {
-            pixels
-                .par_chunks_mut(width as usize)
-                .zip(acne.par_chunks_mut(width as usize))
-                .enumerate()
-                .map(|(y, (row, row_acne))| {
-                    let mut stats = RayStats::default();
-                    for (x, (pixel, pixel_acne)) in row.iter_mut().zip(row_acne).enumerate() {
-                        let self_hits_before = stats.self_hits;
-                        let mut sum = Vec3::ZERO;
-                        for sample in 0..spp {
-                            let (dx, dy) = sample_offset(x as u32, y as u32, sample, spp);
-                            let u = (x as f32 + dx) / width as f32;
-                            let v = (y as f32 + dy) / height as f32;
-                            let ray = camera.ray(u, v).into_media(camera_media);
-                            sum += trace(scene, &ray, &mut stats);
+        let pixels_done = AtomicU64::new(0);
+        let (finished, reporter) = mpsc::channel::<()>();
+        let stats = std::thread::scope(|scope| {
+            if let Some(name) = self.progress {
+                let (done, all) = (&pixels_done, width as u64 * height as u64);
+                let times = (PROGRESS_AFTER, PROGRESS_EVERY);
+                scope.spawn(move || {
+                    report_progress(all, done, times, reporter, |line| {
+                        crate::note!("{name}: {line}")
+                    })
+                });
+            }
+            let stats = self.pool.install(|| {
+                pixels
+                    .par_chunks_mut(width as usize)
+                    .zip(acne.par_chunks_mut(width as usize))
+                    .enumerate()
+                    .map(|(y, (row, row_acne))| {
+                        let mut stats = RayStats::default();
+                        for (x, (pixel, pixel_acne)) in row.iter_mut().zip(row_acne).enumerate() {
+                            let self_hits_before = stats.self_hits;
+                            let mut sum = Vec3::ZERO;
+                            for sample in 0..spp {
+                                let (dx, dy) = sample_offset(x as u32, y as u32, sample, spp);
+                                let u = (x as f32 + dx) / width as f32;
+                                let v = (y as f32 + dy) / height as f32;
+                                let ray = camera.ray(u, v).into_media(camera_media);
+                                sum += trace(scene, &ray, &mut stats);
+                            }
+                            *pixel = sum / spp as f32;
+                            *pixel_acne = stats.self_hits > self_hits_before;
+                            // Told in batches: an atomic add per pixel would cost more
+                            // than a cheap pixel.
+                            if x % PROGRESS_BATCH == PROGRESS_BATCH - 1 {
+                                pixels_done.fetch_add(PROGRESS_BATCH as u64, Ordering::Relaxed);
+                            }
                         }
-                        *pixel = sum / spp as f32;
-                        *pixel_acne = stats.self_hits > self_hits_before;
-                    }
-                    stats
-                })
-                .reduce(RayStats::default, RayStats::merge)
+                        pixels_done
+                            .fetch_add((width as usize % PROGRESS_BATCH) as u64, Ordering::Relaxed);
+                        stats
+                    })
+                    .reduce(RayStats::default, RayStats::merge)
+            });
+            drop(finished); // the reporter stops at once
+            stats
         });
         Frame {
             width,
@@ -125,6 +282,46 @@ impl Renderer {
             seconds: start.elapsed().as_secs_f64(),
         }
     }
+}
+
+/// How many finished pixels a render thread counts before it tells the progress reporter.
+const PROGRESS_BATCH: usize = 64;
+
+/// A long render's progress: nothing for `after`, then a line to `say` every `every` until
+/// `finished` hangs up (the render calls it with [`PROGRESS_AFTER`], [`PROGRESS_EVERY`] and
+/// stderr).
+fn report_progress(
+    pixels: u64,
+    pixels_done: &AtomicU64,
+    (after, every): (Duration, Duration),
+    finished: mpsc::Receiver<()>,
+    mut say: impl FnMut(String),
+) {
+    let start = Instant::now();
+    let mut wait = after;
+    while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(wait) {
+        let done = pixels_done.load(Ordering::Relaxed);
+        say(progress_line(done, pixels, start.elapsed().as_secs_f64()));
+        wait = every;
+    }
+}
+
+/// "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go".
+pub fn progress_line(done: u64, pixels: u64, seconds: f64) -> String {
+    let fraction = done as f64 / pixels.max(1) as f64;
+    let to_go = if done == 0 {
+        "no pixel finished yet".to_string()
+    } else {
+        format!(
+            "about {} to go",
+            duration_words(seconds / fraction - seconds)
+        )
+    };
+    format!(
+        "rendering: {:.0} % of the pixels after {}, {to_go}",
+        100.0 * fraction,
+        duration_words(seconds)
+    )
 }
 
 /// Where, inside pixel `(x, y)`, sample `sample` of `spp` lies, each coordinate in [0, 1).
@@ -179,6 +376,99 @@ fn unit_float(v: u32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn progress_is_said_after_a_while_and_then_regularly_until_the_render_ends() {
+        let done = AtomicU64::new(0);
+        let (finished, reporter) = mpsc::channel::<()>();
+        let mut lines = Vec::new();
+        std::thread::scope(|scope| {
+            let reporting = scope.spawn(|| {
+                let times = (Duration::from_millis(40), Duration::from_millis(20));
+                report_progress(200, &done, times, reporter, |line| lines.push(line));
+            });
+            std::thread::sleep(Duration::from_millis(20));
+            done.store(50, Ordering::Relaxed);
+            std::thread::sleep(Duration::from_millis(90));
+            drop(finished);
+            reporting.join().unwrap();
+        });
+        // Silent for the first 40 ms, then one line every 20 ms, stopping when told.
+        assert!((2..=5).contains(&lines.len()), "{lines:?}");
+        assert!(
+            lines[0].starts_with("rendering: 25 % of the pixels after 0.0"),
+            "{lines:?}"
+        );
+        assert!(
+            lines.iter().all(|line| line.ends_with("to go")),
+            "{lines:?}"
+        );
+    }
+
+    #[test]
+    fn progress_lines_say_how_far_and_how_long_to_go() {
+        assert_eq!(
+            progress_line(40, 100, 12.0),
+            "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go"
+        );
+        assert_eq!(
+            progress_line(0, 100, 5.0),
+            "rendering: 0 % of the pixels after 5.0 s, no pixel finished yet"
+        );
+        assert_eq!(duration_words(59.9), "59.9 s");
+        assert_eq!(duration_words(90.0), "1.5 min");
+        assert_eq!(duration_words(7200.0), "2.0 h");
+        assert_eq!(duration_words(2.0 * 86400.0), "2.0 days");
+    }
+
+    #[test]
+    fn an_estimate_counts_the_rays_of_its_sample_and_scales_them_to_the_image() {
+        let scene = Scene::from_toml(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+            "empty.toml",
+        )
+        .unwrap();
+        let renderer = Renderer::new(Some(2)).unwrap();
+        let settings = RenderSettings {
+            width: 320,
+            height: 180,
+            spp: 4,
+        };
+        // Three rays a sample, whatever the pixel.
+        let three = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            for _ in 0..3 {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            Vec3::ZERO
+        };
+        let estimate = renderer.estimate(&scene, settings, three);
+        assert_eq!(estimate.rays, 3.0 * 320.0 * 180.0 * 4.0);
+        assert!(!estimate.at_least);
+        assert!(
+            estimate.seconds > 0.0 && estimate.seconds < 1.0,
+            "{estimate:?}"
+        );
+        // A sample that needs more than its budget stops at it, and says "at least".
+        let endless = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            while stats.total() < stats.ray_limit {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            // Past the limit the scene answers nothing, and counts nothing.
+            assert!(scene.cast(ray, f32::INFINITY, stats).is_none());
+            assert_eq!(stats.total(), stats.ray_limit);
+            Vec3::ZERO
+        };
+        let estimate = renderer.estimate(&scene, settings, endless);
+        assert!(estimate.at_least);
+        assert!(
+            estimate.rays >= ESTIMATE_RAYS as f64 * 320.0 * 180.0 * 4.0,
+            "{estimate:?}"
+        );
+        assert_eq!(
+            estimate.to_string().split(", ").next(),
+            Some(format!("at least {:.1e} rays", estimate.rays).as_str())
+        );
+    }
 
     #[test]
     fn one_sample_is_the_pixel_centre() {

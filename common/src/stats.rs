@@ -33,6 +33,10 @@ pub struct RayStats {
     /// Rays a bounce would have spawned carrying less than the minimum weight of a branch
     /// (lesson 06's `--min-weight`), so never cast.
     pub below_min_weight: u64,
+    /// The most rays these counts may take: past it, [`RayStats::count`] refuses every ray and
+    /// the scene answers as if nothing were there, so that any tree ends at once. A cost
+    /// estimate's budget ([`crate::render::Renderer::estimate`]); `u64::MAX` in a render.
+    pub ray_limit: u64,
 }
 
 impl Default for RayStats {
@@ -47,15 +51,21 @@ impl Default for RayStats {
             total_internal_reflections: 0,
             out_of_depth: 0,
             below_min_weight: 0,
+            ray_limit: u64::MAX,
         }
     }
 }
 
 impl RayStats {
-    /// Counts one ray cast, by its kind and depth.
-    pub fn count(&mut self, ray: &Ray) {
+    /// Counts one ray cast, by its kind and depth; false, counting nothing, once
+    /// [`RayStats::ray_limit`] rays are counted: the ray is then not to be cast.
+    pub fn count(&mut self, ray: &Ray) -> bool {
+        if self.total() >= self.ray_limit {
+            return false;
+        }
         *self.of_kind_mut(ray.kind) += 1;
         self.by_depth[(ray.depth as usize).min(DEPTHS - 1)] += 1;
+        true
     }
 
     /// Rays cast of `kind`.
@@ -100,6 +110,7 @@ impl RayStats {
         self.total_internal_reflections += other.total_internal_reflections;
         self.out_of_depth += other.out_of_depth;
         self.below_min_weight += other.below_min_weight;
+        self.ray_limit = self.ray_limit.min(other.ray_limit);
         self
     }
 }

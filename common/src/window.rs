@@ -10,8 +10,8 @@ use anyhow::{Result, anyhow};
 use minifb::{InputCallback, Window, WindowOptions};
 
 use crate::image_io::{to_rgb8, write_frame};
-use crate::lesson::{Lesson, display_path, render_lesson};
-use crate::render::{Frame, RenderSettings, Renderer};
+use crate::lesson::{Lesson, display_path, render_lesson_within};
+use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::switch::{Key, KeyBinding};
 
@@ -39,27 +39,29 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
 ///
 /// Frames render on a worker thread while the window keeps answering: a key pressed during a
 /// long render (high `--spp`) is not lost, and when the render ends the latest switches are
-/// rendered next.
+/// rendered next. A render estimated past `max_rays` is not started: the window keeps the
+/// frame it shows, and its title and stderr say why (a key that steps back renders again).
 pub fn run<L: Lesson>(
     mut lesson: L,
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
     show_acne: bool,
+    max_rays: f64,
     save_path: &Path,
 ) -> Result<Option<(Frame, L)>> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
         .any(|var| std::env::var_os(var).is_some_and(|v| !v.is_empty()));
     if !has_display {
-        eprintln!("{}: no display, so no window; rendering to a file", L::NAME);
+        crate::note!("{}: no display, so no window; rendering to a file", L::NAME);
         return Ok(None);
     }
     let (width, height) = (settings.width as usize, settings.height as usize);
     let mut window = match Window::new(L::NAME, width, height, WindowOptions::default()) {
         Ok(window) => window,
         Err(err) => {
-            eprintln!(
+            crate::note!(
                 "{}: cannot open a window ({err}); rendering to a file",
                 L::NAME
             );
@@ -75,7 +77,7 @@ pub fn run<L: Lesson>(
         let start = |switches: L| {
             scope.spawn(move || {
                 (
-                    render_lesson(&switches, scene, settings, renderer),
+                    render_lesson_within(&switches, scene, settings, renderer, max_rays),
                     switches,
                 )
             })
@@ -85,6 +87,8 @@ pub fn run<L: Lesson>(
         let mut shown: Option<(Frame, L)> = None;
         // The switches changed since the running job started.
         let mut stale = false;
+        // Why the last render was not started, while its switches are still the latest.
+        let mut refused: Option<String> = None;
         let mut buffer = vec![0u32; width * height];
         let mut just_shown = false;
         window.set_title(&title(&lesson, show_acne, true));
@@ -116,8 +120,18 @@ pub fn run<L: Lesson>(
                 break;
             }
             if let Some(done) = job.take_if(|job| job.is_finished()) {
-                shown = Some(finish(done)?);
-                just_shown = true;
+                match finish(done)? {
+                    (Ok(frame), switches) => {
+                        shown = Some((frame, switches));
+                        refused = None;
+                        just_shown = true;
+                    }
+                    (Err(too_costly), switches) => {
+                        let why = format!("[{}] not rendered: {too_costly}", switches.describe());
+                        crate::note!("{}: {why}", L::NAME);
+                        refused = Some(why);
+                    }
+                }
                 redraw = true;
             }
             if job.is_none() && stale {
@@ -129,7 +143,11 @@ pub fn run<L: Lesson>(
                 if let Some((frame, _)) = &shown {
                     buffer = to_buffer(frame, show_acne);
                 }
-                window.set_title(&title(&lesson, show_acne, job.is_some()));
+                let mut text = title(&lesson, show_acne, job.is_some());
+                if let Some(why) = refused.as_ref().filter(|_| job.is_none()) {
+                    text = format!("{} | {why}", L::NAME);
+                }
+                window.set_title(&text);
             }
             window
                 .update_with_buffer(&buffer, width, height)
@@ -141,28 +159,32 @@ pub fn run<L: Lesson>(
             }
         }
         // Closed during a render: that render is the last frame if nothing was shown yet.
-        if let Some(job) = job {
-            let finished = finish(job)?;
-            shown.get_or_insert(finished);
+        if let Some(job) = job
+            && let (Ok(frame), switches) = finish(job)?
+        {
+            shown.get_or_insert((frame, switches));
         }
         Ok(shown)
     })
 }
 
+/// What a render job hands back: its frame, or why it was not rendered, and its switches.
+type Rendered<L> = (Result<Frame, TooCostly>, L);
+
 /// Waits for a render job and hands back its frame.
-fn finish<L>(job: ScopedJoinHandle<'_, (Frame, L)>) -> Result<(Frame, L)> {
+fn finish<L>(job: ScopedJoinHandle<'_, Rendered<L>>) -> Result<Rendered<L>> {
     job.join().map_err(|_| anyhow!("the render thread failed"))
 }
 
 /// `P`: writes the frame on screen; a failure is reported and the class goes on.
 fn save(frame: Option<&Frame>, path: &Path, show_acne: bool, lesson: &str) {
     let Some(frame) = frame else {
-        eprintln!("{lesson}: nothing to save yet, the first frame is still rendering");
+        crate::note!("{lesson}: nothing to save yet, the first frame is still rendering");
         return;
     };
     match write_frame(frame, path, show_acne) {
-        Ok(()) => eprintln!("{lesson}: wrote {}", display_path(path)),
-        Err(err) => eprintln!("{lesson}: error: {err:#}"),
+        Ok(()) => crate::note!("{lesson}: wrote {}", display_path(path)),
+        Err(err) => crate::note!("{lesson}: error: {err:#}"),
     }
 }
 
@@ -211,7 +233,7 @@ impl InputCallback for KeyPresses {
 
 /// One line a frame on stderr, once it is on screen (an instructor's log; tests read it).
 fn log_frame<L: Lesson>(switches: &L, frame: &Frame) {
-    eprintln!(
+    crate::note!(
         "{}: [{}] rendered {}x{} in {:.3} s ({:.1} Mrays/s), {} acne pixels",
         L::NAME,
         switches.describe(),
