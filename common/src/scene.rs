@@ -67,6 +67,9 @@ impl Background {
     }
 }
 
+/// The most lines [`Scene::critical_angles`] lists: every pair of eight media.
+pub const MAX_CRITICAL_ANGLES: usize = 28;
+
 /// Everything a lesson renders.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
@@ -138,7 +141,9 @@ impl Scene {
     /// Casts `ray`: counts it in `stats` by its kind and depth, finds the nearest hit before
     /// `t_max`, and counts a self-intersection when the ray finds the surface it is leaving.
     pub fn cast(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
-        stats.count(ray);
+        if !stats.count(ray) {
+            return None; // past a cost estimate's budget: the tree ends here
+        }
         let hit = self.hit(ray, t_max);
         if let Some(hit) = &hit
             && self.is_self_hit(ray, hit.object, hit.t)
@@ -162,7 +167,9 @@ impl Scene {
     /// instructions under callgrind, but no faster: the exit is a hard-to-predict branch);
     /// the nearest-hit search that builds a `Hit` 0.429 s.
     pub fn occluded(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
-        stats.count(ray);
+        if !stats.count(ray) {
+            return false;
+        }
         let mut blocked_by_other = false;
         let mut blocked_by_self = false;
         for (i, sphere) in self.spheres.iter().enumerate() {
@@ -210,7 +217,9 @@ impl Scene {
         stats: &mut RayStats,
         weight: impl Fn(&Material, f32) -> Option<Vec3>,
     ) -> Vec3 {
-        stats.count(ray);
+        if !stats.count(ray) {
+            return Vec3::ONE;
+        }
         let mut through = Vec3::ONE;
         let mut blocked_by_other = false;
         let mut blocked_by_self = false;
@@ -322,21 +331,33 @@ impl Scene {
     }
 
     /// "water (1.333) -> vacuum (1): critical angle 48.6 degrees" for every pair of distinct
-    /// indices among the scene's solid dielectrics and vacuum, denser first (the other way
-    /// round has none). Thin walls bend nothing and are left out.
+    /// indices among the solid dielectrics that the scene's objects are made of, and vacuum,
+    /// denser first (the other way round has none). Thin walls bend nothing and are left out,
+    /// and so are materials no object uses. At most [`MAX_CRITICAL_ANGLES`] lines: past them,
+    /// one more says how many pairs were left out (a scene of 6,000 media has 18 million).
     pub fn critical_angles(&self) -> Vec<String> {
-        let mut media: Vec<(String, f32)> = vec![("vacuum".to_string(), 1.0)];
-        for (name, material) in self.material_names.iter().zip(&self.materials) {
+        let used = |id: MaterialId| {
+            self.spheres.iter().any(|sphere| sphere.material == id)
+                || self.planes.iter().any(|plane| plane.material == id)
+        };
+        let mut media: Vec<(&str, f32)> = vec![("vacuum", 1.0)];
+        for (i, (name, material)) in self.material_names.iter().zip(&self.materials).enumerate() {
             if let Some(ior) = material.solid_ior()
                 && !media.iter().any(|(_, known)| *known == ior)
+                && used(MaterialId(i as u32))
             {
-                media.push((name.clone(), ior));
+                media.push((name, ior));
             }
         }
         media.sort_by(|a, b| b.1.total_cmp(&a.1));
+        // Distinct indices: every pair, denser first, has a critical angle.
+        let pairs = media.len() * (media.len() - 1) / 2;
         let mut lines = Vec::new();
-        for (i, (dense, n1)) in media.iter().enumerate() {
+        'pairs: for (i, (dense, n1)) in media.iter().enumerate() {
             for (thin, n2) in &media[i + 1..] {
+                if lines.len() == MAX_CRITICAL_ANGLES {
+                    break 'pairs;
+                }
                 if let Some(angle) = critical_angle(*n1, *n2) {
                     lines.push(format!(
                         "{dense} ({n1}) -> {thin} ({n2}): critical angle {:.1} degrees",
@@ -344,6 +365,12 @@ impl Scene {
                     ));
                 }
             }
+        }
+        if pairs > lines.len() {
+            lines.push(format!(
+                "... and {} more pairs of media (the list stops at {MAX_CRITICAL_ANGLES})",
+                pairs - lines.len()
+            ));
         }
         lines
     }
