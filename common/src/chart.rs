@@ -106,6 +106,12 @@ pub fn save_charts(charts: &[Chart], path: &Path) -> Result<()> {
 /// Draws each row of `rows` side by side, the rows one under the other (a row with fewer
 /// charts leaves its right end blank), and writes them to `path` as a PNG, atomically.
 pub fn save_chart_rows(rows: &[Vec<Chart>], path: &Path) -> Result<()> {
+    write_png(&draw_chart_rows(rows)?, path)
+}
+
+/// The picture [`save_chart_rows`] writes: rows of charts side by side, each panel the same
+/// size.
+pub fn draw_chart_rows(rows: &[Vec<Chart>]) -> Result<RgbImage> {
     static REGISTER: Once = Once::new();
     REGISTER.call_once(|| {
         // The embedded font is known good; a failure here would show as missing text only.
@@ -126,9 +132,8 @@ pub fn save_chart_rows(rows: &[Vec<Chart>], path: &Path) -> Result<()> {
         root.present()
             .map_err(|err| anyhow!("cannot draw charts: {err}"))?;
     }
-    let image = RgbImage::from_raw(width, height, pixels)
-        .ok_or_else(|| anyhow!("chart buffer has the wrong size"))?;
-    write_png(&image, path)
+    RgbImage::from_raw(width, height, pixels)
+        .ok_or_else(|| anyhow!("chart buffer has the wrong size"))
 }
 
 fn draw<DB: DrawingBackend>(

@@ -234,11 +234,38 @@ pub fn write_frame(frame: &Frame, path: &Path, show_acne: bool) -> Result<()> {
 
 /// Writes an 8-bit image as PNG, atomically.
 pub fn write_png(image: &RgbImage, path: &Path) -> Result<()> {
+    write_atomically(path, &png_bytes(image)?)
+}
+
+/// An 8-bit image encoded as PNG.
+pub fn png_bytes(image: &RgbImage) -> Result<Vec<u8>> {
     let mut bytes = Cursor::new(Vec::new());
     image
         .write_to(&mut bytes, ImageFormat::Png)
         .context("cannot encode the PNG image")?;
-    write_atomically(path, bytes.get_ref())
+    Ok(bytes.into_inner())
+}
+
+/// Writes several files, all or none: each goes to its own temporary file and is synced, and
+/// only when every one is on the disk are they renamed into place. A failure before that
+/// (a full disk, a folder that refuses) leaves none of them written.
+pub fn write_all_atomically(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut written = Vec::with_capacity(files.len());
+    for (path, bytes) in files {
+        let parent = parent_dir(path);
+        std::fs::create_dir_all(&parent)
+            .with_context(|| format!("cannot create the folder {}", parent.display()))?;
+        let temporary = TemporaryFile::create_in(&parent)
+            .and_then(|mut temporary| temporary.write_and_sync(bytes).map(|()| temporary))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        written.push((path, temporary));
+    }
+    for (path, mut temporary) in written {
+        temporary
+            .rename_to(path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// Writes `bytes` to `path` so that `path` either keeps its old contents or has all of the

@@ -20,8 +20,9 @@ use anyhow::Result;
 use common::Vec3;
 use common::chart::{Axis, Chart, Series, save_chart_rows};
 use common::cli::BadInput;
+use common::console::print_lines;
 use common::geometry::SphereIntersection;
-use common::image_io::{OutputFormat, to_rgb8};
+use common::image_io::{OutputFormat, check_output_path, to_rgb8};
 use common::lesson::{Lesson, RunContext, display_path, render_lesson, scenes_dir};
 use common::material::Material;
 use common::ray::{offset_fixed, offset_scaled, offset_ulps};
@@ -271,6 +272,7 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
         }
         None => Path::new("out").join(format!("{}_sweep.png", Switches::NAME)),
     };
+    check_output_path(&chart_path).map_err(|err| BadInput(format!("--out: {err:#}")))?;
     if context.common.stats {
         return Err(BadInput(
             "--stats does not go with --sweep, which prints its own table".to_string(),
@@ -278,41 +280,18 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
         .into());
     }
     let telephoto_scene = common::cli::load_scene(&scenes_dir().join(TELEPHOTO_SCENE))?;
-    let rows = sweep(context.scene, context.settings, context.renderer, &SCALES);
-    println!(
-        "{:<12} {:>8} {:>10} {:>10} {:>14}",
-        "offset", "scale", "acne %", "changed %", "moved/scale"
+    let rows = sweep(
+        context.scene()?,
+        context.settings,
+        context.renderer,
+        &SCALES,
     );
-    for row in &rows {
-        println!(
-            "{:<12} {:>8.0e} {:>10.3} {:>10.3} {:>14.2e}",
-            row.method,
-            row.scale,
-            100.0 * row.acne,
-            100.0 * row.changed,
-            row.displacement
-        );
-    }
     let telephoto_rows = telephoto_sweep(
         &telephoto_scene,
         context.settings,
         context.renderer,
         &RATIOS,
     );
-    println!();
-    println!(
-        "{:<22} {:>10} {:>10} {:>10}",
-        "offset, intersection", "dist/r", "acne %", "changed %"
-    );
-    for row in &telephoto_rows {
-        println!(
-            "{:<22} {:>10.0} {:>10.3} {:>10.3}",
-            row.method,
-            row.ratio,
-            100.0 * row.acne,
-            100.0 * row.changed,
-        );
-    }
     let zero_at = smallest_fraction(context.settings);
     save_chart_rows(
         &[
@@ -321,8 +300,37 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
         ],
         &chart_path,
     )?;
-    eprintln!("{}: wrote {}", Switches::NAME, display_path(&chart_path));
-    Ok(())
+    common::note!("{}: wrote {}", Switches::NAME, display_path(&chart_path));
+    // Printed once the chart is written: a stdout that cannot take the table loses no chart.
+    let mut lines = vec![format!(
+        "{:<12} {:>8} {:>10} {:>10} {:>14}",
+        "offset", "scale", "acne %", "changed %", "moved/scale"
+    )];
+    lines.extend(rows.iter().map(|row| {
+        format!(
+            "{:<12} {:>8.0e} {:>10.3} {:>10.3} {:>14.2e}",
+            row.method,
+            row.scale,
+            100.0 * row.acne,
+            100.0 * row.changed,
+            row.displacement
+        )
+    }));
+    lines.push(String::new());
+    lines.push(format!(
+        "{:<22} {:>10} {:>10} {:>10}",
+        "offset, intersection", "dist/r", "acne %", "changed %"
+    ));
+    lines.extend(telephoto_rows.iter().map(|row| {
+        format!(
+            "{:<22} {:>10.0} {:>10.3} {:>10.3}",
+            row.method,
+            row.ratio,
+            100.0 * row.acne,
+            100.0 * row.changed,
+        )
+    }));
+    print_lines(lines)
 }
 
 /// Where a fraction-of-pixels axis puts zero: the decade below one pixel of the image, so
@@ -703,12 +711,7 @@ mod tests {
         };
         let scene = scene_of_lesson();
         let renderer = Renderer::new(Some(1)).unwrap();
-        let context = RunContext {
-            scene: &scene,
-            settings,
-            renderer: &renderer,
-            common: &common,
-        };
+        let context = RunContext::with_scene(scene, settings, &renderer, &common);
         let result = run_sweep(&context);
         let mut files: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()

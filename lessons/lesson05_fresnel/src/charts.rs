@@ -20,8 +20,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Result;
-use common::chart::{Axis, Chart, Series, save_chart_rows};
-use common::image_io::to_rgb8;
+use common::chart::{Axis, Chart, Series, draw_chart_rows};
+use common::cli::BadInput;
+use common::console::print_lines;
+use common::image_io::{check_output_path, png_bytes, to_rgb8, write_all_atomically};
 use common::lesson::{Lesson, RunContext, display_path, render_median};
 use common::optics::{
     critical_angle, fresnel, refractive_index, schlick, schlick_naive, thin_wall_fresnel,
@@ -402,35 +404,42 @@ fn chart_paths(out: Option<&Path>) -> [PathBuf; 3] {
     ["curves", "errors", "speed"].map(|part| folder.join(format!("{stem}_{part}.png")))
 }
 
-/// `--chart`: measures, prints the measurements, and draws the three files.
+/// `--chart`: checks the three paths, measures, draws the three files (all or none), and
+/// then prints the measurements: a stdout that cannot take them loses no chart.
 pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
-    let [curves_path, errors_path, speed_path] = chart_paths(context.common.out.as_deref());
+    let paths = chart_paths(context.common.out.as_deref());
+    for path in &paths {
+        check_output_path(path).map_err(|err| BadInput(format!("--chart: {err:#}")))?;
+    }
+    let scene = switches.prepare_scene(context.scene()?).into_owned();
     let (curves, errors) = charts();
-    save_chart_rows(&curves, &curves_path)?;
-    save_chart_rows(&errors, &errors_path)?;
     let costs = measure_costs();
-    println!("method,ns_per_evaluation,max_error");
-    for cost in &costs {
-        println!(
+    let renders = render_costs(switches, &scene, RENDER_SIZE, context.renderer);
+    let pictures = [curves, errors, speed_charts(&costs, &renders)];
+    let mut files = Vec::with_capacity(pictures.len());
+    for (path, rows) in paths.iter().zip(&pictures) {
+        files.push((path.clone(), png_bytes(&draw_chart_rows(rows)?)?));
+    }
+    write_all_atomically(&files)?;
+    for path in &paths {
+        common::note!("lesson05_fresnel: wrote {}", display_path(path));
+    }
+    let mut lines = vec!["method,ns_per_evaluation,max_error".to_string()];
+    lines.extend(costs.iter().map(|cost| {
+        format!(
             "{},{:.2},{:.6}",
             cost.method, cost.nanoseconds, cost.max_error
-        );
-    }
-    let scene = switches.prepare_scene(context.scene);
-    let renders = render_costs(switches, &scene, RENDER_SIZE, context.renderer);
-    println!("fresnel,render_seconds,mean_abs_error,visible_pixels");
-    for render in &renders {
-        println!(
+        )
+    }));
+    lines.push("fresnel,render_seconds,mean_abs_error,visible_pixels".to_string());
+    lines.extend(renders.iter().map(|render| {
+        format!(
             "{},{:.4},{:.6},{:.4}",
             model_name(render.model),
             render.seconds,
             render.mean_error,
             render.visible
-        );
-    }
-    save_chart_rows(&speed_charts(&costs, &renders), &speed_path)?;
-    for path in [&curves_path, &errors_path, &speed_path] {
-        eprintln!("lesson05_fresnel: wrote {}", display_path(path));
-    }
-    Ok(())
+        )
+    }));
+    print_lines(lines)
 }

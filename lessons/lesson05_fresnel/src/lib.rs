@@ -42,7 +42,7 @@ pub use charts::{
     Cost, RenderCost, charts, measure_costs, render_costs, run_charts, speed_charts, timing_inputs,
 };
 pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance, texel_direction};
-pub use table::{TableRow, parse_step, run_table, table, write_table};
+pub use table::{MAX_TABLE_ROWS, TableRow, parse_step, run_table, table, write_table};
 
 /// Which formula gives the reflectance `R` of a glass surface.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,7 +90,7 @@ common::switches! {
         /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
-        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
         /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
         /// [default: each material's own]
         #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
@@ -119,12 +119,12 @@ common::switches! {
         /// With --table: leaving the medium into vacuum instead of entering it
         #[arg(long, requires = "table")]
         pub from_inside: bool,
-        /// With --table: degrees between rows, in (0, 90]
+        /// With --table: degrees between rows, from 0.001 to 90
         #[arg(long, default_value_t = 1.0, requires = "table", value_parser = parse_step)]
         pub step: f64,
         /// Instead of rendering, draw the Fresnel charts (curves, errors, cost against
         /// accuracy): three PNGs named after --out FILE.png, beside it, or in out/
-        #[arg(long)]
+        #[arg(long, conflicts_with = "table")]
         pub chart: bool,
     }
 }
@@ -146,7 +146,7 @@ impl Lesson for Switches {
     /// prints; what it prints, `Scene::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
         for line in scene.critical_angles() {
-            eprintln!("{}: {line}", Self::NAME);
+            common::note!("{}: {line}", Self::NAME);
         }
     }
 

@@ -26,41 +26,51 @@ pub struct TableRow {
 /// The header line of `--table`.
 pub const HEADER: &str = "angle_deg,rs,rp,r_exact,r_schlick";
 
-/// `--step`: a number of degrees in (0, 90].
+/// The most rows `--table` prints: 90 001, every thousandth of a degree. A finer `--step`
+/// is refused, so that a step of 1e-300 degrees is an error, not a table without end.
+pub const MAX_TABLE_ROWS: usize = 90_001;
+
+/// The finest `--step`: the one that prints [`MAX_TABLE_ROWS`] rows.
+pub const FINEST_STEP: f64 = 0.001;
+
+/// `--step`: a number of degrees from [`FINEST_STEP`] to 90.
 pub fn parse_step(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(step) if step > 0.0 && step <= 90.0 => Ok(step),
+    match text.trim().parse::<f64>() {
+        Ok(step) if (FINEST_STEP..=90.0).contains(&step) => Ok(step),
         _ => Err(format!(
-            "expected a number of degrees in (0, 90], found {text:?}"
+            "expected a number of degrees from {FINEST_STEP} to 90 (at most {MAX_TABLE_ROWS} rows), \
+             found {text:?}"
         )),
     }
 }
 
 /// The rows for light entering index `ior` from vacuum (or, `from_inside`, leaving it), every
-/// `step` degrees from 0 up to 90 (90 itself when the steps land on it).
-pub fn table(ior: f32, from_inside: bool, step: f64) -> Vec<TableRow> {
+/// `step` degrees from 0 up to 90 (90 itself when the steps land on it), one at a time: a
+/// table is never held whole.
+pub fn table(ior: f32, from_inside: bool, step: f64) -> impl Iterator<Item = TableRow> {
     let (n1, n2) = if from_inside { (ior, 1.0) } else { (1.0, ior) };
     // Multiples of the step, not a running sum, so 0.1 steps do not drift past 90.
     let count = (90.0 / step + 1e-9).floor() as usize;
-    (0..=count)
-        .map(|i| {
-            let angle_deg = i as f64 * step;
-            let cos_i = angle_deg.to_radians().cos() as f32;
-            let f = fresnel(cos_i, n1, n2);
-            TableRow {
-                angle_deg,
-                rs: f.rs,
-                rp: f.rp,
-                r_exact: f.reflectance(),
-                r_schlick: schlick(cos_i, n1, n2),
-            }
-        })
-        .collect()
+    (0..=count.min(MAX_TABLE_ROWS - 1)).map(move |i| {
+        let angle_deg = i as f64 * step;
+        let cos_i = angle_deg.to_radians().cos() as f32;
+        let f = fresnel(cos_i, n1, n2);
+        TableRow {
+            angle_deg,
+            rs: f.rs,
+            rp: f.rp,
+            r_exact: f.reflectance(),
+            r_schlick: schlick(cos_i, n1, n2),
+        }
+    })
 }
 
 /// Writes the header and the rows: angles as short as they can be written, reflectances
 /// with six decimals.
-pub fn write_table(rows: &[TableRow], out: &mut impl Write) -> std::io::Result<()> {
+pub fn write_table(
+    rows: impl IntoIterator<Item = TableRow>,
+    out: &mut impl Write,
+) -> std::io::Result<()> {
     writeln!(out, "{HEADER}")?;
     for row in rows {
         // Rounded to 1e-9 degrees, so 0.1 × 3 prints as 0.3.
@@ -76,12 +86,13 @@ pub fn write_table(rows: &[TableRow], out: &mut impl Write) -> std::io::Result<(
 }
 
 /// `--table`: prints the table for the switches' `--ior` (glass when not given) on stdout.
-/// (Only the printing is here; the table and its text, `table` and `write_table`, are tested.)
+/// (Only the printing is here; the table and its text, `table` and `write_table`, are tested.) Neither the scene nor its
+/// environment map is read.
 pub fn run_table(switches: &Switches) -> Result<()> {
     let ior = switches.ior.unwrap_or(TABLE_IOR);
     let rows = table(ior, switches.from_inside, switches.step);
-    let mut stdout = std::io::stdout().lock();
-    write_table(&rows, &mut stdout)
+    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+    write_table(rows, &mut stdout)
         .and_then(|()| stdout.flush())
-        .context("cannot write the table")
+        .context("cannot write to standard output")
 }

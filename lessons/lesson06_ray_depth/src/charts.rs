@@ -28,6 +28,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use common::chart::{Axis, Chart, Series, save_chart_rows};
+use common::cli::BadInput;
+use common::console::print_lines;
+use common::image_io::check_output_path;
 use common::lesson::{Lesson, RunContext, display_path, render_lesson, render_median};
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
@@ -283,34 +286,38 @@ pub fn csv_row(kind: &str, point: &DepthPoint) -> String {
     )
 }
 
-/// `--chart`: measures, prints the measurements as CSV, and draws the chart.
+/// `--chart`: checks the chart's path, measures, draws the chart, and then prints the
+/// measurements as CSV: a stdout that cannot take them loses no chart.
 pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     let path = chart_path(context.common.out.as_deref());
-    common::image_io::check_output_path(&path)?;
+    check_output_path(&path).map_err(|err| BadInput(format!("--chart: {err:#}")))?;
     let measured = measure_depths(
         switches,
-        context.scene,
+        context.scene()?,
         RENDER_SIZE,
         context.renderer,
         DEPTHS_CHARTED,
         &MIN_WEIGHTS,
     );
-    println!("{CSV_HEADER}");
-    println!("{}", csv_row("reference", &measured.reference));
-    for point in &measured.depths {
-        println!("{}", csv_row("depth", point));
-    }
-    for point in &measured.weighted {
-        println!("{}", csv_row("min-weight", point));
-    }
-    eprintln!(
+    save_chart_rows(&chart_rows(&measured), &path)?;
+    common::note!("{}: wrote {}", Switches::NAME, display_path(&path));
+    common::note!(
         "{}: the reference moves by {:.1e} of its mean with a tenth of its minimum weight",
         Switches::NAME,
         measured.reference_uncertainty
     );
-    save_chart_rows(&chart_rows(&measured), &path)?;
-    eprintln!("{}: wrote {}", Switches::NAME, display_path(&path));
-    Ok(())
+    let mut lines = vec![
+        CSV_HEADER.to_string(),
+        csv_row("reference", &measured.reference),
+    ];
+    lines.extend(measured.depths.iter().map(|point| csv_row("depth", point)));
+    lines.extend(
+        measured
+            .weighted
+            .iter()
+            .map(|point| csv_row("min-weight", point)),
+    );
+    print_lines(lines)
 }
 
 #[cfg(test)]

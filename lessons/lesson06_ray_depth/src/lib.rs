@@ -147,7 +147,7 @@ common::switches! {
         /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
-        /// Give every dielectric this index of refraction: a number in (0, 10] or a medium's
+        /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
         /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
         /// [default: each material's own]
         #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]
@@ -227,7 +227,7 @@ impl Lesson for Switches {
     /// (It only prints; what it prints, [`Switches::introduction`], is what is tested.)
     fn introduce(&self, scene: &Scene) {
         for line in self.introduction(scene) {
-            eprintln!("{}: {line}", Self::NAME);
+            common::note!("{}: {line}", Self::NAME);
         }
     }
 
