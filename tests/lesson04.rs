@@ -542,3 +542,54 @@ fn with_tir_off_every_switch_renders_as_in_lesson_03() {
         }
     }
 }
+
+/// A scene of 6,000 dielectric materials, each its own index, of which the first `used` make
+/// spheres: only the media objects are made of are listed, and at most 28 pairs of them.
+#[test]
+fn only_the_media_objects_use_are_listed_and_never_more_than_28_pairs() {
+    let scene_of = |used: usize| {
+        let mut source =
+            String::from("[camera]\nposition = [0, 0, 10]\nlook_at = [0, 0, 0]\nvfov = 30\n");
+        for i in 0..used {
+            source +=
+                &format!("[[sphere]]\ncenter = [{i}, 0, 0]\nradius = 0.1\nmaterial = \"m{i}\"\n");
+        }
+        for i in 0..6000 {
+            source += &format!(
+                "[materials.m{i}]\nkind = \"dielectric\"\nior = {}\n",
+                1.1 + i as f64 * 1e-4
+            );
+        }
+        scene_from(&source)
+    };
+    let start = std::time::Instant::now();
+    let one = scene_of(1).critical_angles();
+    assert_eq!(one.len(), 1, "{one:?}");
+    assert!(
+        one[0].starts_with("m0 (1.1) -> vacuum (1): critical angle 65.4"),
+        "{one:?}"
+    );
+    // Eight media and vacuum: 36 pairs, 28 listed and the rest counted.
+    let eight = scene_of(8).critical_angles();
+    assert_eq!(eight.len(), 29, "{eight:?}");
+    assert_eq!(
+        eight[28],
+        "... and 8 more pairs of media (the list stops at 28)"
+    );
+    assert!(
+        eight[0].starts_with("m7 (1.1007) -> m6 (1.1006)"),
+        "{eight:?}"
+    );
+    let many = scene_of(3000).critical_angles();
+    assert_eq!(many.len(), 29);
+    assert!(
+        many[28].starts_with("... and 4501472 more pairs"),
+        "{}",
+        many[28]
+    );
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(20),
+        "took {:?}",
+        start.elapsed()
+    );
+}

@@ -278,7 +278,7 @@ fn by_hand(degrees: f64, n1: f64, n2: f64) -> (f64, f64) {
 
 fn csv(ior: f32, from_inside: bool, step: f64) -> String {
     let mut out = Vec::new();
-    write_table(&table(ior, from_inside, step), &mut out).unwrap();
+    write_table(table(ior, from_inside, step), &mut out).unwrap();
     String::from_utf8(out).unwrap()
 }
 
@@ -333,8 +333,22 @@ fn the_table_steps_as_asked_and_refuses_bad_values_with_exit_code_2() {
     assert!(tenths.ends_with("\n90,1.000000,1.000000,1.000000,1.000000\n"));
     let parsed = parse::<Fresnel, _, _>(["lesson05_fresnel", "--table", "--ior", "water"]);
     assert_eq!(parsed.unwrap().lesson.ior, Some(1.333));
+    // The finest step prints 90 001 rows; a finer one is refused before any row, however
+    // fine (1e-300 degrees was a panic, 1e-9 an abort allocating 2 TB).
+    assert_eq!(
+        table(1.5, false, 0.001).count(),
+        lesson05_fresnel::MAX_TABLE_ROWS
+    );
+    assert_eq!(lesson05_fresnel::parse_step("0.001"), Ok(0.001));
     for bad in [
         &["--table", "--step", "0"][..],
+        &["--table", "--step", "1e-300"],
+        &["--table", "--step", "1e-9"],
+        &["--table", "--step", "0.000999"],
+        &["--table", "--step", "-1"],
+        &["--table", "--ior", "1e-30"],
+        &["--table", "--ior", "-1"],
+        &["--table", "--chart"],
         &["--table", "--step", "91"],
         &["--table", "--step", "x"],
         &["--table", "--ior", "0"],
@@ -348,7 +362,70 @@ fn the_table_steps_as_asked_and_refuses_bad_values_with_exit_code_2() {
         let argv = std::iter::once("lesson05_fresnel").chain(bad.iter().copied());
         let err = parse::<Fresnel, _, _>(argv).expect_err(&format!("{bad:?}"));
         assert_eq!(err.exit_code(), 2, "{bad:?}: {err}");
+        // A negative value is out of range, not an unknown flag.
+        assert!(
+            !err.to_string().contains("unexpected argument"),
+            "{bad:?}: {err}"
+        );
     }
+}
+
+/// `--table` needs no scene: it reads neither the scene file nor its map (a missing one is
+/// no error), so it prints at once.
+#[test]
+fn the_table_reads_no_scene() {
+    let argv = [
+        "lesson05_fresnel",
+        "--table",
+        "--step",
+        "90",
+        "--scene",
+        "/nonexistent/scene.toml",
+    ];
+    common::cli::run(parse::<Fresnel, _, _>(argv).unwrap()).unwrap();
+}
+
+/// `--chart` checks its three paths before measuring anything: a third one that cannot be
+/// written is bad input (exit code 2) found at once, and no chart is written; a name too long
+/// for the file system is bad input too. A run that fails writing writes no chart: all or none.
+#[test]
+fn chart_paths_are_checked_first_and_written_all_or_none() {
+    let dir = std::env::temp_dir().join(format!("workbook-l05-paths-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("f_speed.png")).unwrap();
+    let out = dir.join("f.png");
+    let run = |out: &std::path::Path| {
+        let argv = [
+            "lesson05_fresnel",
+            "--chart",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let start = std::time::Instant::now();
+        let err = common::cli::run(parse::<Fresnel, _, _>(argv).unwrap()).unwrap_err();
+        (err, start.elapsed())
+    };
+    let (err, took) = run(&out);
+    assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
+    assert!(
+        format!("{err:#}").contains("f_speed.png: it is a folder"),
+        "{err:#}"
+    );
+    assert!(
+        took < std::time::Duration::from_millis(500),
+        "measured first: {took:?}"
+    );
+    let mut left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["f_speed.png"], "no chart written");
+    let long = dir.join(format!("{}.png", "x".repeat(246)));
+    let (err, _) = run(&long);
+    assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
+    assert!(format!("{err:#}").contains("bytes long"), "{err:#}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 fn snapshot(name: &str, lesson: &Fresnel) {

@@ -1042,3 +1042,81 @@ fn the_reference_s_own_error_is_measured_and_small() {
     assert!(measured.depths[0].error > 0.1, "{:?}", measured.depths[0]);
     assert!(measured.reference.below_min_weight > 0);
 }
+
+/// Before a render starts, a sample of its pixels says what it will cost: on the default
+/// scene, from depth 4 to 20 (where the tree grows 1.3 times a bounce), the estimate is within
+/// a factor of 1.5 of the rays the render then casts.
+#[test]
+fn the_cost_estimate_is_close_to_what_the_render_casts() {
+    use common::render::{RenderSettings, Renderer};
+    let scene = common::cli::load_scene(&common::lesson::default_scene::<Depth>()).unwrap();
+    let renderer = Renderer::new(None).unwrap();
+    let settings = RenderSettings {
+        width: 320,
+        height: 180,
+        spp: 1,
+    };
+    for depth in [4, 12, 20] {
+        let lesson = cli(&["--max-depth", &depth.to_string()]).lesson;
+        let estimate = renderer.estimate(&scene, settings, |scene, ray, stats| {
+            lesson.trace(scene, ray, stats)
+        });
+        let frame = common::lesson::render_lesson(&lesson, &scene, settings, &renderer);
+        let ratio = estimate.rays / frame.stats.total() as f64;
+        assert!(
+            (1.0 / 1.5..1.5).contains(&ratio),
+            "depth {depth}: {estimate:?} vs {}",
+            frame.stats.total()
+        );
+        assert!(!estimate.at_least, "depth {depth}");
+    }
+}
+
+/// `--chart` checks its path first: a name too long for the file system is bad input.
+#[test]
+fn a_chart_path_too_long_is_bad_input() {
+    let dir = scratch("long-chart");
+    let out = dir.join(format!("{}.png", "d".repeat(250)));
+    let err = run(cli(&["--chart", "--out", out.to_str().unwrap()])).unwrap_err();
+    assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
+    assert!(format!("{err:#}").contains("bytes long"), "{err:#}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The deepest depth the D key reaches, on the default scene, would cast 10^11 rays and more:
+/// refused within a second or so, as bad input, naming what it would cost.
+#[test]
+fn a_render_of_days_is_refused_before_it_starts() {
+    let dir = scratch("days");
+    let out = dir.join("deep.png");
+    let start = std::time::Instant::now();
+    let err = run(cli(&["--max-depth", "63", "--out", out.to_str().unwrap()])).unwrap_err();
+    assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
+    let text = format!("{err:#}");
+    assert!(
+        text.contains("would cast at least") && text.contains("past --max-rays 1e10"),
+        "{text}"
+    );
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(5),
+        "{:?}",
+        start.elapsed()
+    );
+    assert!(!out.exists());
+    // Raising the bound lets it through the check (a tiny image, so that it is quick).
+    let small = [
+        "--max-depth",
+        "63",
+        "--width",
+        "4",
+        "--height",
+        "2",
+        "--min-weight",
+        "0.001",
+    ];
+    let mut args = small.to_vec();
+    args.extend(["--max-rays", "1e6", "--out", out.to_str().unwrap()]);
+    run(cli(&args)).unwrap();
+    assert!(out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -657,12 +657,15 @@ fn ior_out_of_range_or_nan_is_refused() {
         ("-1.5", "ior-negative"),
         ("nan", "ior-nan"),
         ("10.5", "ior-large"),
+        // 0 once it is the f32 the renderer uses; and just below the smallest index.
+        ("1e-300", "ior-rounds-to-zero"),
+        ("0.0999", "ior-small"),
     ] {
         let source = with_dielectric(&format!("ior = {value}"));
         rejects(
             &source,
             CHROME_BODY_LINE + 1,
-            &["materials.chrome: ior", "(0, 10]", names],
+            &["materials.chrome: ior", "from 0.1 to 10", names],
         );
         rejected_on_load(
             test,
@@ -740,4 +743,102 @@ fn ior_on_a_diffuse_material_is_refused() {
         ],
     );
     rejected_on_load("ior-diffuse", &source, line, &["`ior`"]);
+}
+
+/// `GOOD` with an environment map `sky.exr` of 4 × 2 texels, texel (3, 1) set to `bad`,
+/// behind it at `intensity`, loaded from a file in a scratch folder.
+fn with_sky(test: &str, bad: [f32; 3], intensity: &str) -> Result<Scene, SceneError> {
+    let dir = scratch(test);
+    let mut sky = image::Rgb32FImage::from_pixel(4, 2, image::Rgb([0.5, 0.5, 0.5]));
+    sky.put_pixel(3, 1, image::Rgb(bad));
+    sky.save(dir.join("sky.exr")).unwrap();
+    let source = with(
+        "[[light]]",
+        &format!(
+            "[background]\nkind = \"envmap\"\npath = \"sky.exr\"\nintensity = {intensity}\n\n\
+             [[light]]"
+        ),
+    );
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, source).unwrap();
+    let result = Scene::load(&path);
+    std::fs::remove_dir_all(&dir).unwrap();
+    result
+}
+
+#[test]
+fn an_environment_map_with_a_texel_that_is_not_a_number_is_refused_by_name_and_place() {
+    for (value, shown) in [
+        (f32::NAN, "NaN"),
+        (f32::INFINITY, "inf"),
+        (f32::NEG_INFINITY, "-inf"),
+    ] {
+        let err = with_sky("sky-nan", [0.5, 0.5, value], "1").unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("sky.exr"), "{text}");
+        assert!(
+            text.contains(&format!(
+                "texel (column 3, row 1) is {shown}: every texel must be"
+            )),
+            "{text}"
+        );
+        assert_eq!(err.location.map(|(line, _)| line), Some(9), "{text}");
+    }
+}
+
+#[test]
+fn an_environment_map_brighter_than_any_radiance_may_be_is_refused() {
+    // 1e17 is allowed alone, not times 100; 1e30 is never.
+    assert!(with_sky("sky-bright-ok", [1e17, 0.0, 0.0], "1").is_ok());
+    let err = with_sky("sky-bright", [1e17, 0.0, 0.0], "100").unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("the texel at column 3, row 1 is 9.99999984")
+            && text.contains("which times intensity 100 is 9.99999984")
+            && text.contains("e18: a radiance must be at most 1e18"),
+        "{text}"
+    );
+    let err = with_sky("sky-huge", [0.0, 1e30, 0.0], "1").unwrap_err();
+    assert!(
+        err.to_string().contains("is 1.0000000150474662e30"),
+        "{err}"
+    );
+}
+
+#[test]
+fn negative_texels_are_read_as_zero() {
+    let scene = with_sky("sky-negative", [-0.25, 0.5, -1e-6], "1").unwrap();
+    let common::scene::Background::Environment { map, .. } = &scene.background else {
+        panic!("no map");
+    };
+    // Looked up at the centre of texel (3, 1): straight at it, the negative channels are 0.
+    let (u, v) = (3.5f32 / 4.0, 1.5f32 / 2.0);
+    let (phi, theta) = (u * std::f32::consts::TAU, v * std::f32::consts::PI);
+    let dir = common::Vec3::new(
+        theta.sin() * phi.sin(),
+        theta.cos(),
+        -theta.sin() * phi.cos(),
+    );
+    let texel = map.radiance(dir);
+    assert!(texel.x.abs() < 1e-6 && texel.z.abs() < 1e-6, "{texel}");
+    assert!((texel.y - 0.5).abs() < 1e-4, "{texel}");
+    assert_eq!(map.brightest().2, 0.5);
+}
+
+#[test]
+fn control_characters_in_a_scene_never_reach_the_message_raw() {
+    // An ESC sequence in a material's name, a BEL and a C1 CSI in a comment on the bad line.
+    let source = with(
+        "[materials.chrome]\nkind      = \"mirror\"\ntint      = [1.0, 1.0, 1.0]\nintensity = 0.9",
+        "[materials.\"c\u{1b}]0;owned\u{7}\"]\nkind      = \"mirror\"\ntint      = [1.0, 1.0, 1.0]\n\
+         intensity = 7 # \u{7}\u{9b}2J",
+    )
+    .replace("material = \"chrome\"", "material = \"c\u{1b}]0;owned\u{7}\"");
+    let err = rejects(&source, 24, &["intensity"]);
+    let text = err.to_string();
+    assert!(
+        !text.chars().any(|c| c.is_control() && c != '\n'),
+        "{text:?}"
+    );
+    assert!(text.contains("# \\u{7}\\u{9b}2J"), "{text}");
 }

@@ -1,0 +1,536 @@
+//! Hostile input that only a real process can be given: a standard output that is full or
+//! closed, control characters on the way to a terminal, a render that would run for days, and
+//! the largest environment map the workbook documents, with what it costs in memory.
+//!
+//! The test binary is also every lesson: with `WORKBOOK_HOSTILE_LESSON` set to a lesson's
+//! name it runs that lesson's `main`, so each process under test is the real lesson code.
+//! With `WORKBOOK_HOSTILE_MAP` set it loads that environment map and prints its peak memory.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode, Stdio};
+use std::time::{Duration, Instant};
+
+/// One check: `Err` says what went wrong.
+type Check = fn() -> Result<(), String>;
+
+const LESSON_VAR: &str = "WORKBOOK_HOSTILE_LESSON";
+const MAP_VAR: &str = "WORKBOOK_HOSTILE_MAP";
+
+fn main() -> ExitCode {
+    if let Some(lesson) = std::env::var_os(LESSON_VAR) {
+        return match lesson.to_str() {
+            Some("lesson01_mirror") => common::cli::main::<lesson01_mirror::Switches>(),
+            Some("lesson02_epsilon") => common::cli::main::<lesson02_epsilon::Switches>(),
+            Some("lesson03_snell") => common::cli::main::<lesson03_snell::Switches>(),
+            Some("lesson04_tir") => common::cli::main::<lesson04_tir::Switches>(),
+            Some("lesson05_fresnel") => common::cli::main::<lesson05_fresnel::Switches>(),
+            Some("lesson06_ray_depth") => common::cli::main::<lesson06_ray_depth::Switches>(),
+            _ => ExitCode::from(3),
+        };
+    }
+    if let Some(map) = std::env::var_os(MAP_VAR) {
+        return load_map_and_report_peak(Path::new(&map));
+    }
+    let checks: [(&str, Check); 8] = [
+        (
+            "every lesson's --stats into a full disk or a closed pipe",
+            stats_into_a_full_or_closed_stdout,
+        ),
+        ("--table into a closed pipe", table_into_a_closed_pipe),
+        (
+            "--chart and --sweep into a full disk keep their charts",
+            charts_survive_a_full_stdout,
+        ),
+        (
+            "a render of days is refused before it starts",
+            a_render_of_days_is_refused_at_once,
+        ),
+        (
+            "no control character reaches the terminal",
+            control_characters_are_escaped_on_stderr,
+        ),
+        ("a full stderr stops nothing", a_full_stderr_stops_nothing),
+        (
+            "a 16384 x 8192 map loads, at about its own size in memory",
+            the_largest_map_loads_at_its_own_size,
+        ),
+        (
+            "a NaN texel is refused with exit code 2",
+            a_nan_texel_is_refused,
+        ),
+    ];
+    let (mut passed, mut failed) = (0, 0);
+    for (name, check) in checks {
+        let start = Instant::now();
+        match check() {
+            Ok(()) => {
+                println!(
+                    "hostile: {name} ... ok ({:.1} s)",
+                    start.elapsed().as_secs_f64()
+                );
+                passed += 1;
+            }
+            Err(why) => {
+                println!("hostile: {name} ... FAILED: {why}");
+                failed += 1;
+            }
+        }
+    }
+    println!("{passed} passed, {failed} failed");
+    if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+const LESSONS: [&str; 6] = [
+    "lesson01_mirror",
+    "lesson02_epsilon",
+    "lesson03_snell",
+    "lesson04_tir",
+    "lesson05_fresnel",
+    "lesson06_ray_depth",
+];
+
+/// A fresh, empty folder for one check's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-hostile-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+/// What a lesson process did.
+struct Outcome {
+    code: Option<i32>,
+    stdout: Vec<u8>,
+    stderr: String,
+    took: Duration,
+}
+
+/// How a lesson process's standard output is connected.
+#[derive(Clone, Copy)]
+enum Stdout {
+    /// Read whole by the test.
+    Captured,
+    /// `/dev/full`: every write fails with ENOSPC.
+    Full,
+    /// A pipe whose reading end is closed before the lesson writes: EPIPE.
+    Closed,
+}
+
+/// Runs `lesson` with `args`, stdout as `stdout` and stderr `/dev/full` when `stderr_full`.
+fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) -> Outcome {
+    let mut command = Command::new(std::env::current_exe().expect("the test binary"));
+    command
+        .args(args)
+        .env(LESSON_VAR, lesson)
+        .env("DISPLAY", "")
+        .env("WAYLAND_DISPLAY", "")
+        .stdin(Stdio::null());
+    command.stdout(match stdout {
+        Stdout::Captured | Stdout::Closed => Stdio::piped(),
+        Stdout::Full => Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full")),
+    });
+    command.stderr(if stderr_full {
+        Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full"))
+    } else {
+        Stdio::piped()
+    });
+    let start = Instant::now();
+    let mut child = command.spawn().expect("the lesson starts");
+    let mut out = Vec::new();
+    match stdout {
+        Stdout::Captured => {
+            let _ = child.stdout.take().expect("piped").read_to_end(&mut out);
+        }
+        Stdout::Closed => drop(child.stdout.take()),
+        Stdout::Full => {}
+    }
+    let mut stderr = String::new();
+    if let Some(mut pipe) = child.stderr.take() {
+        let _ = pipe.read_to_string(&mut stderr);
+    }
+    let status = child.wait().expect("the lesson ends");
+    Outcome {
+        code: status.code(),
+        stdout: out,
+        stderr,
+        took: start.elapsed(),
+    }
+}
+
+/// The exit code and the one-line `error:` a failed write to stdout must give, and no panic.
+fn refused_write(what: &str, outcome: &Outcome) -> Result<(), String> {
+    let said = format!(
+        "{what}: exit {:?}, stderr:\n{}",
+        outcome.code, outcome.stderr
+    );
+    if outcome.code != Some(1) {
+        return Err(format!("expected exit 1. {said}"));
+    }
+    if !outcome
+        .stderr
+        .contains("error: cannot write to standard output")
+    {
+        return Err(format!("no `error:` line about stdout. {said}"));
+    }
+    if outcome.stderr.contains("panicked") {
+        return Err(format!("a panic. {said}"));
+    }
+    Ok(())
+}
+
+fn stats_into_a_full_or_closed_stdout() -> Result<(), String> {
+    let dir = scratch("stats");
+    for lesson in LESSONS {
+        for (stdout, how) in [(Stdout::Full, "full"), (Stdout::Closed, "closed")] {
+            let out = dir.join(format!("{lesson}-{how}.png"));
+            let args = ["--width", "16", "--height", "9", "--stats", "--out"];
+            let mut args = args.to_vec();
+            args.push(out.to_str().expect("a UTF-8 path"));
+            let outcome = run_lesson(lesson, &args, stdout, false);
+            refused_write(&format!("{lesson} --stats, stdout {how}"), &outcome)?;
+            // The image was written before the line that could not be.
+            image::open(&out).map_err(|err| format!("{lesson}, stdout {how}: no image: {err}"))?;
+        }
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+fn table_into_a_closed_pipe() -> Result<(), String> {
+    let outcome = run_lesson(
+        "lesson05_fresnel",
+        &["--table", "--step", "0.001"],
+        Stdout::Closed,
+        false,
+    );
+    refused_write("--table, stdout closed", &outcome)?;
+    let outcome = run_lesson("lesson05_fresnel", &["--table"], Stdout::Full, false);
+    refused_write("--table, stdout full", &outcome)
+}
+
+/// A scene that renders in no time, for the instruments that render many times.
+const TINY_SCENE: &str = r#"
+[camera]
+position = [0.0, 1.0, 4.0]
+look_at  = [0.0, 1.0, 0.0]
+vfov     = 40.0
+
+[[light]]
+position  = [0.0, 5.0, 5.0]
+intensity = [1.0, 1.0, 1.0]
+
+[[sphere]]
+center   = [0.0, 1.0, 0.0]
+radius   = 1.0
+material = "glass"
+
+[materials.glass]
+kind = "dielectric"
+ior  = 1.5
+"#;
+
+fn charts_survive_a_full_stdout() -> Result<(), String> {
+    let dir = scratch("charts");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, TINY_SCENE).map_err(|err| err.to_string())?;
+    let scene = scene.to_str().expect("a UTF-8 path");
+    let out = |name: &str| dir.join(name).to_str().expect("a UTF-8 path").to_string();
+    let (fresnel, depth, sweep) = (out("f.png"), out("d.png"), out("s.png"));
+    let runs = [
+        (
+            "lesson05_fresnel",
+            vec!["--chart", "--scene", scene, "--out", &fresnel],
+            vec!["f_curves.png", "f_errors.png", "f_speed.png"],
+        ),
+        (
+            "lesson06_ray_depth",
+            vec!["--chart", "--scene", scene, "--out", &depth],
+            vec!["d_depth.png"],
+        ),
+        (
+            "lesson02_epsilon",
+            vec![
+                "--sweep", "--width", "32", "--height", "18", "--out", &sweep,
+            ],
+            vec!["s.png"],
+        ),
+    ];
+    for (lesson, args, charts) in runs {
+        let outcome = run_lesson(lesson, &args, Stdout::Full, false);
+        refused_write(&format!("{lesson} {}", args[0]), &outcome)?;
+        for chart in charts {
+            let path = dir.join(chart);
+            let picture = image::open(&path)
+                .map_err(|err| format!("{lesson}: {chart} is not written: {err}"))?;
+            if picture.width() < 100 {
+                return Err(format!("{lesson}: {chart} is {} wide", picture.width()));
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+fn a_render_of_days_is_refused_at_once() -> Result<(), String> {
+    let dir = scratch("days");
+    let out = dir.join("deep.png");
+    let out = out.to_str().expect("a UTF-8 path");
+    // 8.5e11 rays at the default size: days on two cores.
+    let outcome = run_lesson(
+        "lesson06_ray_depth",
+        &["--max-depth", "63", "--out", out],
+        Stdout::Captured,
+        false,
+    );
+    let said = format!(
+        "exit {:?} after {:?}:\n{}",
+        outcome.code, outcome.took, outcome.stderr
+    );
+    if outcome.code != Some(2) || !outcome.stderr.contains("past --max-rays") {
+        return Err(format!("not refused: {said}"));
+    }
+    if outcome.took > Duration::from_secs(10) {
+        return Err(format!("refused, but only after {said}"));
+    }
+    if dir.join("deep.png").exists() {
+        return Err("a refused render wrote its image".to_string());
+    }
+    // The same flag lets a cheap render through, and refuses it below its cost.
+    let cheap = [
+        "--max-depth",
+        "2",
+        "--width",
+        "32",
+        "--height",
+        "18",
+        "--out",
+        out,
+    ];
+    let outcome = run_lesson("lesson06_ray_depth", &cheap, Stdout::Captured, false);
+    if outcome.code != Some(0) {
+        return Err(format!("a cheap render failed: {}", outcome.stderr));
+    }
+    let mut tight = cheap.to_vec();
+    tight.extend(["--max-rays", "100"]);
+    let outcome = run_lesson("lesson06_ray_depth", &tight, Stdout::Captured, false);
+    if outcome.code != Some(2) || !outcome.stderr.contains("past --max-rays 1e2") {
+        return Err(format!("--max-rays 100 let it through: {}", outcome.stderr));
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// True when `text` holds a control character a terminal acts on (anything but `\n`).
+fn has_control(text: &str) -> bool {
+    text.chars().any(|c| c.is_control() && c != '\n')
+}
+
+fn control_characters_are_escaped_on_stderr() -> Result<(), String> {
+    let dir = scratch("control");
+    // A scene that names its material with an OSC 52 sequence (set the clipboard), written
+    // with TOML's escapes as a downloaded scene would (TOML refuses them raw).
+    let evil_name = "x\\u001b]52;c;cm0gLXJmIH4=\\u0007";
+    let scene = TINY_SCENE
+        .replace(
+            "material = \"glass\"",
+            &format!("material = \"{evil_name}\""),
+        )
+        .replace("[materials.glass]", &format!("[materials.\"{evil_name}\"]"))
+        .replace("ior  = 1.5", "ior  = 99");
+    let path = dir.join("evil.toml");
+    std::fs::write(&path, scene).map_err(|err| err.to_string())?;
+    let missing = dir.join("gone\u{1b}[2J.toml");
+    for scene in [&path, &missing] {
+        let outcome = run_lesson(
+            "lesson03_snell",
+            &["--no-window", "--scene", scene.to_str().expect("UTF-8")],
+            Stdout::Captured,
+            false,
+        );
+        if outcome.code != Some(2) {
+            return Err(format!("exit {:?}: {}", outcome.code, outcome.stderr));
+        }
+        if has_control(&outcome.stderr) {
+            return Err(format!(
+                "raw control characters on stderr: {:?}",
+                outcome.stderr
+            ));
+        }
+        if !outcome.stderr.contains("\\u{1b}") {
+            return Err(format!("the ESC is not shown escaped: {}", outcome.stderr));
+        }
+    }
+    // A scene whose material names reach the critical-angle lines of a run that succeeds.
+    let good = std::fs::read_to_string(&path)
+        .map_err(|err| err.to_string())?
+        .replace("ior  = 99", "ior  = 1.5");
+    std::fs::write(&path, good).map_err(|err| err.to_string())?;
+    let out = dir.join("ok.png");
+    let args = [
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--scene",
+        path.to_str().expect("UTF-8"),
+    ];
+    let mut args = args.to_vec();
+    args.extend(["--out", out.to_str().expect("UTF-8")]);
+    let outcome = run_lesson("lesson04_tir", &args, Stdout::Captured, false);
+    if outcome.code != Some(0) || has_control(&outcome.stderr) {
+        return Err(format!(
+            "exit {:?}, stderr {:?}",
+            outcome.code, outcome.stderr
+        ));
+    }
+    if !outcome.stderr.contains("critical angle") {
+        return Err(format!("no critical angle listed: {}", outcome.stderr));
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+fn a_full_stderr_stops_nothing() -> Result<(), String> {
+    let dir = scratch("stderr");
+    let out = dir.join("a.png");
+    let args = ["--width", "16", "--height", "9", "--stats", "--out"];
+    let mut args = args.to_vec();
+    args.push(out.to_str().expect("UTF-8"));
+    for lesson in ["lesson04_tir", "lesson06_ray_depth"] {
+        let outcome = run_lesson(lesson, &args, Stdout::Captured, true);
+        if outcome.code != Some(0) || !outcome.stdout.starts_with(b"{\"lesson\"") {
+            return Err(format!("{lesson}: exit {:?}", outcome.code));
+        }
+    }
+    // An error still gets its exit code when it cannot be told.
+    let outcome = run_lesson("lesson03_snell", &["--ior", "0"], Stdout::Captured, true);
+    if outcome.code != Some(2) {
+        return Err(format!(
+            "a bad flag with stderr full: exit {:?}",
+            outcome.code
+        ));
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// The largest map documented, as Radiance HDR (run-length encoded, so the file is small).
+const BIG: (u32, u32) = (16384, 8192);
+
+fn the_largest_map_loads_at_its_own_size() -> Result<(), String> {
+    let dir = scratch("bigmap");
+    let path = dir.join("sky16k.hdr");
+    let (width, height) = BIG;
+    std::fs::write(&path, flat_hdr(width, height)).map_err(|err| err.to_string())?;
+    let output = Command::new(std::env::current_exe().expect("the test binary"))
+        .env(MAP_VAR, &path)
+        .output()
+        .map_err(|err| err.to_string())?;
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    if !output.status.success() {
+        return Err(format!("not loaded: {text}{stderr}"));
+    }
+    let peak: f64 = text
+        .trim()
+        .strip_prefix("peak_bytes ")
+        .and_then(|n| n.parse().ok())
+        .ok_or_else(|| format!("no peak in {text:?}"))?;
+    let map_bytes = (width as u64 * height as u64 * 12) as f64;
+    // The map itself, and the process around it; twice it was what converting through a
+    // second copy cost.
+    if peak > 1.25 * map_bytes {
+        return Err(format!(
+            "peak {:.2} GiB for a map of {:.2} GiB",
+            peak / 1073741824.0,
+            map_bytes / 1073741824.0
+        ));
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// A Radiance HDR image of `width × height` texels, all the same grey, written by hand: every
+/// scanline run-length encoded (four channels of RGBE, each in runs of 127 equal bytes), so
+/// that a 16K sky is a few megabytes made in milliseconds.
+fn flat_hdr(width: u32, height: u32) -> Vec<u8> {
+    let mut file =
+        format!("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y {height} +X {width}\n").into_bytes();
+    // 0.5 in RGBE: mantissas 128, exponent 128 (2^0 times 128/256).
+    let rgbe = [128u8, 128, 128, 128];
+    let mut scanline = vec![2u8, 2, (width >> 8) as u8, width as u8];
+    for value in rgbe {
+        let mut left = width;
+        while left > 0 {
+            let run = left.min(127);
+            scanline.extend([128 + run as u8, value]);
+            left -= run;
+        }
+    }
+    for _ in 0..height {
+        file.extend_from_slice(&scanline);
+    }
+    file
+}
+
+/// The child of [`the_largest_map_loads_at_its_own_size`]: loads the map and prints the
+/// process's peak resident memory (`VmHWM`).
+fn load_map_and_report_peak(path: &Path) -> ExitCode {
+    match common::environment::EnvironmentMap::load(path) {
+        Ok(map) => {
+            let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+            let peak_kib: u64 = status
+                .lines()
+                .find_map(|line| line.strip_prefix("VmHWM:"))
+                .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse().ok())
+                .unwrap_or(0);
+            println!("peak_bytes {}", peak_kib * 1024);
+            drop(map);
+            ExitCode::SUCCESS
+        }
+        Err(err) => {
+            println!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn a_nan_texel_is_refused() -> Result<(), String> {
+    let dir = scratch("nanmap");
+    let mut sky = image::Rgb32FImage::from_pixel(8, 4, image::Rgb([0.5, 0.5, 0.5]));
+    sky.put_pixel(5, 2, image::Rgb([0.5, f32::NAN, 0.5]));
+    sky.save(dir.join("sky.exr"))
+        .map_err(|err| err.to_string())?;
+    let scene = TINY_SCENE.replace(
+        "[[light]]",
+        "[background]\nkind = \"envmap\"\npath = \"sky.exr\"\n\n[[light]]",
+    );
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, scene).map_err(|err| err.to_string())?;
+    let out = dir.join("x.png");
+    for lesson in LESSONS {
+        let args = [
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--scene",
+            path.to_str().expect("UTF-8"),
+        ];
+        let mut args = args.to_vec();
+        args.extend(["--out", out.to_str().expect("UTF-8")]);
+        let outcome = run_lesson(lesson, &args, Stdout::Captured, false);
+        if outcome.code != Some(2)
+            || !outcome.stderr.contains("sky.exr")
+            || !outcome.stderr.contains("texel (column 5, row 2) is NaN")
+        {
+            return Err(format!(
+                "{lesson}: exit {:?}: {}",
+                outcome.code, outcome.stderr
+            ));
+        }
+        if out.exists() {
+            return Err(format!("{lesson} wrote an image"));
+        }
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
