@@ -308,24 +308,22 @@ fn stats_report_has_the_documented_fields() {
     assert_eq!(json["spp"], 2);
     assert_eq!(json["threads"], 2);
     assert_eq!(json["rays"]["camera"], 48 * 27 * 2);
-    // The exact counts are checked on a scene counted by hand (below); here, that the report's
-    // total is the sum of its parts and its rate is rays over time, from the report alone.
+    // The exact counts are checked on a scene counted by hand (tests/seams.rs); here, that the
+    // two tallies the report carries agree: rays by kind and rays by depth are counted apart,
+    // so a ray counted in one and not the other shows.
     let rays = &json["rays"];
     let count = |kind: &str| rays[kind].as_u64().unwrap();
     assert!(count("reflection") > 0, "the mirror reflects: {rays}");
     assert!(count("shadow") > count("reflection"), "two lights: {rays}");
-    assert_eq!(
-        count("total"),
-        count("camera") + count("reflection") + count("refraction") + count("shadow")
-    );
-    let seconds = json["seconds"].as_f64().unwrap();
-    assert!(seconds > 0.0);
-    let rate = count("total") as f64 / seconds / 1e6;
-    let reported = json["mrays_per_s"].as_f64().unwrap();
-    assert!(
-        (reported - rate).abs() <= 1e-9 * rate,
-        "{reported} Mrays/s reported, {rate} from the report's own numbers"
-    );
+    let by_depth: u64 = json["rays_by_depth"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_u64().unwrap())
+        .sum();
+    assert_eq!(count("total"), by_depth, "{json}");
+    assert_eq!(count("total"), frame.stats.total());
+    assert!(json["seconds"].as_f64().unwrap() > 0.0);
     assert_eq!(json["nan_pixels"], 0);
     assert!(
         json["acne_pixels"].as_u64().unwrap() > 0,

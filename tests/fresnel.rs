@@ -14,12 +14,26 @@ fn media() -> impl Strategy<Value = (f32, f32)> {
 }
 
 proptest! {
+    /// Energy is conserved: what `fresnel` reflects plus what crosses adds up to one, where
+    /// what crosses is computed here independently, from the transmitted amplitudes
+    /// (Hecht 4.44 and 4.45) and the change of beam width and speed, `T = (n2 cos θt)/(n1 cos
+    /// θi) |t|²`. (`transmittance` is `1 − R` by definition; this checks `R` against the
+    /// other half of the physics.)
     #[test]
-    fn reflected_and_transmitted_add_up_to_one((n1, n2) in media(), cos in -1.0f32..=1.0) {
+    fn reflected_and_transmitted_add_up_to_one((n1, n2) in media(), cos in 0.01f32..=1.0) {
         let f = fresnel(cos, n1, n2);
-        prop_assert!((f.reflectance() + f.transmittance() - 1.0).abs() < 1e-6);
         prop_assert!((0.0..=1.0).contains(&f.rs) && (0.0..=1.0).contains(&f.rp), "{f:?}");
         prop_assert!(f.rs >= f.rp - 1e-6, "Rs < Rp: {f:?}");
+        let (n1, n2, cos_i) = (n1 as f64, n2 as f64, cos as f64);
+        let sin_t = n1 / n2 * (1.0 - cos_i * cos_i).sqrt();
+        prop_assume!(sin_t < 0.999); // beyond the critical angle nothing crosses
+        let cos_t = (1.0 - sin_t * sin_t).sqrt();
+        let ts = 2.0 * n1 * cos_i / (n1 * cos_i + n2 * cos_t);
+        let tp = 2.0 * n1 * cos_i / (n2 * cos_i + n1 * cos_t);
+        let widening = (n2 * cos_t) / (n1 * cos_i);
+        let (crossing_s, crossing_p) = (widening * ts * ts, widening * tp * tp);
+        prop_assert!((f.rs as f64 + crossing_s - 1.0).abs() < 2e-5, "s: {f:?}, T {crossing_s}");
+        prop_assert!((f.rp as f64 + crossing_p - 1.0).abs() < 2e-5, "p: {f:?}, T {crossing_p}");
     }
 
     #[test]

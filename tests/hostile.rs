@@ -32,7 +32,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 8] = [
+    let checks: [(&str, Check); 9] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -58,6 +58,10 @@ fn main() -> ExitCode {
         (
             "a NaN texel is refused with exit code 2",
             a_nan_texel_is_refused,
+        ),
+        (
+            "a folder without write permission is refused, to root as well",
+            a_folder_without_write_permission_is_refused,
         ),
     ];
     let (mut passed, mut failed) = (0, 0);
@@ -532,5 +536,59 @@ fn a_nan_texel_is_refused() -> Result<(), String> {
             return Err(format!("{lesson} wrote an image"));
         }
     }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// A folder the user may not write to is refused before rendering, with exit code 2. Root may
+/// write anywhere, so as root (as CI runs) the lesson runs as the unprivileged user `nobody`
+/// (`setpriv`), for whom the permissions hold.
+fn a_folder_without_write_permission_is_refused() -> Result<(), String> {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("no-write");
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).map_err(|err| err.to_string())?;
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555))
+        .map_err(|err| err.to_string())?;
+    let out = locked.join("shot.png");
+    // SAFETY: geteuid only reads this process's effective user id.
+    let is_root = unsafe { libc::geteuid() } == 0;
+    // The lesson and its scene copied where any user can read them: the checkout may lie in a
+    // folder `nobody` cannot enter.
+    let test = dir.join("lesson");
+    std::fs::copy(
+        std::env::current_exe().map_err(|err| err.to_string())?,
+        &test,
+    )
+    .map_err(|err| err.to_string())?;
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, TINY_SCENE).map_err(|err| err.to_string())?;
+    let mut command = if is_root {
+        let mut command = Command::new("setpriv");
+        command.args(["--reuid=65534", "--regid=65534", "--clear-groups", "--"]);
+        command.arg(&test);
+        command
+    } else {
+        Command::new(&test)
+    };
+    let output = command
+        .args(["--width", "8", "--height", "8", "--scene"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out)
+        .env(LESSON_VAR, "lesson01_mirror")
+        .env("DISPLAY", "")
+        .env("WAYLAND_DISPLAY", "")
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|err| format!("cannot start the lesson: {err}"))?;
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if output.status.code() != Some(2) || !stderr.contains("cannot create files in the folder") {
+        return Err(format!("exit {:?}: {stderr}", output.status.code()));
+    }
+    if out.exists() {
+        return Err("an image was written".to_string());
+    }
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755))
+        .map_err(|err| err.to_string())?;
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }

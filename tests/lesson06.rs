@@ -843,12 +843,22 @@ fn the_chart_measures_the_furnace_as_the_closed_form_says() {
     assert!(weighted.below_min_weight > 0 && weighted.out_of_depth == 0);
 }
 
+/// `--chart` draws its PNG beside `--out`, and renders no image of its own. On a scene of
+/// nothing but a constant sky (every ray escapes: error 0, one ray per camera ray, so the whole
+/// chart takes a fraction of a second), each of its three panels holds axes, labels and lines,
+/// not a blank panel; what the lines are is tested on numbers made by hand in `charts.rs`.
 #[test]
 fn chart_writes_its_png_beside_out_and_renders_no_image() {
     let dir = scratch("chart");
-    let scene = dir.join("furnace.toml");
-    std::fs::write(&scene, furnace_scene("ior = 1.5")).unwrap();
+    let scene = dir.join("sky.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+         [background]\nkind = \"constant\"\ncolor = [1, 1, 1]\n",
+    )
+    .unwrap();
     let out = dir.join("depth.png");
+    let start = std::time::Instant::now();
     run(cli(&[
         "--chart",
         "--scene",
@@ -857,8 +867,21 @@ fn chart_writes_its_png_beside_out_and_renders_no_image() {
         out.to_str().unwrap(),
     ]))
     .unwrap();
-    let chart = image::open(dir.join("depth_depth.png")).unwrap();
-    assert!(chart.width() >= 1000 && chart.height() >= 600);
+    assert!(
+        start.elapsed() < std::time::Duration::from_secs(3),
+        "{:?}",
+        start.elapsed()
+    );
+    let chart = image::open(dir.join("depth_depth.png")).unwrap().to_rgb8();
+    let (width, height) = (chart.width() / 2, chart.height() / 2);
+    for (column, row) in [(0, 0), (1, 0), (0, 1)] {
+        let drawn = (0..width)
+            .flat_map(|x| (0..height).map(move |y| (x, y)))
+            .filter(|&(x, y)| chart.get_pixel(column * width + x, row * height + y).0 != [255; 3])
+            .count();
+        let share = drawn as f64 / (width * height) as f64;
+        assert!(share > 0.01, "panel ({column}, {row}) is blank: {share}");
+    }
     assert!(!out.exists(), "--chart renders no image of its own");
 }
 

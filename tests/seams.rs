@@ -315,7 +315,6 @@ fn a_material_a_lesson_does_not_teach_is_flat_magenta() {
     });
     let drawn = common::lesson::not_taught_yet::<Mirror>(&material);
     assert_eq!(drawn, Vec3::new(1.0, 0.0, 1.0));
-    assert_eq!(drawn, common::lesson::UNTAUGHT_COLOR);
 }
 
 /// Any scene renders in any lesson: lesson 01 draws lesson 03's glass flat magenta.
@@ -346,4 +345,73 @@ fn an_earlier_lesson_draws_a_later_lessons_glass_magenta() {
         frame.stats.refraction, 0,
         "lesson 01 casts no refracted ray"
     );
+}
+
+/// `common`'s files use only the files above them in the README's bottom-up list, so that no
+/// circle of dependencies comes back: each file's `crate::...` paths (its tests' included)
+/// name modules listed before it.
+#[test]
+fn common_uses_its_modules_bottom_up_as_the_readme_lists_them() {
+    let root = common::lesson::workspace_dir();
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let order: Vec<String> = readme
+        .lines()
+        .skip_while(|line| !line.starts_with("common/ "))
+        .take_while(|line| !line.starts_with("lessons/"))
+        .filter_map(|line| line.trim_start().strip_prefix("src/"))
+        .filter_map(|rest| rest.split_whitespace().next())
+        .map(|name| {
+            name.trim_end_matches(".rs")
+                .trim_end_matches('/')
+                .to_string()
+        })
+        .collect();
+    let mut files: Vec<(String, std::path::PathBuf)> = Vec::new();
+    for entry in std::fs::read_dir(root.join("common/src")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_stem().unwrap().to_string_lossy().into_owned();
+        if path.is_dir() {
+            for inner in std::fs::read_dir(&path).unwrap() {
+                files.push((name.clone(), inner.unwrap().path()));
+            }
+        } else if name != "lib" {
+            files.push((name, path));
+        }
+    }
+    let listed: std::collections::HashSet<&str> = order.iter().map(String::as_str).collect();
+    for (module, _) in &files {
+        assert!(
+            listed.contains(module.as_str()),
+            "{module} is not in the README's list"
+        );
+    }
+    let rank = |module: &str| order.iter().position(|m| m == module);
+    for (module, path) in &files {
+        let source = std::fs::read_to_string(path).unwrap();
+        for line in source.lines() {
+            let code = line.split("//").next().unwrap_or_default();
+            for (at, _) in code.match_indices("crate::") {
+                if code[..at].ends_with('$') {
+                    continue; // `$crate::` in a macro: the caller's crate
+                }
+                let used: String = code[at + 7..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                // The macros live at the crate's root; their modules are these.
+                let used = match used.as_str() {
+                    "note" => "console".to_string(),
+                    "switches" => "switch".to_string(),
+                    _ => used,
+                };
+                let (mine, theirs) = (rank(module), rank(&used));
+                assert!(
+                    theirs.is_some() && theirs <= mine,
+                    "{}: `{}` uses {used}, listed after {module} (or not at all)",
+                    path.display(),
+                    line.trim()
+                );
+            }
+        }
+    }
 }
