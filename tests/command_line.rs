@@ -233,9 +233,10 @@ fn flag_values_out_of_range_are_usage_errors_with_exit_code_2() {
     }
     // Negative numbers reach the range check, which says what is expected.
     for (args, expected) in [
-        (vec!["--epsilon", "-1"], "expected a finite number >= 0"),
-        (vec!["--scale", "-1"], "expected a number in [1e-6, 1e6]"),
-        (vec!["--scale", "0"], "expected a number in [1e-6, 1e6]"),
+        (vec!["--epsilon", "-1"], "expected a number from 0 to 1e18, found \"-1\""),
+        (vec!["--epsilon", "inf"], "expected a number from 0 to 1e18"),
+        (vec!["--scale", "-1"], "expected a number from 1e-6 to 1e6"),
+        (vec!["--scale", "0"], "expected a number from 1e-6 to 1e6"),
         (vec!["--offset", "big"], "fixed, scaled, ulps"),
     ] {
         let mut argv = vec!["lesson02_epsilon"];

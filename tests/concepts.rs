@@ -12,7 +12,8 @@ use common::scene::Scene;
 use common::snapshot::compare;
 use common::switch::Toggle;
 use lesson01_mirror::Switches as Mirror;
-use lesson02_epsilon::{Offset, REFERENCE_RATIO, Switches as Epsilon, sweep, telephoto};
+use lesson02_epsilon::lab::sweep::{REFERENCE_RATIO, TELEPHOTO_SCENE, sweep, telephoto};
+use lesson02_epsilon::{Offset, Switches as Epsilon};
 
 const SMALL: RenderSettings = RenderSettings {
     width: 160,
@@ -327,7 +328,7 @@ fn ray_counts_follow_the_picture() {
 }
 
 fn telephoto_scene() -> Scene {
-    let path = common::lesson::scenes_dir().join(lesson02_epsilon::TELEPHOTO_SCENE);
+    let path = common::lesson::scenes_dir().join(TELEPHOTO_SCENE);
     common::cli::load_scene(&path).unwrap()
 }
 

@@ -15,7 +15,8 @@ use common::scene::Scene;
 use common::snapshot::{DEFAULT_TOLERANCE, check};
 use common::stats::RayStats;
 use lesson04_tir::Switches as Tir;
-use lesson05_fresnel::{FresnelModel, GlassShadows, Switches as Fresnel, table, write_table};
+use lesson05_fresnel::lab::table::{table, write_table};
+use lesson05_fresnel::{FresnelModel, GlassShadows, Switches as Fresnel};
 
 const SMALL: RenderSettings = RenderSettings {
     width: 160,
@@ -337,9 +338,8 @@ fn the_table_steps_as_asked_and_refuses_bad_values_with_exit_code_2() {
     // fine (1e-300 degrees was a panic, 1e-9 an abort allocating 2 TB).
     assert_eq!(
         table(1.5, false, 0.001).count(),
-        lesson05_fresnel::MAX_TABLE_ROWS
+        lesson05_fresnel::lab::table::MAX_TABLE_ROWS
     );
-    assert_eq!(lesson05_fresnel::parse_step("0.001"), Ok(0.001));
     for bad in [
         &["--table", "--step", "0"][..],
         &["--table", "--step", "1e-300"],
@@ -477,7 +477,7 @@ fn snapshot_thin_walled() {
 /// wall overstating R' by about 0.02.
 #[test]
 fn the_measured_formulas_have_their_known_largest_errors() {
-    let costs = lesson05_fresnel::measure_costs();
+    let costs = lesson05_fresnel::lab::charts::measure_costs();
     let error = |method: &str| {
         let cost = costs.iter().find(|c| c.method == method).unwrap();
         // A few nanoseconds: more than a tenth of one, less than a microsecond.
@@ -533,7 +533,7 @@ fn the_fresnel_and_shadow_keys_are_distinct_and_cycle() {
 #[test]
 fn the_sky_is_sampled_at_texel_centres_of_the_map_s_mapping() {
     use common::environment::EnvironmentMap;
-    let (w, h) = (lesson05_fresnel::SKY_WIDTH, lesson05_fresnel::SKY_HEIGHT);
+    let (w, h) = (skygen::SKY_WIDTH, skygen::SKY_HEIGHT);
     for (i, j) in [
         (0, 0),
         (w - 1, 0),
@@ -541,7 +541,7 @@ fn the_sky_is_sampled_at_texel_centres_of_the_map_s_mapping() {
         (w / 2, h - 1),
         (123, 45),
     ] {
-        let dir = lesson05_fresnel::texel_direction(i, j, w, h);
+        let dir = skygen::texel_direction(i, j, w, h);
         assert!((dir.length() - 1.0).abs() < 1e-6);
         let (u, v) = EnvironmentMap::uv(dir);
         let (du, dv) = (
@@ -554,9 +554,9 @@ fn the_sky_is_sampled_at_texel_centres_of_the_map_s_mapping() {
         );
     }
     // A quarter across the image looks along +X, the middle along +Z.
-    let quarter = lesson05_fresnel::texel_direction(w / 4, h / 2, w, h);
+    let quarter = skygen::texel_direction(w / 4, h / 2, w, h);
     assert!(quarter.x > 0.99, "{quarter}");
-    let middle = lesson05_fresnel::texel_direction(w / 2, h / 2, w, h);
+    let middle = skygen::texel_direction(w / 2, h / 2, w, h);
     assert!(middle.z > 0.99, "{middle}");
 }
 
@@ -567,12 +567,12 @@ fn the_committed_sky_is_what_make_envmap_writes() {
     use common::environment::EnvironmentMap;
     let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
     let map = EnvironmentMap::load(&path).unwrap();
-    let (w, h) = (lesson05_fresnel::SKY_WIDTH, lesson05_fresnel::SKY_HEIGHT);
+    let (w, h) = (skygen::SKY_WIDTH, skygen::SKY_HEIGHT);
     let mut brightest = 0.0f32;
     for j in (0..h).step_by(7) {
         for i in (0..w).step_by(5) {
-            let dir = lesson05_fresnel::texel_direction(i, j, w, h);
-            let (stored, made) = (map.radiance(dir), lesson05_fresnel::sky_radiance(dir));
+            let dir = skygen::texel_direction(i, j, w, h);
+            let (stored, made) = (map.radiance(dir), skygen::sky_radiance(dir));
             let off = (stored - made).abs().max_element();
             assert!(
                 off <= made.max_element() / 64.0 + 1e-6,
@@ -656,7 +656,7 @@ fn total_internal_reflection_is_counted() {
 #[test]
 fn the_curve_charts_hold_the_formulas_and_their_angles() {
     use common::optics::fresnel;
-    let (curves, errors) = lesson05_fresnel::charts();
+    let (curves, errors) = lesson05_fresnel::lab::charts::charts();
     assert_eq!(curves.len(), 1);
     let (entering, leaving) = (&curves[0][0], &curves[0][1]);
     let line = |chart: &common::chart::Chart, name: &str| {
@@ -734,7 +734,12 @@ fn the_render_costs_compare_each_model_with_exact() {
         spp: 1,
     };
     let renderer = Renderer::new(None).unwrap();
-    let costs = lesson05_fresnel::render_costs(&Fresnel::default(), &scene, settings, &renderer);
+    let costs = lesson05_fresnel::lab::charts::render_costs(
+        &Fresnel::default(),
+        &scene,
+        settings,
+        &renderer,
+    );
     let models: Vec<FresnelModel> = costs.iter().map(|c| c.model).collect();
     use FresnelModel::{Exact, Schlick, SchlickNaive};
     assert_eq!(models, [Exact, Schlick, SchlickNaive]);
@@ -765,7 +770,7 @@ fn the_render_costs_compare_each_model_with_exact() {
         (costs[1].mean_error - mean).abs() < 1e-6 * mean,
         "{costs:?} vs {mean}"
     );
-    let speed = lesson05_fresnel::speed_charts(&[], &costs);
+    let speed = lesson05_fresnel::lab::charts::speed_charts(&[], &costs);
     use common::chart::Axis::LogOrZero;
     assert_eq!(speed[0][0].y_axis, LogOrZero { zero_at: -7 });
     assert_eq!(speed[0][1].y_axis, LogOrZero { zero_at: -6 });
@@ -779,9 +784,13 @@ fn the_render_costs_compare_each_model_with_exact() {
 /// turn, the same every run.
 #[test]
 fn the_timing_inputs_cover_every_angle_both_ways() {
-    let inputs = lesson05_fresnel::timing_inputs();
+    let inputs = lesson05_fresnel::lab::charts::timing_inputs();
     assert_eq!(inputs.len(), 1 << 16);
-    assert_eq!(inputs, lesson05_fresnel::timing_inputs(), "fixed");
+    assert_eq!(
+        inputs,
+        lesson05_fresnel::lab::charts::timing_inputs(),
+        "fixed"
+    );
     let glass = common::optics::refractive_index("glass").unwrap();
     for (i, &(c, n1, n2)) in inputs.iter().enumerate() {
         assert!((0.0..=1.0).contains(&c), "{c}");
@@ -815,14 +824,14 @@ fn make_envmap_writes_each_format_and_refuses_others() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let sun = Vec3::new(-0.35, 0.42, -0.84).normalize();
-    let zenith = lesson05_fresnel::sky_radiance(Vec3::Y);
+    let zenith = skygen::sky_radiance(Vec3::Y);
     for (name, format) in [
         ("sky.exr", image::ImageFormat::OpenExr),
         ("sky.HDR", image::ImageFormat::Hdr),
         ("sky.png", image::ImageFormat::Png),
     ] {
         let path = dir.join(name);
-        lesson05_fresnel::make_envmap(&path).unwrap();
+        skygen::make_envmap(&path).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(image::guess_format(&bytes).unwrap(), format, "{name}");
         let map = EnvironmentMap::load(&path).unwrap();
@@ -838,7 +847,7 @@ fn make_envmap_writes_each_format_and_refuses_others() {
             assert!(sun_x > 30.0, "{name}: linear, {sun_x}");
         }
     }
-    let err = lesson05_fresnel::make_envmap(&dir.join("sky.jpg")).unwrap_err();
+    let err = skygen::make_envmap(&dir.join("sky.jpg")).unwrap_err();
     assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
     assert!(!dir.join("sky.jpg").exists());
     let _ = std::fs::remove_dir_all(&dir);

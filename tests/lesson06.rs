@@ -796,7 +796,7 @@ fn every_switch_carried_over_renders_as_in_lesson_05() {
 
 #[test]
 fn the_chart_measures_the_furnace_as_the_closed_form_says() {
-    use lesson06_ray_depth::measure_depths;
+    use lesson06_ray_depth::lab::charts::measure_depths;
     let ball = Ball::Solid(1.5);
     let scene = Scene::from_toml(&furnace_scene(&ball.toml()), "furnace chart").unwrap();
     let settings = RenderSettings {
@@ -926,8 +926,7 @@ fn bad_depth_flags_are_refused_with_exit_code_2() {
 fn the_window_starts_in_magenta_unless_told_otherwise() {
     let windowed = |args: &[&str]| {
         let parsed = cli(args);
-        let mut lesson = parsed.lesson.clone();
-        lesson.for_window(&|id| parsed.given.iter().any(|flag| flag == id));
+        let lesson = common::cli::window_switches(&parsed.lesson, &parsed.given);
         (parsed.lesson.on_depth_exhausted, lesson.on_depth_exhausted)
     };
     use OnDepthExhausted::{Background, Black, Magenta};
@@ -1050,7 +1049,7 @@ fn stats_report_the_rays_that_ran_out_of_depth_or_weight() {
 #[test]
 fn the_reference_s_own_error_is_measured_and_small() {
     use common::lesson::default_scene;
-    use lesson06_ray_depth::measure_depths;
+    use lesson06_ray_depth::lab::charts::measure_depths;
     let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
     let settings = RenderSettings {
         width: 96,

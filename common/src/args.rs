@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use crate::render::MAX_RAYS;
+use crate::switch::number_in;
 
 /// Flags shared by every lesson.
 #[derive(clap::Args, Clone, Debug)]
@@ -37,22 +38,13 @@ pub struct CommonArgs {
     #[arg(long)]
     pub stats: bool,
     /// Refuse a render estimated (from a sample of its pixels) to cast more rays than this
-    #[arg(long, value_name = "RAYS", default_value_t = MAX_RAYS, value_parser = parse_max_rays)]
+    #[arg(long, value_name = "RAYS", default_value_t = MAX_RAYS,
+          value_parser = number_in(1.0f64, 1.0e30))]
     pub max_rays: f64,
     /// Paint pixels where a ray hit its own surface (acne) in magenta (window and PNG; an EXR
     /// keeps the radiance)
     #[arg(long)]
     pub show_acne: bool,
-}
-
-/// `--max-rays`: a number of rays, at least 1 (`1e12` is a million million).
-pub fn parse_max_rays(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(rays) if (1.0..=f64::MAX).contains(&rays) => Ok(rays),
-        _ => Err(format!(
-            "expected a number of rays, at least 1 (such as 1e10), found {text:?}"
-        )),
-    }
 }
 
 #[cfg(test)]
@@ -61,10 +53,15 @@ mod tests {
 
     #[test]
     fn max_rays_is_a_finite_count_of_at_least_one() {
-        assert_eq!(parse_max_rays("1e10"), Ok(1e10));
-        assert_eq!(parse_max_rays(" 1 "), Ok(1.0));
+        let parse = number_in(1.0f64, 1.0e30);
+        assert_eq!(parse("1e10"), Ok(1e10));
+        assert_eq!(parse(" 1 "), Ok(1.0));
         for bad in ["0", "0.5", "-3", "inf", "NaN", "many", "1e999"] {
-            assert!(parse_max_rays(bad).is_err(), "{bad}");
+            assert!(parse(bad).is_err(), "{bad}");
         }
+        assert_eq!(
+            parse("0").unwrap_err(),
+            "expected a number from 1 to 1e30, found \"0\""
+        );
     }
 }

@@ -13,7 +13,7 @@ use serde::Serialize;
 use crate::args::CommonArgs;
 use crate::console::{print_lines, printable};
 use crate::image_io::{check_output_path, remove_temporary_files_on_signals, write_frame};
-use crate::lesson::{Lesson, RunContext, default_scene, display_path, render_lesson_within};
+use crate::lesson::{Lab, Lesson, RunContext, default_scene, display_path, render_lesson_within};
 use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::scene_file::SceneError;
@@ -30,6 +30,9 @@ pub struct Cli<L: Lesson> {
     pub common: CommonArgs,
     #[command(flatten)]
     pub lesson: L,
+    /// The flags of the lesson's instruments (`lab/`).
+    #[command(flatten)]
+    pub lab: L::Lab,
     /// The flags set on the command line, by id (a switch's field name): the window keeps
     /// these as set where a lesson would start it otherwise ([`Lesson::for_window`]).
     #[arg(skip)]
@@ -125,6 +128,7 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     let Cli {
         common,
         lesson,
+        lab,
         given,
     } = cli;
     let scene_path = common.scene.clone().unwrap_or_else(default_scene::<L>);
@@ -142,7 +146,7 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         spp: common.spp,
     };
     let context = RunContext::new(scene_path.clone(), settings, &renderer, &common);
-    if let Some(result) = lesson.run_instead(&context) {
+    if let Some(result) = lab.run(&lesson, &context) {
         return result;
     }
     let scene = context.scene()?;
@@ -154,10 +158,8 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     lesson.introduce(&lesson.prepare_scene(scene));
 
     if common.out.is_none() && !common.no_window {
-        let mut windowed = lesson.clone();
-        windowed.for_window(&|id| given.iter().any(|flag| flag == id));
         let shown = window::run(
-            windowed,
+            window_switches(&lesson, &given),
             scene,
             settings,
             &renderer,
@@ -180,6 +182,14 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         print_stats(&lesson, &frame, &scene_path, &renderer)?;
     }
     Ok(())
+}
+
+/// The switches a window starts with: `lesson` as [`Lesson::for_window`] changes it, where
+/// `given` (the ids of the flags set on the command line, [`Cli::given`]) keeps a switch as set.
+pub fn window_switches<L: Lesson>(lesson: &L, given: &[String]) -> L {
+    let mut windowed = lesson.clone();
+    windowed.for_window(&|field| given.iter().any(|flag| flag == L::field_id(field)));
+    windowed
 }
 
 /// Loads a scene, marking a failure as bad input.

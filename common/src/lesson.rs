@@ -39,16 +39,36 @@ pub trait Lesson:
 
     /// The switches a window starts with, changed from the command line's where a lesson
     /// teaches better that way (lesson 06 starts by showing in magenta where the depth limit
-    /// bites); by default, unchanged. `given(id)` tells whether the flag of the switch named
-    /// `id` (its field name) was set on the command line: such a switch stays as set.
-    fn for_window(&mut self, _given: &dyn Fn(&str) -> bool) {}
+    /// bites); by default, unchanged. `given(field)` tells whether that switch's flag was set
+    /// on the command line (`given(Field::on_depth_exhausted)`): such a switch stays as set.
+    fn for_window(&mut self, _given: &dyn Fn(Self::Field) -> bool) {}
 
     /// The radiance arriving along `ray`: the lesson's whole concept.
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3;
 
-    /// A lesson may do something other than render once (lesson 02's `--sweep`); returning
-    /// `Some` replaces the usual render.
-    fn run_instead(&self, _context: &RunContext<'_>) -> Option<Result<()>> {
+    /// The lesson's instruments, in its `src/lab/`: their flags, parsed beside the switches,
+    /// and what they do instead of a render ([`NoLab`] for a lesson without any).
+    type Lab: Lab<Self>;
+}
+
+/// A lesson's instruments: measurements, tables and charts that run instead of a render
+/// (lesson 02's `--sweep`, lesson 05's `--table` and `--chart`, lesson 06's `--chart`). Their
+/// flags are a clap struct of their own, which the command line flattens beside the lesson's
+/// switches, so that the tracer a student reads never carries them.
+pub trait Lab<L>:
+    clap::Args + clap::FromArgMatches + Clone + std::fmt::Debug + Send + Sync + 'static
+{
+    /// Runs the instrument the flags ask for, with the lesson's switches as given; `None` when
+    /// none is asked for, and the lesson renders as usual.
+    fn run(&self, lesson: &L, context: &RunContext<'_>) -> Option<Result<()>>;
+}
+
+/// The instruments of a lesson that has none: no flags, never runs.
+#[derive(clap::Args, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NoLab {}
+
+impl<L> Lab<L> for NoLab {
+    fn run(&self, _lesson: &L, _context: &RunContext<'_>) -> Option<Result<()>> {
         None
     }
 }
@@ -85,7 +105,7 @@ fn first_sighting(kind: &'static str) -> bool {
     }
 }
 
-/// What a lesson's [`Lesson::run_instead`] gets to work with.
+/// What a lesson's instruments ([`Lab::run`]) get to work with.
 pub struct RunContext<'a> {
     /// The scene file, read only when [`RunContext::scene`] is first asked for (lesson 05's
     /// `--table` needs no scene, and does not read one or its environment map).

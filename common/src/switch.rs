@@ -2,6 +2,24 @@
 //! its key in the window with what a press does. `--help`, the key list, the window title, the
 //! description line and `Default` all come from that one declaration, through [`switches!`].
 //!
+//! A field written `=> key(K, PRESS)` gets the key `K`, and `PRESS` says what a press does.
+//! There are five kinds of press:
+//! - [`Flip`]: an on/off switch ([`Toggle`], or a plain `bool` flag) turns over;
+//! - [`Cycle`]: an enum moves to its next value, in the order `--help` lists them (Shift: back);
+//! - [`Decades`]: a number is multiplied by ten within a range, optionally round through 0
+//!   (Shift: divided);
+//! - [`Indices`]: an optional index of refraction steps through the named media and back to
+//!   the scene's own (Shift: back);
+//! - [`Steps`]: a count goes up by one, and an optional one round through "no limit" (Shift:
+//!   down).
+//!
+//! A field without `=> key(...)` is a command-line flag only. A numeric flag checks its range
+//! with [`number_in`], so that every such flag says the same words when it is out of range.
+//!
+//! To add a switch, add one field: its doc comment is its `--help` line, its `#[arg]` its flag
+//! and default, and its `=> key(...)` its key. Say a lesson wants the mirror's reflections
+//! dimmed from the command line and by the key `M`:
+//!
 //! ```ignore
 //! common::switches! {
 //!     /// The switches of lesson 01.
@@ -10,14 +28,16 @@
 //!         /// Trace reflected rays
 //!         #[arg(long, value_enum, default_value_t = Toggle::On)]
 //!         pub reflections: Toggle => key(R, Flip),
+//!         /// Scale every mirror's reflection by this (the new switch)
+//!         #[arg(long, default_value_t = 1.0, value_parser = number_in(1.0e-3, 1.0))]
+//!         pub dim: f32 => key(M, Decades { min: 1.0e-3, max: 1.0, zero: false }),
 //!     }
 //! }
 //! ```
 //!
-//! A field written `=> key(K, PRESS)` gets the key `K`, and `PRESS` says what a press does:
-//! [`Flip`] an on/off switch, [`Cycle`] through the values of an enum (Shift: backwards), or
-//! [`Decades`] to multiply a number by ten (Shift: divide). A field without `=> key(...)` is a
-//! command-line flag only.
+//! and read `self.dim` in the tracer. The macro also declares the enum `Field`, one value per
+//! field (`Field::dim`), by which [`crate::lesson::Lesson::for_window`] names a switch so that
+//! the compiler checks the name.
 
 use std::borrow::Cow;
 
@@ -44,6 +64,13 @@ pub trait SwitchSet {
     /// The keyed switches' current values, for the window title and the log:
     /// "epsilon 1e-3, offset fixed".
     fn describe(&self) -> String;
+
+    /// The switches by name, as the compiler checks them: the enum `Field` that
+    /// [`switches!`] declares beside the struct, one value per field (`Field::min_weight`).
+    type Field: Copy + std::fmt::Debug + 'static;
+
+    /// The name of `field`'s flag as the command line parser knows it: the field's name.
+    fn field_id(field: Self::Field) -> &'static str;
 }
 
 /// What pressing a switch's key does to a value of type `T`.
@@ -302,7 +329,7 @@ impl Press<Option<u32>> for Steps {
 }
 
 /// The name of an enum value as the command line writes it.
-fn value_name<T: clap::ValueEnum>(value: &T) -> String {
+pub fn value_name<T: clap::ValueEnum>(value: &T) -> String {
     value
         .to_possible_value()
         .map(|v| v.get_name().to_string())
@@ -311,6 +338,44 @@ fn value_name<T: clap::ValueEnum>(value: &T) -> String {
 
 fn same_value<T: clap::ValueEnum>(a: &T, b: &T) -> bool {
     value_name(a) == value_name(b)
+}
+
+/// The value parser of a numeric switch: a number from `min` to `max`, both included
+/// (`value_parser = number_in(0.0, 1.0)`). NaN, infinities and anything outside are refused
+/// with one message for every such switch: "expected a number from 0 to 1, found \"2\"".
+pub fn number_in<T>(min: T, max: T) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync
+where
+    T: std::str::FromStr
+        + PartialOrd
+        + Into<f64>
+        + std::fmt::Display
+        + std::fmt::LowerExp
+        + Copy
+        + Send
+        + Sync
+        + 'static,
+{
+    move |text: &str| match text.trim().parse::<T>() {
+        Ok(value) if min <= value && value <= max => Ok(value),
+        _ => Err(format!(
+            "expected a number from {} to {}, found {text:?}",
+            show_number(min),
+            show_number(max)
+        )),
+    }
+}
+
+/// A number as a person writes it: `0.001`, `90`, `1e-6`, `1e18` (as its own type prints it,
+/// so an `f32` shows its shortest form, not the `f64` it widens to).
+pub fn show_number<T: Into<f64> + std::fmt::Display + std::fmt::LowerExp + Copy>(
+    value: T,
+) -> String {
+    let magnitude = value.into().abs();
+    if magnitude != 0.0 && !(1.0e-4..1.0e4).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
 }
 
 /// A field's name as its flag is written: `show_acne` is `show-acne`.
@@ -352,6 +417,14 @@ macro_rules! switches {
             $( $(#[$field_attr])* $field_vis $field: $ty, )*
         }
 
+        /// The switches of [`$name`] by name, one value per field, as the compiler checks
+        /// them (named like the fields, so that a search for one finds the other).
+        #[allow(non_camel_case_types)]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        $struct_vis enum Field {
+            $( $field, )*
+        }
+
         impl ::core::default::Default for $name {
             fn default() -> Self {
                 $crate::switch::defaults()
@@ -385,6 +458,14 @@ macro_rules! switches {
                 false
             }
 
+            type Field = Field;
+
+            fn field_id(field: Field) -> &'static str {
+                match field {
+                    $( Field::$field => stringify!($field), )*
+                }
+            }
+
             fn describe(&self) -> ::std::string::String {
                 let mut parts: ::std::vec::Vec<::std::string::String> = ::std::vec::Vec::new();
                 $( $(
@@ -403,6 +484,29 @@ macro_rules! switches {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_are_checked_against_their_range_in_one_kind_of_words() {
+        let weight = number_in(0.0f32, 1.0);
+        assert_eq!(weight("0"), Ok(0.0));
+        assert_eq!(weight(" 1 "), Ok(1.0));
+        assert_eq!(weight("0.25"), Ok(0.25));
+        for bad in ["-0.1", "1.01", "nan", "inf", "x", ""] {
+            assert_eq!(
+                weight(bad),
+                Err(format!("expected a number from 0 to 1, found {bad:?}")),
+                "{bad}"
+            );
+        }
+        let scale = number_in(1.0e-6f32, 1.0e6);
+        assert!(scale("1e-6").is_ok() && scale("1e6").is_ok() && scale("2e6").is_err());
+        assert_eq!(show_number(1.0e-6f32), "1e-6");
+        assert_eq!(show_number(1.0e18f32), "1e18");
+        assert_eq!(show_number(9999.0f64), "9999");
+        assert_eq!(show_number(1.0e4f64), "1e4");
+        assert_eq!(show_number(0.001f64), "0.001");
+        assert_eq!(show_number(0.0f32), "0");
+    }
 
     #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
     enum Shape {

@@ -9,6 +9,8 @@
 //! new ray hits the surface it starts on. The speckles this makes ("acne") are the subject of
 //! lesson 02.
 
+pub mod lab;
+
 use common::Vec3;
 use common::geometry::Hit;
 use common::lesson::{Lesson, not_taught_yet};
@@ -38,6 +40,7 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson01_mirror";
     const TITLE: &'static str = "Lesson 01: perfect specular reflection, r = d - 2(d.n)n";
     const SCENE_FILE: &'static str = "lesson01_mirror.toml";
+    type Lab = lab::Lab;
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {

@@ -19,25 +19,19 @@
 //! default) is the numerically stable form (see `common::geometry::SphereIntersection`).
 //! `--sweep` measures both failures.
 
-mod sweep;
-mod switches;
+pub mod lab;
 
 use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::{Hit, SphereIntersection};
-use common::lesson::{Lesson, RunContext, not_taught_yet};
+use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Diffuse, Material};
 use common::optics::reflect;
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
 use common::stats::RayStats;
-use common::switch::{Cycle, Decades, Flip, Toggle};
-
-pub use sweep::{
-    REFERENCE_RATIO, SweepRow, TELEPHOTO_SCENE, TelephotoRow, run_sweep, sweep, telephoto,
-    telephoto_sweep,
-};
+use common::switch::{Cycle, Decades, Flip, Toggle, number_in};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
@@ -66,23 +60,17 @@ common::switches! {
         pub reflections: Toggle => key(R, Flip),
         /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene
         /// units; 0 brings the acne back
-        #[arg(long, default_value_t = 1.0e-3, allow_negative_numbers = true,
-              value_parser = switches::non_negative)]
+        #[arg(long, default_value_t = 1.0e-3, value_parser = number_in(0.0f32, 1.0e18))]
         pub epsilon: f32 => key(E, Decades { min: 1.0e-6, max: 0.1, zero: true }),
         /// How to move a new ray's origin off the surface
         #[arg(long, value_enum, default_value_t = Offset::Fixed)]
         pub offset: Offset => key(O, Cycle),
         /// Multiply the whole scene (camera and lights included) by this factor
-        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true,
-              value_parser = switches::scale_factor)]
+        #[arg(long, default_value_t = 1.0, value_parser = number_in(1.0e-6f32, 1.0e6))]
         pub scale: f32 => key(S, Decades { min: 1.0e-6, max: 1.0e6, zero: false }),
         /// How rays meet spheres: `textbook` loses small spheres far from the ray's origin
         #[arg(long, value_enum, default_value_t = SphereIntersection::Stable)]
         pub intersection: SphereIntersection => key(I, Cycle),
-        /// Instead of one render, sweep epsilon, offset and scale (so those flags do not
-        /// apply): print a table and chart it to --out or out/lesson02_epsilon_sweep.png
-        #[arg(long)]
-        pub sweep: bool,
     }
 }
 
@@ -91,6 +79,7 @@ impl Lesson for Switches {
     const TITLE: &'static str =
         "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
     const SCENE_FILE: &'static str = "lesson02_epsilon.toml";
+    type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         if self.scale == 1.0 && scene.sphere_intersection == self.intersection {
@@ -121,10 +110,6 @@ impl Lesson for Switches {
             }
             untaught => not_taught_yet::<Self>(untaught),
         }
-    }
-
-    fn run_instead(&self, context: &RunContext<'_>) -> Option<anyhow::Result<()>> {
-        self.sweep.then(|| run_sweep(context))
     }
 }
 

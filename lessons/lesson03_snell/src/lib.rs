@@ -14,6 +14,8 @@
 //! that cannot refract (beyond the critical angle) ends in black: lesson 04 fixes that.
 //! Shadow rays are stopped by glass, as by anything else (lesson 05 revisits it).
 
+pub mod lab;
+
 use std::borrow::Cow;
 
 use common::Vec3;
@@ -69,6 +71,7 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson03_snell";
     const TITLE: &'static str = "Lesson 03: refraction by Snell's law, n1 sin t1 = n2 sin t2";
     const SCENE_FILE: &'static str = "lesson03_snell.toml";
+    type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         scene.with_dielectrics(self.ior, self.thin_walled)

@@ -10,6 +10,8 @@
 //! The reflected ray stays in the medium it was in, so its origin is offset to the incident
 //! side, like any reflection. Shadow rays are still stopped by glass (lesson 05 revisits it).
 
+pub mod lab;
+
 use std::borrow::Cow;
 
 use common::Vec3;
@@ -70,6 +72,7 @@ impl Lesson for Switches {
     const TITLE: &'static str =
         "Lesson 04: total internal reflection, when (n1/n2) sin ti > 1 no refracted ray exists";
     const SCENE_FILE: &'static str = "lesson04_tir.toml";
+    type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         scene.with_dielectrics(self.ior, self.thin_walled)

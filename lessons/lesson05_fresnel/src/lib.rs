@@ -13,17 +13,15 @@
 //! approximation, done right: the cosine on the less dense side), or `schlick-naive` (the
 //! incident cosine always, which is too dark just inside the critical angle, leaving glass).
 //! `--glass-shadows transmit` lets shadow rays through glass, weighted by `T` at each crossing.
-//! `--table` and `--chart` print and draw the formulas instead of rendering.
+//! `--table` and `--chart` (in `lab/`) print and draw the formulas instead of rendering.
 
-mod charts;
-mod envmap;
-mod table;
+pub mod lab;
 
 use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::Hit;
-use common::lesson::{Lesson, RunContext, not_taught_yet};
+use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::optics::{
     fresnel, parse_ior, reflect, refract, schlick, schlick_naive, thin_wall_fresnel,
@@ -37,12 +35,6 @@ use common::switch::{Cycle, Flip, Indices, Toggle};
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
 pub const MAX_DEPTH: u32 = 8;
-
-pub use charts::{
-    Cost, RenderCost, charts, measure_costs, render_costs, run_charts, speed_charts, timing_inputs,
-};
-pub use envmap::{SKY_HEIGHT, SKY_WIDTH, make_envmap, sky_radiance, texel_direction};
-pub use table::{MAX_TABLE_ROWS, TableRow, parse_step, run_table, table, write_table};
 
 /// Which formula gives the reflectance `R` of a glass surface.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,31 +104,15 @@ common::switches! {
         /// What a shadow ray does at glass: stop, or go on straight weighted by T
         #[arg(long, value_enum, default_value_t = GlassShadows::Opaque)]
         pub glass_shadows: GlassShadows => key(G, Cycle),
-        /// Instead of rendering, print R against the angle as CSV for a medium of index
-        /// --ior (default: glass, 1.52) entered from vacuum
-        #[arg(long)]
-        pub table: bool,
-        /// With --table: leaving the medium into vacuum instead of entering it
-        #[arg(long, requires = "table")]
-        pub from_inside: bool,
-        /// With --table: degrees between rows, from 0.001 to 90
-        #[arg(long, default_value_t = 1.0, requires = "table", value_parser = parse_step)]
-        pub step: f64,
-        /// Instead of rendering, draw the Fresnel charts (curves, errors, cost against
-        /// accuracy): three PNGs named after --out FILE.png, beside it, or in out/
-        #[arg(long, conflicts_with = "table")]
-        pub chart: bool,
     }
 }
-
-/// The index `--table` uses when `--ior` is not given: crown glass.
-pub const TABLE_IOR: f32 = 1.52;
 
 impl Lesson for Switches {
     const NAME: &'static str = "lesson05_fresnel";
     const TITLE: &'static str =
         "Lesson 05: Fresnel, glass reflects R and transmits T = 1 - R, R growing to 1 at grazing";
     const SCENE_FILE: &'static str = "lesson05_fresnel.toml";
+    type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         scene.with_dielectrics(self.ior, self.thin_walled)
@@ -176,13 +152,6 @@ impl Lesson for Switches {
             }
             untaught => not_taught_yet::<Self>(untaught),
         }
-    }
-
-    fn run_instead(&self, context: &RunContext<'_>) -> Option<anyhow::Result<()>> {
-        if self.table {
-            return Some(run_table(self));
-        }
-        self.chart.then(|| run_charts(self, context))
     }
 }
 

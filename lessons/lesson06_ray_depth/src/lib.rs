@@ -21,13 +21,13 @@
 //! a mirror's reflectance, a tint) falls below W: light that could only ever add less than W
 //! of what the branch finds is not fetched. `--chart` measures error and time against depth.
 
-mod charts;
+pub mod lab;
 
 use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::Hit;
-use common::lesson::{Lesson, RunContext, not_taught_yet};
+use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::optics::{
     fresnel, parse_ior, reflect, refract, schlick, schlick_naive, thin_wall_fresnel,
@@ -36,9 +36,7 @@ use common::optics::{
 use common::ray::{Ray, RayKind, offset_scaled};
 use common::scene::Scene;
 use common::stats::{DEPTHS, RayStats};
-use common::switch::{Cycle, Decades, Flip, Indices, Steps, Toggle};
-
-pub use charts::{DepthChart, DepthPoint, chart_rows, measure_depths, relative_error, run_charts};
+use common::switch::{Cycle, Decades, Flip, Indices, Steps, Toggle, number_in};
 
 /// The deepest any depth switch goes: the deepest depth `--stats` tells apart.
 pub const DEEPEST: u32 = DEPTHS as u32 - 1;
@@ -193,23 +191,8 @@ common::switches! {
         pub on_depth_exhausted: OnDepthExhausted => key(X, Cycle),
         /// End a branch whose weight (the product of R, T, reflectances and tints along it)
         /// falls below this; 0 ends none
-        #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_min_weight)]
+        #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = number_in(0.0f32, 1.0))]
         pub min_weight: f32 => key(W, Decades { min: 1.0e-4, max: 0.1, zero: true }),
-        /// Instead of rendering, measure image error, time and rays per pixel against depth
-        /// 0 to 16 (and for some --min-weight values), print them as CSV and draw them: a PNG
-        /// named after --out FILE.png, beside it, or in out/
-        #[arg(long)]
-        pub chart: bool,
-    }
-}
-
-/// `--min-weight`: a number in [0, 1].
-pub fn parse_min_weight(text: &str) -> Result<f32, String> {
-    match text.trim().parse::<f32>() {
-        Ok(w) if (0.0..=1.0).contains(&w) => Ok(w),
-        _ => Err(format!(
-            "expected a number from 0 (end no branch) to 1, got '{text}'"
-        )),
     }
 }
 
@@ -218,6 +201,7 @@ impl Lesson for Switches {
     const TITLE: &'static str =
         "Lesson 06: ray depth, a bounded number of bounces, reflective and refractive";
     const SCENE_FILE: &'static str = "lesson06_ray_depth.toml";
+    type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
         scene.with_dielectrics(self.ior, self.thin_walled)
@@ -233,18 +217,14 @@ impl Lesson for Switches {
 
     /// The window starts by showing, in magenta, where the depth limit bites, unless
     /// `--on-depth-exhausted` says otherwise.
-    fn for_window(&mut self, given: &dyn Fn(&str) -> bool) {
-        if !given("on_depth_exhausted") {
+    fn for_window(&mut self, given: &dyn Fn(Field) -> bool) {
+        if !given(Field::on_depth_exhausted) {
             self.on_depth_exhausted = OnDepthExhausted::Magenta;
         }
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         self.radiance(scene, ray, Branch::CAMERA, stats)
-    }
-
-    fn run_instead(&self, context: &RunContext<'_>) -> Option<anyhow::Result<()>> {
-        self.chart.then(|| run_charts(self, context))
     }
 }
 

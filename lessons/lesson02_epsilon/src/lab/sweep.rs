@@ -29,6 +29,7 @@ use common::ray::{offset_fixed, offset_scaled, offset_ulps};
 use common::render::{RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::compare;
+use common::switch::value_name;
 
 use crate::{Offset, Switches};
 
@@ -108,7 +109,7 @@ fn method_name(lesson: &Switches) -> String {
     match lesson.offset {
         Offset::Fixed if lesson.epsilon == 0.0 => "fixed 0".to_string(),
         Offset::Fixed => format!("fixed {:e}", lesson.epsilon),
-        other => other.to_string(),
+        other => value_name(&other),
     }
 }
 
@@ -189,7 +190,11 @@ pub fn telephoto(scene: &Scene, ratio: f32) -> Scene {
 }
 
 fn telephoto_name(lesson: &Switches) -> String {
-    format!("{}, {}", method_name(lesson), lesson.intersection)
+    format!(
+        "{}, {}",
+        method_name(lesson),
+        value_name(&lesson.intersection)
+    )
 }
 
 /// Renders `scene` made [`telephoto`] at every ratio in `ratios`, for every method and both

@@ -1,7 +1,7 @@
-//! Writes the workbook's sky environment map (see `lesson05_fresnel::sky_radiance`):
+//! Writes the workbook's sky environment map (see `skygen::sky_radiance`):
 //!
 //! ```text
-//! cargo run --release -p lesson05_fresnel --example make_envmap -- scenes/envmaps/sky.hdr
+//! cargo run --release -p skygen -- scenes/envmaps/sky.hdr
 //! ```
 //!
 //! The extension picks the format: `.exr` or `.hdr` (linear), `.png` (sRGB, clipped at 1).
@@ -12,10 +12,10 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let mut args = std::env::args_os().skip(1);
     let (Some(path), None) = (args.next(), args.next()) else {
-        common::note!("usage: make_envmap PATH.exr|PATH.hdr|PATH.png");
+        common::note!("usage: skygen PATH.exr|PATH.hdr|PATH.png");
         return ExitCode::from(2);
     };
-    match lesson05_fresnel::make_envmap(&PathBuf::from(path)) {
+    match skygen::make_envmap(&PathBuf::from(path)) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             common::note!("error: {err:#}");

@@ -1,5 +1,7 @@
-//! The workbook's sky, an environment map made from a formula so that it can
-//! be remade exactly (`scenes/envmaps/sky.hdr` is its output at 512 × 256).
+//! The workbook's sky, an environment map made from a formula so that it can be remade exactly
+//! (`scenes/envmaps/sky.hdr` is its output at 512 × 256, written by
+//! `cargo run --release -p skygen -- scenes/envmaps/sky.hdr`). A scene asset, not a lesson:
+//! lessons 05 and 06 only read the map.
 //!
 //! Above the horizon a sky darkening from a pale horizon to a deep blue zenith, with a sun disc
 //! of radiance 40 (half-angle 2.5°, so it covers a few texels) and a soft glow about it; a band
@@ -138,6 +140,6 @@ pub fn make_envmap(path: &Path) -> Result<()> {
     }
     .context("cannot encode the environment map")?;
     write_atomically(path, bytes.get_ref())?;
-    common::note!("make_envmap: wrote {}", display_path(path));
+    common::note!("skygen: wrote {}", display_path(path));
     Ok(())
 }

@@ -11,7 +11,12 @@ use std::io::Write;
 use anyhow::{Context, Result};
 use common::optics::{fresnel, schlick};
 
-use crate::{Switches, TABLE_IOR};
+use crate::Switches;
+
+use super::Lab;
+
+/// The index `--table` uses when `--ior` is not given: crown glass.
+pub const TABLE_IOR: f32 = 1.52;
 
 /// One row of the table.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,17 +37,6 @@ pub const MAX_TABLE_ROWS: usize = 90_001;
 
 /// The finest `--step`: the one that prints [`MAX_TABLE_ROWS`] rows.
 pub const FINEST_STEP: f64 = 0.001;
-
-/// `--step`: a number of degrees from [`FINEST_STEP`] to 90.
-pub fn parse_step(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(step) if (FINEST_STEP..=90.0).contains(&step) => Ok(step),
-        _ => Err(format!(
-            "expected a number of degrees from {FINEST_STEP} to 90 (at most {MAX_TABLE_ROWS} rows), \
-             found {text:?}"
-        )),
-    }
-}
 
 /// The rows for light entering index `ior` from vacuum (or, `from_inside`, leaving it), every
 /// `step` degrees from 0 up to 90 (90 itself when the steps land on it), one at a time: a
@@ -88,9 +82,9 @@ pub fn write_table(
 /// `--table`: prints the table for the switches' `--ior` (glass when not given) on stdout.
 /// (Only the printing is here; the table and its text, `table` and `write_table`, are tested.) Neither the scene nor its
 /// environment map is read.
-pub fn run_table(switches: &Switches) -> Result<()> {
+pub fn run_table(switches: &Switches, lab: &Lab) -> Result<()> {
     let ior = switches.ior.unwrap_or(TABLE_IOR);
-    let rows = table(ior, switches.from_inside, switches.step);
+    let rows = table(ior, lab.from_inside, lab.step);
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
     write_table(rows, &mut stdout)
         .and_then(|()| stdout.flush())
