@@ -2,35 +2,14 @@
 
 use std::path::{Path, PathBuf};
 
-use common::cli::{Cli, StatsReport, command, exit_code, parse, run};
-use common::lesson::{Lesson, default_scene, render_lesson};
+use common::cli::{StatsReport, command, exit_code, parse, run};
+use common::lesson::{default_scene, render_lesson};
 use common::render::{RenderSettings, Renderer};
 use common::switch::SwitchSet;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
 
-/// A fresh, empty folder for one test's files.
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("workbook-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn cli<L: Lesson>(args: &[&str]) -> Cli<L> {
-    let mut argv = vec![L::NAME];
-    argv.extend_from_slice(args);
-    parse::<L, _, _>(argv).unwrap_or_else(|err| panic!("{args:?}: {err}"))
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
+use testkit::{cli, files_in, scratch};
 
 #[test]
 fn out_writes_a_png_of_the_requested_size_and_nothing_else() {
@@ -233,7 +212,10 @@ fn flag_values_out_of_range_are_usage_errors_with_exit_code_2() {
     }
     // Negative numbers reach the range check, which says what is expected.
     for (args, expected) in [
-        (vec!["--epsilon", "-1"], "expected a number from 0 to 1e18, found \"-1\""),
+        (
+            vec!["--epsilon", "-1"],
+            "expected a number from 0 to 1e18, found \"-1\"",
+        ),
         (vec!["--epsilon", "inf"], "expected a number from 0 to 1e18"),
         (vec!["--scale", "-1"], "expected a number from 1e-6 to 1e6"),
         (vec!["--scale", "0"], "expected a number from 1e-6 to 1e6"),

@@ -496,13 +496,7 @@ fn a_camera_that_rounding_to_f32_would_blind_is_refused() {
     rejects(&source, 4, &["rounded to f32, is parallel to up"]);
 }
 
-/// A fresh, empty folder for one test's files.
-fn scratch(test: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("workbook-scenes-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use testkit::scratch;
 
 #[test]
 fn only_regular_files_are_read_as_scenes() {

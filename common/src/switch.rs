@@ -419,7 +419,7 @@ macro_rules! switches {
 
         /// The switches of [`$name`] by name, one value per field, as the compiler checks
         /// them (named like the fields, so that a search for one finds the other).
-        #[allow(non_camel_case_types)]
+        #[allow(non_camel_case_types, dead_code)]
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         $struct_vis enum Field {
             $( $field, )*

@@ -139,7 +139,7 @@ const BALLS: [Ball; 2] = [
 ];
 
 fn sky_path() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/envmaps/sky.hdr")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/envmaps/sky.hdr")
 }
 
 /// The scene file, written from the same constants the reference traces.

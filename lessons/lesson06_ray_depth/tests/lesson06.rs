@@ -25,25 +25,17 @@
 //! pixel alone, and the lesson's f32 render, read back from an EXR written through the command
 //! line, must match it at every pixel.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use common::Vec3;
 use common::cli::{Cli, parse, run};
 use common::lesson::Lesson;
 use lesson06_ray_depth::Switches as Depth;
 
-/// A fresh, empty folder for one test's files.
-fn scratch(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("workbook-l06-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use testkit::scratch;
 
 fn cli(args: &[&str]) -> Cli<Depth> {
-    let mut argv = vec![Depth::NAME];
-    argv.extend_from_slice(args);
-    parse::<Depth, _, _>(argv).unwrap_or_else(|err| panic!("{args:?}: {err}"))
+    testkit::cli::<Depth>(args)
 }
 
 /// The furnace image size: every pixel is tested.
@@ -974,20 +966,7 @@ fn the_depth_keys_count_up_and_down() {
 }
 
 fn snapshot(name: &str, lesson: &Depth) {
-    use common::image_io::to_rgb8;
-    use common::lesson::default_scene;
-    use common::snapshot::{DEFAULT_TOLERANCE, check};
-    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
-    let settings = RenderSettings {
-        width: 160,
-        height: 90,
-        spp: 1,
-    };
-    let frame = render_lesson(lesson, &scene, settings, &Renderer::new(None).unwrap());
-    assert_eq!(frame.nan_pixels(), 0);
-    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
-        panic!("{message}");
-    }
+    testkit::snapshot(name, lesson, &testkit::lesson_scene::<Depth>());
 }
 
 #[test]

@@ -7,22 +7,16 @@
 
 use common::Vec3;
 use common::cli::parse;
-use common::image_io::to_rgb8;
-use common::lesson::{Lesson, default_scene, render_lesson};
+use common::lesson::{Lesson, render_lesson};
 use common::ray::Ray;
 use common::render::{RenderSettings, Renderer};
 use common::scene::Scene;
-use common::snapshot::{DEFAULT_TOLERANCE, check};
 use common::stats::RayStats;
 use lesson04_tir::Switches as Tir;
 use lesson05_fresnel::lab::table::{table, write_table};
 use lesson05_fresnel::{FresnelModel, GlassShadows, Switches as Fresnel};
 
-const SMALL: RenderSettings = RenderSettings {
-    width: 160,
-    height: 90,
-    spp: 1,
-};
+use testkit::{SMALL, lesson_scene, scene_from as scene};
 
 /// A glass ball (1.5) of radius 1 at the origin that transmits nothing, seen from 10 away in
 /// front of a constant white background.
@@ -65,12 +59,8 @@ const BLACK_WATER_SURFACE: &str = r#"
     tint = [0.0, 0.0, 0.0]
 "#;
 
-fn scene(source: &str) -> Scene {
-    Scene::from_toml(source, "lesson05 test").unwrap()
-}
-
 fn default_lesson_scene() -> Scene {
-    common::cli::load_scene(&default_scene::<Fresnel>()).unwrap()
+    lesson_scene::<Fresnel>()
 }
 
 fn with_model(fresnel: FresnelModel) -> Fresnel {
@@ -429,16 +419,7 @@ fn chart_paths_are_checked_first_and_written_all_or_none() {
 }
 
 fn snapshot(name: &str, lesson: &Fresnel) {
-    let frame = render_lesson(
-        lesson,
-        &default_lesson_scene(),
-        SMALL,
-        &Renderer::new(None).unwrap(),
-    );
-    assert_eq!(frame.nan_pixels(), 0);
-    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
-        panic!("{message}");
-    }
+    testkit::snapshot(name, lesson, &default_lesson_scene());
 }
 
 #[test]

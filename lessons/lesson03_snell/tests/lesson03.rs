@@ -1,27 +1,14 @@
 //! Lesson 03, refraction by Snell's law: what the lesson teaches, measured on its renders, and
 //! its snapshots.
 
-use common::lesson::{default_scene, render_lesson};
-use common::render::{RenderSettings, Renderer};
 use lesson03_snell::Switches as Snell;
-
-const SMALL: RenderSettings = RenderSettings {
-    width: 160,
-    height: 90,
-    spp: 1,
-};
+use testkit::{SMALL, lesson_scene, snapshot};
 
 /// A single glass ball in air never shows total internal reflection: the ray leaves it at the
 /// angle it entered at, which is below the critical angle.
 #[test]
 fn a_glass_ball_in_air_has_no_total_internal_reflection() {
-    let scene = common::cli::load_scene(&default_scene::<Snell>()).unwrap();
-    let frame = render_lesson(
-        &Snell::default(),
-        &scene,
-        SMALL,
-        &Renderer::new(None).unwrap(),
-    );
+    let frame = render(&Snell::default(), &default_scene_loaded());
     assert!(frame.stats.refraction > 1000, "{:?}", frame.stats);
     assert_eq!(frame.stats.total_internal_reflections, 0);
     assert_eq!(frame.stats.self_hits, 0);
@@ -30,7 +17,6 @@ fn a_glass_ball_in_air_has_no_total_internal_reflection() {
 
 use common::Vec3;
 use common::camera::Camera;
-use common::image_io::to_rgb8;
 use common::lesson::Lesson;
 use common::material::Material;
 use common::medium::Media;
@@ -38,16 +24,15 @@ use common::object::ObjectId;
 use common::ray::Ray;
 use common::render::Frame;
 use common::scene::Scene;
-use common::snapshot::{DEFAULT_TOLERANCE, check};
 use common::stats::RayStats;
 use lesson03_snell::RefractionOffset;
 
 fn default_scene_loaded() -> Scene {
-    common::cli::load_scene(&default_scene::<Snell>()).unwrap()
+    lesson_scene::<Snell>()
 }
 
 fn render(lesson: &Snell, scene: &Scene) -> Frame {
-    render_lesson(lesson, scene, SMALL, &Renderer::new(None).unwrap())
+    testkit::render(lesson, scene, SMALL)
 }
 
 /// The default scene lit by ambient light alone, at full strength (so a matte point shows its
@@ -385,13 +370,6 @@ fn a_camera_inside_a_dielectric_starts_in_that_medium() {
         );
         assert_eq!(black as u64, frame.stats.total_internal_reflections);
         assert!(black < frame.pixels.len() * 9 / 10, "the sky shows too");
-    }
-}
-
-fn snapshot(name: &str, lesson: &Snell, scene: &Scene) {
-    let frame = render(lesson, scene);
-    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
-        panic!("{message}");
     }
 }
 

@@ -9,18 +9,13 @@ use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::object::ObjectId;
 use common::ray::Ray;
-use common::render::{Frame, RenderSettings, Renderer};
+use common::render::{RenderSettings, Renderer};
 use common::scene::Scene;
-use common::snapshot::{DEFAULT_TOLERANCE, check};
 use common::stats::RayStats;
 use common::switch::Toggle;
 use lesson04_tir::Switches as Tir;
 
-const SMALL: RenderSettings = RenderSettings {
-    width: 160,
-    height: 90,
-    spp: 1,
-};
+use testkit::{SMALL, load, render, scene_from};
 
 /// Under the water surface, every ray beyond the critical angle is reflected back into the
 /// water (one reflected ray per event: the scene has no mirror), or, with `--tir off`, ends.
@@ -39,18 +34,6 @@ fn each_ray_beyond_the_critical_angle_reflects_or_with_tir_off_ends() {
     assert_eq!(off.stats.reflection, 0);
     assert!(off.stats.total_internal_reflections > 1000);
     assert_eq!(on.nan_pixels() + off.nan_pixels(), 0);
-}
-
-fn load(path: &Path) -> Scene {
-    common::cli::load_scene(path).unwrap()
-}
-
-fn scene_from(source: &str) -> Scene {
-    Scene::from_toml(source, "test scene").unwrap()
-}
-
-fn render(lesson: &Tir, scene: &Scene, settings: RenderSettings) -> Frame {
-    render_lesson(lesson, scene, settings, &Renderer::new(None).unwrap())
 }
 
 fn tir_off() -> Tir {
@@ -481,10 +464,7 @@ ior  = "water"
 }
 
 fn snapshot(name: &str, lesson: &Tir, scene: &Path) {
-    let frame = render(lesson, &load(scene), SMALL);
-    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
-        panic!("{message}");
-    }
+    testkit::snapshot(name, lesson, &load(scene));
 }
 
 #[test]

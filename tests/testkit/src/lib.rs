@@ -1,0 +1,107 @@
+//! What the workbook's tests share, once: a scratch folder per test, a lesson's command line
+//! from a list of flags, scenes from the workbook or from text, small renders, and the
+//! snapshot check. Every lesson's tests (`lessons/lessonNN_*/tests/`) and the cross-lesson
+//! tests at the top (`tests/`) use these instead of writing their own.
+
+use std::path::{Path, PathBuf};
+
+use common::cli::{Cli, parse};
+use common::image_io::to_rgb8;
+use common::lesson::{Lesson, default_scene, render_lesson, scenes_dir};
+use common::render::{Frame, RenderSettings, Renderer};
+use common::scene::Scene;
+use common::snapshot::{DEFAULT_TOLERANCE, check};
+
+/// The size most tests render at, and the snapshots: 160 × 90, one sample per pixel.
+pub const SMALL: RenderSettings = settings(160, 90);
+
+/// `width × height`, one sample per pixel.
+pub const fn settings(width: u32, height: u32) -> RenderSettings {
+    RenderSettings {
+        width,
+        height,
+        spp: 1,
+    }
+}
+
+/// A fresh, empty folder for one test's files, named after the test and this process, so that
+/// tests running at once never share one.
+pub fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("workbook-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
+/// Lesson `L`'s command line with `args` after its name.
+///
+/// # Panics
+/// When the flags do not parse: the test's own mistake.
+pub fn cli<L: Lesson>(args: &[&str]) -> Cli<L> {
+    let mut argv = vec![L::NAME];
+    argv.extend_from_slice(args);
+    parse::<L, _, _>(argv).unwrap_or_else(|err| panic!("{args:?}: {err}"))
+}
+
+/// The scene at `path`, loaded as a lesson loads it.
+///
+/// # Panics
+/// When it does not load.
+pub fn load(path: &Path) -> Scene {
+    common::cli::load_scene(path).unwrap_or_else(|err| panic!("{}: {err:#}", path.display()))
+}
+
+/// The scene file `name` of `scenes/`.
+pub fn workbook_scene(name: &str) -> Scene {
+    load(&scenes_dir().join(name))
+}
+
+/// Lesson `L`'s default scene.
+pub fn lesson_scene<L: Lesson>() -> Scene {
+    load(&default_scene::<L>())
+}
+
+/// A scene from TOML text.
+///
+/// # Panics
+/// When the text is not a valid scene.
+pub fn scene_from(source: &str) -> Scene {
+    Scene::from_toml(source, "test scene").unwrap_or_else(|err| panic!("{err}\n{source}"))
+}
+
+/// `lesson` rendered on `scene` at `settings`, on every core.
+pub fn render<L: Lesson>(lesson: &L, scene: &Scene, settings: RenderSettings) -> Frame {
+    let renderer = Renderer::new(None).expect("render threads");
+    render_lesson(lesson, scene, settings, &renderer)
+}
+
+/// `lesson` rendered on `scene` at [`SMALL`] and compared with the committed snapshot `name`
+/// (`tests/snapshots/NAME.png`) within [`DEFAULT_TOLERANCE`]. A frame with NaN pixels fails
+/// first.
+///
+/// # Panics
+/// When the picture differs: the message names the actual, expected and difference images
+/// written for a person to look at.
+pub fn snapshot<L: Lesson>(name: &str, lesson: &L, scene: &Scene) {
+    let frame = render(lesson, scene, SMALL);
+    assert_eq!(frame.nan_pixels(), 0, "{name}: NaN pixels");
+    if let Err(message) = check(name, &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+}
+
+/// The names of the files in `dir`, sorted.
+pub fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("a folder")
+        .map(|entry| {
+            entry
+                .expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    names.sort();
+    names
+}
