@@ -26,7 +26,7 @@ use common::switch::{Flip, Toggle};
 pub const MAX_DEPTH: u32 = 8;
 
 common::switches! {
-    /// The switches of lesson 01.
+    /// This lesson's switches: each a flag, and a key in the window where it has one.
     #[derive(clap::Args, Clone, Debug)]
     pub struct Switches {
         /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing

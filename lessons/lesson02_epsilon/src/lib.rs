@@ -51,7 +51,7 @@ pub enum Offset {
 }
 
 common::switches! {
-    /// The switches of lesson 02.
+    /// This lesson's switches: each a flag, and a key in the window where it has one.
     #[derive(clap::Args, Clone, Debug)]
     pub struct Switches {
         /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing

@@ -9,8 +9,9 @@
 //! ray passes straight through, transparency without bending.
 //!
 //! The refracted ray leaves on the far side of the surface, so its origin is offset along the
-//! *inverted* normal (`--refraction-offset inverted`); lesson 02's fixes are settled here (the
-//! scaled offset, the stable intersection). No reflection at glass yet (lesson 05), and a ray
+//! *inverted* normal (`--refraction-offset inverted`). Lesson 02's switches stay, as flags
+//! without keys, set to its fixes (the scaled offset, the stable intersection). No reflection
+//! at glass yet (lesson 05), and a ray
 //! that cannot refract (beyond the critical angle) ends in black: lesson 04 fixes that.
 //! Shadow rays are stopped by glass, as by anything else (lesson 05 revisits it).
 
@@ -19,18 +20,31 @@ pub mod lab;
 use std::borrow::Cow;
 
 use common::Vec3;
-use common::geometry::Hit;
+use common::geometry::{Hit, SphereIntersection};
 use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::optics::{parse_ior, reflect, refract};
-use common::ray::{Ray, RayKind, offset_scaled};
+use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
 use common::stats::RayStats;
-use common::switch::{Cycle, Flip, Indices, Toggle};
+use common::switch::{Cycle, Flip, Indices, Toggle, number_in};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
 /// about choosing this; here it only keeps two facing mirrors from recursing forever.
 pub const MAX_DEPTH: u32 = 8;
+
+/// How a new ray's origin is moved off the surface.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Offset {
+    /// By `--epsilon` scene units along the normal.
+    Fixed,
+    /// By a distance proportional to the size of the numbers the hit point was computed
+    /// from: holds at every scale.
+    Scaled,
+    /// Wächter and Binder's published offset, a number of units in the last place per
+    /// coordinate: fails where a coordinate is near zero but was computed from large numbers.
+    Ulps,
+}
 
 /// Where a refracted ray starts.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,13 +59,26 @@ pub enum RefractionOffset {
 }
 
 common::switches! {
-    /// The switches of lesson 03.
+    /// This lesson's switches: each a flag, and a key in the window where it has one.
     #[derive(clap::Args, Clone, Debug)]
     pub struct Switches {
         /// Trace reflected rays; `off` shows each mirror as flat tint x intensity, as if nothing
         /// were reflected in it
         #[arg(long, value_enum, default_value_t = Toggle::On)]
         pub reflections: Toggle => key(R, Flip),
+        /// How far a new ray's origin moves off the surface with `--offset fixed`, in scene
+        /// units; 0 brings the acne back
+        #[arg(long, default_value_t = 1.0e-3, value_parser = number_in(0.0f32, 1.0e18))]
+        pub epsilon: f32,
+        /// How to move a new ray's origin off the surface
+        #[arg(long, value_enum, default_value_t = Offset::Scaled)]
+        pub offset: Offset,
+        /// Multiply the whole scene (camera and lights included) by this factor
+        #[arg(long, default_value_t = 1.0, value_parser = number_in(1.0e-6f32, 1.0e6))]
+        pub scale: f32,
+        /// How rays meet spheres: `textbook` loses small spheres far from the ray's origin
+        #[arg(long, value_enum, default_value_t = SphereIntersection::Stable)]
+        pub intersection: SphereIntersection,
         /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
         /// name (vacuum, water, ethanol, oil, ice, glass, quartz, sapphire, diamond)
         /// [default: each material's own]
@@ -74,7 +101,16 @@ impl Lesson for Switches {
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
-        scene.with_dielectrics(self.ior, self.thin_walled)
+        if self.scale == 1.0 && scene.sphere_intersection == self.intersection {
+            return scene.with_dielectrics(self.ior, self.thin_walled);
+        }
+        let mut scene = scene.scaled(self.scale);
+        scene.sphere_intersection = self.intersection;
+        Cow::Owned(
+            scene
+                .with_dielectrics(self.ior, self.thin_walled)
+                .into_owned(),
+        )
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
@@ -110,7 +146,11 @@ impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
     /// on the side it travels into.
     fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
-        offset_scaled(hit.point, hit.normal, direction, ray.origin)
+        match self.offset {
+            Offset::Fixed => offset_fixed(hit.point, hit.normal, direction, self.epsilon),
+            Offset::Scaled => offset_scaled(hit.point, hit.normal, direction, ray.origin),
+            Offset::Ulps => offset_ulps(hit.point, hit.normal, direction),
+        }
     }
 
     /// Where a refracted ray leaving `hit` in `direction` starts, by `--refraction-offset`.
