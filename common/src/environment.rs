@@ -386,6 +386,99 @@ mod tests {
     }
 
     #[test]
+    fn texels_are_checked_one_by_one_and_their_place_named() {
+        // 3 x 2 texels: (column 2, row 1) is the sixth.
+        let mut floats = vec![0.5f32; 18];
+        floats[3 * 5 + 1] = f32::NAN;
+        let err = EnvironmentMap::from_floats(3, 2, floats.clone()).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "texel (column 2, row 1) is NaN: every texel must be a finite number"
+        );
+        floats[3 * 5 + 1] = 0.5;
+        floats[3 * 4] = f32::NEG_INFINITY; // (column 1, row 1)
+        let err = EnvironmentMap::from_floats(3, 2, floats.clone()).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("texel (column 1, row 1) is -inf"),
+            "{err}"
+        );
+        // Negative channels: counted, the first one kept with its place, each read as 0; zero
+        // and -0 are not negative.
+        floats[3 * 4] = 0.0;
+        floats[3 * 2 + 2] = -0.25; // (column 2, row 0)
+        floats[3 * 3] = -1.0; // (column 0, row 1)
+        floats[3 * 3 + 1] = -0.0;
+        floats[3] = 7.0; // (column 1, row 0): the brightest
+        let (map, negatives) = EnvironmentMap::from_floats(3, 2, floats).unwrap();
+        assert_eq!(
+            negatives,
+            Some(Negatives {
+                count: 2,
+                first: (2, 0, -0.25)
+            })
+        );
+        assert_eq!(map.texel(2, 0), Vec3::new(0.5, 0.5, 0.0));
+        assert_eq!(map.texel(0, 1), Vec3::new(0.0, 0.0, 0.5));
+        assert_eq!(map.brightest(), (1, 0, 7.0));
+        let clean = EnvironmentMap::from_floats(1, 1, vec![0.0, 0.0, 0.0]).unwrap();
+        assert_eq!(clean.1, None, "zeros are not negative");
+    }
+
+    #[test]
+    fn the_decoder_may_hold_the_largest_map_with_alpha() {
+        assert_eq!(MAX_DECODE_BYTES, 16384 * 8192 * 16 + 512 * 1024 * 1024);
+    }
+
+    #[test]
+    fn every_layout_a_decoder_gives_becomes_three_linear_floats_a_texel() {
+        let linear = |code: u8| srgb_decode(code as f32 / 255.0);
+        // Grey, grey with alpha, RGB and RGBA, 8-bit: the alpha is dropped, grey is tripled.
+        let grey = linear(128);
+        assert_eq!(
+            srgb_floats(&[128u8, 0], 1, &SRGB8),
+            vec![grey, grey, grey, 0.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            srgb_floats(&[255u8, 9, 0, 9], 2, &SRGB8),
+            vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            srgb_floats(&[0u8, 128, 255, 1, 2, 3, 4, 5], 4, &SRGB8)[..3],
+            [0.0, linear(128), 1.0]
+        );
+        assert_eq!(
+            srgb_floats(&[10u8, 20, 30], 3, &SRGB8),
+            vec![linear(10), linear(20), linear(30)]
+        );
+        // 16-bit codes through their own table.
+        let half = srgb_decode(32768.0 / 65535.0);
+        assert_eq!(
+            srgb_floats(&[32768u16, 65535, 0], 3, &SRGB16),
+            vec![half, 1.0, 0.0]
+        );
+        // Float images are linear already; an alpha channel is squeezed out in place.
+        let rgba =
+            image::Rgba32FImage::from_raw(2, 1, vec![1.0, 2.0, 3.0, 0.5, 4.0, 5.0, 6.0, 0.5])
+                .unwrap();
+        assert_eq!(
+            linear_floats(DynamicImage::ImageRgba32F(rgba)),
+            vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+        );
+        let rgb = image::Rgb32FImage::from_raw(1, 1, vec![7.0, 8.0, 9.0]).unwrap();
+        assert_eq!(
+            linear_floats(DynamicImage::ImageRgb32F(rgb)),
+            vec![7.0, 8.0, 9.0]
+        );
+        let luma16 =
+            image::ImageBuffer::<image::Luma<u16>, _>::from_raw(1, 1, vec![65535u16]).unwrap();
+        assert_eq!(
+            linear_floats(DynamicImage::ImageLuma16(luma16)),
+            vec![1.0, 1.0, 1.0]
+        );
+    }
+
+    #[test]
     fn wrong_sizes_are_refused() {
         assert!(EnvironmentMap::new(0, 1, vec![]).is_err());
         assert!(EnvironmentMap::new(2, 2, vec![Vec3::ONE; 3]).is_err());
