@@ -401,17 +401,6 @@ impl Scene {
         }
         scene
     }
-
-    /// Index of the first object that uses the material called `name`, if any.
-    pub fn object_with_material(&self, name: &str) -> Option<ObjectId> {
-        let index = self.material_names.iter().position(|n| n == name)? as u32;
-        let id = MaterialId(index);
-        if let Some(i) = self.spheres.iter().position(|s| s.material == id) {
-            return Some(ObjectId::Sphere(i as u32));
-        }
-        let i = self.planes.iter().position(|p| p.material == id)?;
-        Some(ObjectId::Plane(i as u32))
-    }
 }
 
 #[cfg(test)]
@@ -856,8 +845,5 @@ mod tests {
         assert_eq!(big.planes[0].normal, Vec3::Y);
         assert_eq!(big.camera.look_at, Vec3::new(0.0, 0.0, -10.0));
         assert_eq!(big.materials, scene.materials, "no checker here to scale");
-        assert_eq!(scene.object_with_material("b"), Some(ObjectId::Plane(0)));
-        assert_eq!(scene.object_with_material("a"), Some(ObjectId::Sphere(0)));
-        assert_eq!(scene.object_with_material("c"), None);
     }
 }

@@ -29,7 +29,7 @@ fn pixels_showing(scene: &Scene, object: ObjectId, settings: RenderSettings) -> 
 fn lesson01_mirror_sphere_has_acne() {
     let scene = scene_of::<Mirror>();
     let frame = render(&Mirror::default(), &scene, SMALL);
-    let mirror = scene.object_with_material("chrome").unwrap();
+    let mirror = testkit::object_with_material(&scene, "chrome").unwrap();
     let on_mirror = pixels_showing(&scene, mirror, SMALL);
     let mirror_pixels = on_mirror.iter().filter(|&&m| m).count();
     let acne_on_mirror = on_mirror
@@ -57,7 +57,7 @@ fn lesson01_mirror_sphere_has_acne() {
 #[test]
 fn lesson01_mirror_sphere_finds_itself_again() {
     let mut scene = scene_of::<Mirror>();
-    let mirror = scene.object_with_material("chrome").unwrap();
+    let mirror = testkit::object_with_material(&scene, "chrome").unwrap();
     let ObjectId::Sphere(index) = mirror else {
         panic!("the mirror is a sphere")
     };

@@ -154,7 +154,7 @@ fn ray_counts_follow_the_picture() {
     // One convex mirror and no acne: one reflected ray per camera ray that meets the mirror.
     // With two jittered samples per pixel that is, to within the mirror's outline, twice the
     // number of pixels whose centre sees the mirror.
-    let mirror = scene.object_with_material("chrome").unwrap();
+    let mirror = testkit::object_with_material(&scene, "chrome").unwrap();
     let centre_hits = pixels_showing(&scene, mirror, SMALL)
         .iter()
         .filter(|&&m| m)

@@ -92,7 +92,7 @@ fn with_tir_off_every_ray_beyond_the_critical_angle_is_black() {
     let off = render(&tir_off(), &scene, SMALL);
     let critical = water_critical_angle();
     let margin = 0.5f64.to_radians();
-    let bubble = scene.spheres[match scene.object_with_material("air") {
+    let bubble = scene.spheres[match testkit::object_with_material(&scene, "air") {
         Some(ObjectId::Sphere(i)) => i as usize,
         other => panic!("the default scene's bubble is a sphere of air, found {other:?}"),
     }];

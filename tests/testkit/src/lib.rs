@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use common::cli::{Cli, parse};
 use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson, scenes_dir};
+use common::material::MaterialId;
+use common::object::ObjectId;
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 use common::snapshot::{DEFAULT_TOLERANCE, check};
@@ -90,6 +92,18 @@ pub fn snapshot<L: Lesson>(name: &str, lesson: &L, scene: &Scene) {
     }
 }
 
+/// The first object of `scene` made of the material called `name`, if any: spheres first, in
+/// the order the scene lists them, then planes.
+pub fn object_with_material(scene: &Scene, name: &str) -> Option<ObjectId> {
+    let index = scene.material_names.iter().position(|n| n == name)? as u32;
+    let id = MaterialId(index);
+    if let Some(i) = scene.spheres.iter().position(|s| s.material == id) {
+        return Some(ObjectId::Sphere(i as u32));
+    }
+    let i = scene.planes.iter().position(|p| p.material == id)?;
+    Some(ObjectId::Plane(i as u32))
+}
+
 /// The names of the files in `dir`, sorted.
 pub fn files_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
@@ -104,4 +118,31 @@ pub fn files_in(dir: &Path) -> Vec<String> {
         .collect();
     names.sort();
     names
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn objects_are_found_by_their_material_spheres_first() {
+        let scene = scene_from(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+             [[sphere]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"a\"\n\
+             [[sphere]]\ncenter = [2, 0, 0]\nradius = 1\nmaterial = \"b\"\n\
+             [[plane]]\npoint = [0, -1, 0]\nnormal = [0, 1, 0]\nmaterial = \"b\"\n\
+             [[plane]]\npoint = [0, -2, 0]\nnormal = [0, 1, 0]\nmaterial = \"c\"\n\
+             [materials.a]\nkind = \"mirror\"\n[materials.b]\nkind = \"mirror\"\n\
+             [materials.c]\nkind = \"mirror\"\n[materials.d]\nkind = \"mirror\"\n",
+        );
+        assert_eq!(object_with_material(&scene, "a"), Some(ObjectId::Sphere(0)));
+        assert_eq!(object_with_material(&scene, "b"), Some(ObjectId::Sphere(1)));
+        assert_eq!(object_with_material(&scene, "c"), Some(ObjectId::Plane(1)));
+        assert_eq!(
+            object_with_material(&scene, "d"),
+            None,
+            "no object is made of it"
+        );
+        assert_eq!(object_with_material(&scene, "e"), None, "no such material");
+    }
 }
