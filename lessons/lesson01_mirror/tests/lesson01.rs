@@ -8,22 +8,7 @@ use common::render::RenderSettings;
 use common::scene::Scene;
 use common::switch::Toggle;
 use lesson01_mirror::Switches as Mirror;
-use testkit::{SMALL, lesson_scene as scene_of, render};
-
-/// Which pixels' camera rays first hit `object`.
-fn pixels_showing(scene: &Scene, object: ObjectId, settings: RenderSettings) -> Vec<bool> {
-    let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
-    let mut mask = Vec::new();
-    for y in 0..settings.height {
-        for x in 0..settings.width {
-            let u = (x as f32 + 0.5) / settings.width as f32;
-            let v = (y as f32 + 0.5) / settings.height as f32;
-            let hit = scene.hit(&camera.ray(u, v), f32::INFINITY);
-            mask.push(hit.is_some_and(|h| h.object == object));
-        }
-    }
-    mask
-}
+use testkit::{SMALL, lesson_scene as scene_of, pixels_showing, render};
 
 #[test]
 fn lesson01_mirror_sphere_has_acne() {

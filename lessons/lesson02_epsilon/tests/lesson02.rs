@@ -12,22 +12,7 @@ use common::snapshot::compare;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::lab::sweep::{REFERENCE_RATIO, TELEPHOTO_SCENE, sweep, telephoto};
 use lesson02_epsilon::{Offset, Switches as Epsilon};
-use testkit::{SMALL, lesson_scene as scene_of, render};
-
-/// Which pixels' camera rays first hit `object`.
-fn pixels_showing(scene: &Scene, object: ObjectId, settings: RenderSettings) -> Vec<bool> {
-    let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
-    let mut mask = Vec::new();
-    for y in 0..settings.height {
-        for x in 0..settings.width {
-            let u = (x as f32 + 0.5) / settings.width as f32;
-            let v = (y as f32 + 0.5) / settings.height as f32;
-            let hit = scene.hit(&camera.ray(u, v), f32::INFINITY);
-            mask.push(hit.is_some_and(|h| h.object == object));
-        }
-    }
-    mask
-}
+use testkit::{SMALL, lesson_scene as scene_of, pixels_showing, render};
 
 #[test]
 fn lesson02_with_zero_epsilon_is_exactly_lesson01() {

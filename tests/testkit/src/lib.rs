@@ -104,6 +104,21 @@ pub fn object_with_material(scene: &Scene, name: &str) -> Option<ObjectId> {
     Some(ObjectId::Plane(i as u32))
 }
 
+/// Which pixels' camera rays (through the pixel centres) first hit `object`, row by row.
+pub fn pixels_showing(scene: &Scene, object: ObjectId, settings: RenderSettings) -> Vec<bool> {
+    let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
+    let mut mask = Vec::new();
+    for y in 0..settings.height {
+        for x in 0..settings.width {
+            let u = (x as f32 + 0.5) / settings.width as f32;
+            let v = (y as f32 + 0.5) / settings.height as f32;
+            let hit = scene.hit(&camera.ray(u, v), f32::INFINITY);
+            mask.push(hit.is_some_and(|h| h.object == object));
+        }
+    }
+    mask
+}
+
 /// The names of the files in `dir`, sorted.
 pub fn files_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
