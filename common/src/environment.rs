@@ -86,6 +86,8 @@ impl EnvironmentMap {
                     seen.count += 1;
                     *channel = 0.0;
                 }
+                // Among equal channels the first is kept; `>=` would keep the last, the same
+                // value, named at another place: nothing else reads which.
                 if *channel > brightest.2 {
                     brightest = (place(i).0, place(i).1, *channel);
                 }

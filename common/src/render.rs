@@ -182,6 +182,7 @@ impl Renderer {
                     .map(move |x| (x, y))
             })
             .collect();
+        // (Any order that mixes rows would do: the order matters only to a sample cut short.)
         sample.sort_by_key(|&(x, y)| hash(hash(x) ^ y.rotate_left(16)));
         let (mut traced, mut at_least) = (0u64, false);
         let start = Instant::now();
@@ -259,12 +260,11 @@ impl Renderer {
                             *pixel_acne = stats.self_hits > self_hits_before;
                             // Told in batches: an atomic add per pixel would cost more
                             // than a cheap pixel.
-                            if x % PROGRESS_BATCH == PROGRESS_BATCH - 1 {
-                                pixels_done.fetch_add(PROGRESS_BATCH as u64, Ordering::Relaxed);
+                            let finished = pixels_to_report(x as u32, width);
+                            if finished > 0 {
+                                pixels_done.fetch_add(finished, Ordering::Relaxed);
                             }
                         }
-                        pixels_done
-                            .fetch_add((width as usize % PROGRESS_BATCH) as u64, Ordering::Relaxed);
                         stats
                     })
                     .reduce(RayStats::default, RayStats::merge)
@@ -285,7 +285,20 @@ impl Renderer {
 }
 
 /// How many finished pixels a render thread counts before it tells the progress reporter.
-const PROGRESS_BATCH: usize = 64;
+const PROGRESS_BATCH: u32 = 64;
+
+/// How many pixels to report finished once pixel `x` of a row `width` wide is: a batch at the
+/// end of every [`PROGRESS_BATCH`], and what is left at the end of the row, else none. Over a
+/// row they add up to `width`.
+fn pixels_to_report(x: u32, width: u32) -> u64 {
+    let batch_ends = x % PROGRESS_BATCH == PROGRESS_BATCH - 1;
+    let row_ends = x + 1 == width;
+    match (batch_ends, row_ends) {
+        (true, _) => PROGRESS_BATCH as u64,
+        (false, true) => ((x + 1) % PROGRESS_BATCH) as u64,
+        (false, false) => 0,
+    }
+}
 
 /// A long render's progress: nothing for `after`, then a line to `say` every `every` until
 /// `finished` hangs up (the render calls it with [`PROGRESS_AFTER`], [`PROGRESS_EVERY`] and
@@ -403,6 +416,56 @@ mod tests {
             lines.iter().all(|line| line.ends_with("to go")),
             "{lines:?}"
         );
+    }
+
+    #[test]
+    fn finished_pixels_are_reported_in_batches_that_add_up_to_the_row() {
+        for width in [1, 5, 63, 64, 65, 128, 200, 960] {
+            let reports: Vec<u64> = (0..width).map(|x| pixels_to_report(x, width)).collect();
+            assert_eq!(reports.iter().sum::<u64>(), width as u64, "width {width}");
+            // Never more than a batch apart, and never more than a batch at once.
+            let told: Vec<usize> = (0..reports.len()).filter(|&x| reports[x] > 0).collect();
+            assert_eq!(
+                told.last(),
+                Some(&(width as usize - 1)),
+                "the row's end is told"
+            );
+            assert!(
+                told.windows(2).all(|w| w[1] - w[0] <= 64),
+                "width {width}: {told:?}"
+            );
+            assert!(reports.iter().all(|&n| n <= 64));
+        }
+        assert_eq!(pixels_to_report(63, 960), 64);
+        assert_eq!(pixels_to_report(0, 960), 0);
+        assert_eq!(pixels_to_report(199, 200), 8);
+    }
+
+    /// Rays that depend on where the pixel is: one, one more right of the middle, two more
+    /// above it. At these sizes the sample grid is symmetric about the middle (every eighth
+    /// pixel of 320 x 180 from the fourth; every pixel of 40 x 20), so the estimate is exactly
+    /// 2.5 a sample; a sample taken at the wrong place, or counted wrong, moves it.
+    #[test]
+    fn an_estimate_samples_the_image_evenly() {
+        let scene = Scene::from_toml(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+            "empty.toml",
+        )
+        .unwrap();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let by_place = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            let extra = u32::from(ray.dir.x > 0.0) + 2 * u32::from(ray.dir.y > 0.0);
+            for _ in 0..1 + extra {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            Vec3::ZERO
+        };
+        for (width, height, spp) in [(320, 180, 1), (320, 180, 3), (40, 20, 2)] {
+            let settings = RenderSettings { width, height, spp };
+            let estimate = renderer.estimate(&scene, settings, by_place);
+            let samples = (width * height * spp) as f64;
+            assert_eq!(estimate.rays, 2.5 * samples, "{width} x {height} x {spp}");
+        }
     }
 
     #[test]
