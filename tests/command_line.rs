@@ -41,11 +41,7 @@ fn exr_output_holds_the_linear_unclamped_radiance() {
     let exr = image::open(&out).unwrap().to_rgb32f();
 
     let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
-    let settings = RenderSettings {
-        width: 40,
-        height: 20,
-        spp: 1,
-    };
+    let settings = testkit::settings(40, 20);
     let frame = render_lesson(
         &Mirror::default(),
         &scene,
@@ -428,11 +424,7 @@ fn stats_count_every_ray_of_a_scene_counted_by_hand() {
 #[test]
 fn stats_report_counts_the_pixels_and_the_rate_of_a_known_frame() {
     let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
-    let settings = RenderSettings {
-        width: 4,
-        height: 2,
-        spp: 1,
-    };
+    let settings = testkit::settings(4, 2);
     let renderer = Renderer::new(Some(1)).unwrap();
     let mut frame = render_lesson(&Mirror::default(), &scene, settings, &renderer);
     // Made known: two pixels that are not finite, three with acne, 12 rays in 3 s.

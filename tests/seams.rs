@@ -92,11 +92,7 @@ fn ray_counts_by_kind_and_depth_are_exact_on_a_scene_counted_by_hand() {
 #[test]
 fn a_blocked_light_adds_nothing_and_an_open_one_adds_lambert() {
     let scene = Scene::from_toml(COUNTABLE, "countable.toml").unwrap();
-    let settings = RenderSettings {
-        width: 1,
-        height: 1,
-        spp: 1,
-    };
+    let settings = testkit::settings(1, 1);
     let frame = render_lesson(
         &Epsilon::default(),
         &scene,
@@ -143,11 +139,7 @@ fn an_occluder_beyond_the_light_casts_no_shadow() {
         );
         Scene::from_toml(&source, "beyond.toml").unwrap()
     };
-    let settings = RenderSettings {
-        width: 1,
-        height: 1,
-        spp: 1,
-    };
+    let settings = testkit::settings(1, 1);
     let renderer = Renderer::new(Some(1)).unwrap();
     // The camera at y = 1 looks down at the floor; the light is above it at y = 2.
     // A sphere at y = 4 is beyond the light: the floor under the camera is lit.
@@ -322,11 +314,7 @@ fn a_material_a_lesson_does_not_teach_is_flat_magenta() {
 fn an_earlier_lesson_draws_a_later_lessons_glass_magenta() {
     let path = common::lesson::scenes_dir().join("lesson03_snell.toml");
     let scene = common::cli::load_scene(&path).unwrap();
-    let settings = RenderSettings {
-        width: 64,
-        height: 36,
-        spp: 1,
-    };
+    let settings = testkit::settings(64, 36);
     let frame = render_lesson(
         &Mirror::default(),
         &scene,

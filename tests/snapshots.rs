@@ -13,11 +13,7 @@ use common::snapshot::{DEFAULT_TOLERANCE, check, check_files, compare, failure_d
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::Switches as Epsilon;
 
-const SMALL: RenderSettings = RenderSettings {
-    width: 160,
-    height: 90,
-    spp: 1,
-};
+const SMALL: RenderSettings = testkit::settings(160, 90);
 
 fn snapshot<L: Lesson>(name: &str, lesson: &L, settings: RenderSettings) {
     let scene = common::cli::load_scene(&default_scene::<L>()).unwrap();

@@ -27,11 +27,7 @@ use lesson06_ray_depth::Switches as Depth;
 
 const CHILD_VAR: &str = "WORKBOOK_WINDOW_CHILD";
 const SIZE_ARGS: [&str; 4] = ["--width", "160", "--height", "90"];
-const SETTINGS: RenderSettings = RenderSettings {
-    width: 160,
-    height: 90,
-    spp: 1,
-};
+const SETTINGS: RenderSettings = testkit::settings(160, 90);
 /// Where P saves, relative to the lesson's working folder (the `--out` default).
 const SAVED_PATH: &str = "out/lesson01_mirror.png";
 

@@ -4,7 +4,6 @@
 
 use common::Vec3;
 use common::object::ObjectId;
-use common::render::RenderSettings;
 use common::scene::Scene;
 use common::switch::Toggle;
 use lesson01_mirror::Switches as Mirror;
@@ -115,11 +114,7 @@ fn lesson01_reflection_is_tinted_and_scaled() {
         intensity = 0.8
     "#;
     let scene = Scene::from_toml(source, "tinted.toml").unwrap();
-    let settings = RenderSettings {
-        width: 48,
-        height: 24,
-        spp: 1,
-    };
+    let settings = testkit::settings(48, 24);
     let frame = render(&Mirror::default(), &scene, settings);
     let camera = common::camera::Camera::new(&scene.camera, settings.width, settings.height);
     let mut mirrored = 0;

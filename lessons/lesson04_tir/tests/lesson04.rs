@@ -182,11 +182,7 @@ fn total_internal_reflection_shows_what_a_mirror_in_the_surface_shows() {
 /// ends, and no tile of the floor reaches it) to floor, within two pixels on both sides.
 #[test]
 fn snells_window_ends_at_the_critical_angle() {
-    let settings = RenderSettings {
-        width: 320,
-        height: 180,
-        spp: 1,
-    };
+    let settings = testkit::settings(320, 180);
     let scene = load(&default_scene::<Tir>());
     let image = to_rgb8(&render(&Tir::default(), &scene, settings), false);
     let row = settings.height / 2;
@@ -444,11 +440,7 @@ kind = "dielectric"
 ior  = "water"
 "#,
     );
-    let settings = RenderSettings {
-        width: 16,
-        height: 9,
-        spp: 1,
-    };
+    let settings = testkit::settings(16, 9);
     let renderer = Renderer::new(None).unwrap();
     for lesson in [Tir::default(), tir_off()] {
         let frame = render_lesson(&lesson, &scene, settings, &renderer);
@@ -491,11 +483,7 @@ fn with_tir_off_every_switch_renders_as_in_lesson_03() {
     use common::cli::parse;
     use common::lesson::scenes_dir;
     use lesson03_snell::Switches as Snell;
-    let settings = RenderSettings {
-        width: 80,
-        height: 45,
-        spp: 1,
-    };
+    let settings = testkit::settings(80, 45);
     let renderer = Renderer::new(None).unwrap();
     let switches: [&[&str]; 6] = [
         &[],

@@ -9,7 +9,7 @@ use common::Vec3;
 use common::cli::parse;
 use common::lesson::{Lesson, render_lesson};
 use common::ray::Ray;
-use common::render::{RenderSettings, Renderer};
+use common::render::Renderer;
 use common::scene::Scene;
 use common::stats::RayStats;
 use lesson04_tir::Switches as Tir;
@@ -80,11 +80,7 @@ fn trace(lesson: &Fresnel, scene: &Scene, origin: Vec3, dir: Vec3) -> Vec3 {
 /// reflectance) climb from R0 = 4 % head-on to well over half at the rim, never falling.
 #[test]
 fn the_rim_brightens_towards_grazing_angles() {
-    let settings = RenderSettings {
-        width: 201,
-        height: 201,
-        spp: 1,
-    };
+    let settings = testkit::settings(201, 201);
     let frame = render_lesson(
         &Fresnel::default(),
         &scene(BLACK_GLASS_BALL),
@@ -611,11 +607,7 @@ fn total_internal_reflection_is_counted() {
     ior  = 1.5
 "#,
     );
-    let settings = RenderSettings {
-        width: 1,
-        height: 1,
-        spp: 1,
-    };
+    let settings = testkit::settings(1, 1);
     let frame = render_lesson(
         &Fresnel::default(),
         &scene,
@@ -709,11 +701,7 @@ fn the_curve_charts_hold_the_formulas_and_their_angles() {
 #[test]
 fn the_render_costs_compare_each_model_with_exact() {
     let scene = default_lesson_scene();
-    let settings = RenderSettings {
-        width: 96,
-        height: 54,
-        spp: 1,
-    };
+    let settings = testkit::settings(96, 54);
     let renderer = Renderer::new(None).unwrap();
     let costs = lesson05_fresnel::lab::charts::render_costs(
         &Fresnel::default(),

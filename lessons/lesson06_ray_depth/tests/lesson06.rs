@@ -475,11 +475,7 @@ use common::scene::Scene;
 use common::stats::RayStats;
 use lesson06_ray_depth::{OnDepthExhausted, TirCountsAs};
 
-const ONE_PIXEL: RenderSettings = RenderSettings {
-    width: 1,
-    height: 1,
-    spp: 1,
-};
+const ONE_PIXEL: RenderSettings = testkit::settings(1, 1);
 
 /// The ray counts of a one-pixel render of `scene` with `lesson`, and the pixel.
 fn one_pixel(lesson: &Depth, scene: &Scene) -> (RayStats, Vec3) {
@@ -719,11 +715,7 @@ fn the_defaults_render_lesson_05_s_scene_as_lesson_05_does() {
     use common::lesson::default_scene;
     use lesson05_fresnel::Switches as Fresnel;
     let scene = common::cli::load_scene(&default_scene::<Fresnel>()).unwrap();
-    let settings = RenderSettings {
-        width: 160,
-        height: 90,
-        spp: 1,
-    };
+    let settings = testkit::settings(160, 90);
     let renderer = Renderer::new(None).unwrap();
     assert_eq!(Depth::default().max_depth, lesson05_fresnel::MAX_DEPTH);
     let before = render_lesson(&Fresnel::default(), &scene, settings, &renderer);
@@ -750,11 +742,7 @@ fn the_defaults_render_lesson_05_s_scene_as_lesson_05_does() {
 fn every_switch_carried_over_renders_as_in_lesson_05() {
     use common::lesson::scenes_dir;
     use lesson05_fresnel::Switches as Fresnel;
-    let settings = RenderSettings {
-        width: 80,
-        height: 45,
-        spp: 1,
-    };
+    let settings = testkit::settings(80, 45);
     let renderer = Renderer::new(None).unwrap();
     let switches: [&[&str]; 10] = [
         &[],
@@ -791,11 +779,7 @@ fn the_chart_measures_the_furnace_as_the_closed_form_says() {
     use lesson06_ray_depth::lab::charts::measure_depths;
     let ball = Ball::Solid(1.5);
     let scene = Scene::from_toml(&furnace_scene(&ball.toml()), "furnace chart").unwrap();
-    let settings = RenderSettings {
-        width: WIDTH,
-        height: HEIGHT,
-        spp: 1,
-    };
+    let settings = testkit::settings(WIDTH, HEIGHT);
     let renderer = Renderer::new(None).unwrap();
     let measured = measure_depths(&Depth::default(), &scene, settings, &renderer, 4, &[0.1]);
     assert!(measured.reference_uncertainty < 1e-6, "{measured:?}");
@@ -1030,11 +1014,7 @@ fn the_reference_s_own_error_is_measured_and_small() {
     use common::lesson::default_scene;
     use lesson06_ray_depth::lab::charts::measure_depths;
     let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
-    let settings = RenderSettings {
-        width: 96,
-        height: 54,
-        spp: 1,
-    };
+    let settings = testkit::settings(96, 54);
     let renderer = Renderer::new(None).unwrap();
     let measured = measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[]);
     let uncertainty = measured.reference_uncertainty;
@@ -1049,14 +1029,10 @@ fn the_reference_s_own_error_is_measured_and_small() {
 /// a factor of 1.5 of the rays the render then casts.
 #[test]
 fn the_cost_estimate_is_close_to_what_the_render_casts() {
-    use common::render::{RenderSettings, Renderer};
+    use common::render::Renderer;
     let scene = common::cli::load_scene(&common::lesson::default_scene::<Depth>()).unwrap();
     let renderer = Renderer::new(None).unwrap();
-    let settings = RenderSettings {
-        width: 320,
-        height: 180,
-        spp: 1,
-    };
+    let settings = testkit::settings(320, 180);
     for depth in [4, 12, 20] {
         let lesson = cli(&["--max-depth", &depth.to_string()]).lesson;
         let estimate = renderer.estimate(&scene, settings, |scene, ray, stats| {
