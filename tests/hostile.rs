@@ -239,8 +239,14 @@ ior  = 1.5
 
 fn charts_survive_a_full_stdout() -> Result<(), String> {
     let dir = scratch("charts");
-    let scene = dir.join("tiny.toml");
-    std::fs::write(&scene, TINY_SCENE).map_err(|err| err.to_string())?;
+    // Nothing but a sky: every ray escapes, so the instruments' many renders take no time.
+    let scene = dir.join("sky.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+         [background]\nkind = \"constant\"\ncolor = [1, 1, 1]\n",
+    )
+    .map_err(|err| err.to_string())?;
     let scene = scene.to_str().expect("a UTF-8 path");
     let out = |name: &str| dir.join(name).to_str().expect("a UTF-8 path").to_string();
     let (fresnel, depth, sweep) = (out("f.png"), out("d.png"), out("s.png"));
