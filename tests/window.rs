@@ -70,6 +70,7 @@ fn main() -> ExitCode {
             lesson04_scenario(&mut report, &xvfb.display, &dir);
             lesson05_scenario(&mut report, &xvfb.display, &dir);
             lesson06_scenario(&mut report, &xvfb.display, &dir);
+            lesson06_too_deep_scenario(&mut report, &xvfb.display, &dir);
         }
         Err(err) => report.record("window: Xvfb starts", Err(format!("{err:#}"))),
     }
@@ -440,6 +441,55 @@ fn lesson06_scenario(report: &mut Report, display: &str, dir: &Path) {
         &SIZE_ARGS,
         &steps,
     );
+}
+
+/// The window is never stuck behind a render of days: with a bound of 3e5 rays, D deepens the
+/// tree until a render is estimated past it; that one is not started, the title says why, and
+/// the window answers the next key at once (Shift+D renders again).
+fn lesson06_too_deep_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let deepen_until_refused = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        for _ in 0..40 {
+            w.press("d")?;
+            let Some(line) = w.next_line_containing("rendered", Duration::from_secs(10))? else {
+                continue; // a press missed under Xvfb: press again
+            };
+            if line.contains("not rendered") {
+                ensure!(line.contains("past --max-rays 3e5"), "{line}");
+                let title = w.title()?;
+                ensure!(
+                    title.contains("not rendered") && title.contains("past --max-rays"),
+                    "the title does not say why: {title}"
+                );
+                return Ok(());
+            }
+        }
+        bail!("no render was refused after 40 presses of D")
+    };
+    let answers_at_once = |w: &mut LessonWindow| {
+        let started = Instant::now();
+        let line = w.press_for_render("shift+d")?;
+        ensure!(!line.contains("not rendered"), "{line}");
+        ensure!(
+            started.elapsed() < Duration::from_secs(10),
+            "took {:?}",
+            started.elapsed()
+        );
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        (
+            "a render past --max-rays is not started, and the title says why",
+            &deepen_until_refused,
+        ),
+        ("Shift+D renders again at once", &answers_at_once),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    let args = [&SIZE_ARGS[..], &["--max-rays", "3e5"]].concat();
+    run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
 }
 
 /// Pixels of exactly the acne highlight's colour.
