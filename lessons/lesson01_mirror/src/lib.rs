@@ -43,6 +43,14 @@ impl Lesson for Switches {
     type Lab = lab::Lab;
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        self.radiance(scene, ray, stats)
+    }
+}
+
+impl Switches {
+    /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
+    /// ray a surface spawns brings back.
+    fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -58,14 +66,12 @@ impl Lesson for Switches {
                 let direction = reflect(ray.dir, hit.normal);
                 let origin = self.offset_origin(ray, &hit, direction);
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
-                mirror.reflectance() * self.trace(scene, &reflected, stats)
+                mirror.reflectance() * self.radiance(scene, &reflected, stats)
             }
             untaught => not_taught_yet::<Self>(untaught),
         }
     }
-}
 
-impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: exactly at the
     /// hit point. This is the mistake lesson 02 fixes: the rounded hit point often lies just
     /// inside the surface, and then the new ray finds the surface it leaves.

@@ -91,6 +91,14 @@ impl Lesson for Switches {
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        self.radiance(scene, ray, stats)
+    }
+}
+
+impl Switches {
+    /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
+    /// ray a surface spawns brings back.
+    fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -106,14 +114,12 @@ impl Lesson for Switches {
                 let direction = reflect(ray.dir, hit.normal);
                 let origin = self.offset_origin(ray, &hit, direction);
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
-                mirror.reflectance() * self.trace(scene, &reflected, stats)
+                mirror.reflectance() * self.radiance(scene, &reflected, stats)
             }
             untaught => not_taught_yet::<Self>(untaught),
         }
     }
-}
 
-impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
     /// on the side it travels into.
     fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {

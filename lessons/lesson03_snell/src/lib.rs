@@ -114,6 +114,14 @@ impl Lesson for Switches {
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        self.radiance(scene, ray, stats)
+    }
+}
+
+impl Switches {
+    /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
+    /// ray a surface spawns brings back.
+    fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -129,7 +137,7 @@ impl Lesson for Switches {
                 let direction = reflect(ray.dir, hit.normal);
                 let origin = self.offset_origin(ray, &hit, direction);
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
-                mirror.reflectance() * self.trace(scene, &reflected, stats)
+                mirror.reflectance() * self.radiance(scene, &reflected, stats)
             }
             Material::Dielectric(glass) => {
                 if ray.depth >= MAX_DEPTH {
@@ -140,9 +148,7 @@ impl Lesson for Switches {
             untaught => not_taught_yet::<Self>(untaught),
         }
     }
-}
 
-impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
     /// on the side it travels into.
     fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
@@ -178,7 +184,7 @@ impl Switches {
             // it goes on in its own direction, in the medium it was in.
             let origin = self.refraction_origin(ray, hit, ray.dir);
             let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
-            return glass.tint * self.trace(scene, &through, stats);
+            return glass.tint * self.radiance(scene, &through, stats);
         }
         // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
         let n1 = ray.media.ior();
@@ -193,7 +199,7 @@ impl Switches {
         let refracted = ray
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
-        glass.tint * self.trace(scene, &refracted, stats)
+        glass.tint * self.radiance(scene, &refracted, stats)
     }
 
     /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.

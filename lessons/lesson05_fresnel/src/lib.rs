@@ -162,6 +162,14 @@ impl Lesson for Switches {
     }
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        self.radiance(scene, ray, stats)
+    }
+}
+
+impl Switches {
+    /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
+    /// ray a surface spawns brings back.
+    fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -177,7 +185,7 @@ impl Lesson for Switches {
                 let direction = reflect(ray.dir, hit.normal);
                 let origin = self.offset_origin(ray, &hit, direction);
                 let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
-                mirror.reflectance() * self.trace(scene, &reflected, stats)
+                mirror.reflectance() * self.radiance(scene, &reflected, stats)
             }
             Material::Dielectric(glass) => {
                 if ray.depth >= MAX_DEPTH {
@@ -188,9 +196,7 @@ impl Lesson for Switches {
             untaught => not_taught_yet::<Self>(untaught),
         }
     }
-}
 
-impl Switches {
     /// Where a new ray leaving `hit` (found by `ray`) in `direction` starts: off the surface,
     /// on the side it travels into.
     fn offset_origin(&self, ray: &Ray, hit: &Hit, direction: Vec3) -> Vec3 {
@@ -251,8 +257,8 @@ impl Switches {
             let r = self.thin_wall_reflectance(cos_i, n1, glass.ior);
             let origin = self.refraction_origin(ray, hit, ray.dir);
             let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
-            let transmitted = (1.0 - r) * glass.tint * self.trace(scene, &through, stats);
-            return transmitted + r * self.trace_reflection(scene, ray, hit, stats);
+            let transmitted = (1.0 - r) * glass.tint * self.radiance(scene, &through, stats);
+            return transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats);
         }
         // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
         let media = ray.media.crossing(hit.object, glass.ior);
@@ -264,24 +270,22 @@ impl Switches {
             if !self.tir.is_on() {
                 return Vec3::ZERO;
             }
-            return self.trace_reflection(scene, ray, hit, stats);
+            return self.radiance(scene, &self.reflected_ray(ray, hit), stats);
         };
         let r = self.reflectance(cos_i, n1, n2);
         let origin = self.refraction_origin(ray, hit, direction);
         let refracted = ray
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
-        let transmitted = (1.0 - r) * glass.tint * self.trace(scene, &refracted, stats);
-        transmitted + r * self.trace_reflection(scene, ray, hit, stats)
+        let transmitted = (1.0 - r) * glass.tint * self.radiance(scene, &refracted, stats);
+        transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats)
     }
 
-    /// The radiance along the mirror reflection of `ray` at `hit`, which stays in the medium
-    /// the ray is in.
-    fn trace_reflection(&self, scene: &Scene, ray: &Ray, hit: &Hit, stats: &mut RayStats) -> Vec3 {
+    /// The mirror reflection of `ray` at `hit`, which stays in the medium the ray is in.
+    fn reflected_ray(&self, ray: &Ray, hit: &Hit) -> Ray {
         let direction = reflect(ray.dir, hit.normal);
         let origin = self.offset_origin(ray, hit, direction);
-        let reflected = ray.spawn(RayKind::Reflection, origin, direction, hit.object);
-        self.trace(scene, &reflected, stats)
+        ray.spawn(RayKind::Reflection, origin, direction, hit.object)
     }
 
     /// What a shadow ray keeps of a light's radiance crossing a surface of `material` at

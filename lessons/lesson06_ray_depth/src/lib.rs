@@ -404,6 +404,7 @@ impl Switches {
     /// A transparent surface: it reflects the fraction `R` of the light and lets `T = 1 − R`
     /// through, bent by Snell's law (or straight, through a thin wall); both rays are
     /// followed, each as far as the depth limits allow.
+    /// The tint multiplies the light that crosses, not the light reflected.
     fn shade_dielectric(
         &self,
         scene: &Scene,
@@ -466,8 +467,9 @@ impl Switches {
     }
 
     /// What a shadow ray keeps of a light's radiance crossing a surface of `material` at
-    /// `cos` (`--glass-shadows transmit`): `T` of a solid dielectric, `T'` of a thin wall,
-    /// times the tint; `None` for opaque surfaces.
+    /// `cos` (`--glass-shadows transmit`): `T` of a solid dielectric (taken from vacuum into
+    /// it, at both its sides: the straight ray meets both at the same angle), `T'` of a thin
+    /// wall, times the tint; `None` for opaque surfaces.
     fn shadow_weight(&self, material: &Material, cos: f32) -> Option<Vec3> {
         let Material::Dielectric(glass) = material else {
             return None;
