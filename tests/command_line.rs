@@ -640,3 +640,39 @@ fn scenes_that_are_not_regular_files_are_exit_code_2() {
     }
     assert!(!out.exists());
 }
+
+/// `--max-rays` is a bound the estimate may reach: on a sky with nothing in it every sample
+/// casts one ray, so an 8 x 8 image is estimated at exactly 64 rays, and goes ahead with
+/// `--max-rays 64`, but not with 63.
+#[test]
+fn a_render_estimated_at_exactly_max_rays_goes_ahead() {
+    let dir = scratch("max-rays-edge");
+    let scene = dir.join("sky.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+    )
+    .unwrap();
+    let out = dir.join("sky.png");
+    let args = |max: &'static str| {
+        cli::<Mirror>(&[
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--max-rays",
+            max,
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    run(args("64")).unwrap();
+    assert!(out.exists());
+    std::fs::remove_file(&out).unwrap();
+    let err = run(args("63")).unwrap_err();
+    assert_eq!(exit_code(&err), 2, "{err:#}");
+    assert!(format!("{err:#}").contains("about 6.4e1 rays"), "{err:#}");
+    assert!(!out.exists());
+}

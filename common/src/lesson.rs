@@ -192,6 +192,7 @@ pub fn render_lesson_within<L: Lesson>(
     if estimate.rays > max_rays {
         return Err(TooCostly { estimate, max_rays });
     }
+    // Only said, on stderr: how long is "long" changes what is printed, never the render.
     if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
         crate::note!("{}: [{}] will cast {estimate}", L::NAME, lesson.describe());
     }
