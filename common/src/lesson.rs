@@ -21,12 +21,11 @@ use crate::switch::SwitchSet;
 pub trait Lesson:
     SwitchSet + clap::Args + clap::FromArgMatches + Clone + Send + Sync + 'static
 {
-    /// The package name, e.g. `lesson01_mirror`; also names the default output file.
+    /// The package name, e.g. `lesson01_mirror`; also names the default output file and the
+    /// default scene, `scenes/lesson01_mirror.toml`.
     const NAME: &'static str;
     /// One line saying what the lesson shows.
     const TITLE: &'static str;
-    /// The lesson's default scene, a file in `scenes/`.
-    const SCENE_FILE: &'static str;
 
     /// The scene as this lesson renders it (lesson 02 scales it); by default, unchanged.
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
@@ -235,9 +234,9 @@ pub fn workspace_dir() -> PathBuf {
     common.parent().unwrap_or(common).to_path_buf()
 }
 
-/// The default scene of lesson `L`.
+/// The default scene of lesson `L`: `scenes/<its name>.toml`.
 pub fn default_scene<L: Lesson>() -> PathBuf {
-    scenes_dir().join(L::SCENE_FILE)
+    scenes_dir().join(format!("{}.toml", L::NAME))
 }
 
 /// `path` relative to the current folder when it lies inside it (for messages).

@@ -78,7 +78,6 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson02_epsilon";
     const TITLE: &'static str =
         "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
-    const SCENE_FILE: &'static str = "lesson02_epsilon.toml";
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -97,7 +97,6 @@ common::switches! {
 impl Lesson for Switches {
     const NAME: &'static str = "lesson03_snell";
     const TITLE: &'static str = "Lesson 03: refraction by Snell's law, n1 sin t1 = n2 sin t2";
-    const SCENE_FILE: &'static str = "lesson03_snell.toml";
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -97,7 +97,6 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson04_tir";
     const TITLE: &'static str =
         "Lesson 04: total internal reflection, when (n1/n2) sin ti > 1 no refracted ray exists";
-    const SCENE_FILE: &'static str = "lesson04_tir.toml";
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

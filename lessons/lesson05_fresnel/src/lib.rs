@@ -137,7 +137,6 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson05_fresnel";
     const TITLE: &'static str =
         "Lesson 05: Fresnel, glass reflects R and transmits T = 1 - R, R growing to 1 at grazing";
-    const SCENE_FILE: &'static str = "lesson05_fresnel.toml";
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -226,7 +226,6 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson06_ray_depth";
     const TITLE: &'static str =
         "Lesson 06: ray depth, a bounded number of bounces, reflective and refractive";
-    const SCENE_FILE: &'static str = "lesson06_ray_depth.toml";
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
