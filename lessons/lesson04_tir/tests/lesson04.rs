@@ -522,6 +522,10 @@ fn only_the_media_objects_use_are_listed_and_never_more_than_28_pairs() {
             source +=
                 &format!("[[sphere]]\ncenter = [{i}, 0, 0]\nradius = 0.1\nmaterial = \"m{i}\"\n");
         }
+        // A matte floor, and a plane that is the one object made of the last medium.
+        source += "[[plane]]\npoint = [0, -1, 0]\nnormal = [0, 1, 0]\nmaterial = \"floor\"\n\
+                   [[plane]]\npoint = [0, -9, 0]\nnormal = [0, 1, 0]\nmaterial = \"m5999\"\n\
+                   [materials.floor]\nkind = \"diffuse\"\ncolor = [0.5, 0.5, 0.5]\n";
         for i in 0..6000 {
             source += &format!(
                 "[materials.m{i}]\nkind = \"dielectric\"\nior = {}\n",
@@ -531,27 +535,30 @@ fn only_the_media_objects_use_are_listed_and_never_more_than_28_pairs() {
         scene_from(&source)
     };
     let start = std::time::Instant::now();
+    // m0 (a sphere) and m5999 (a plane, 1.6999), and vacuum: three pairs.
     let one = scene_of(1).critical_angles();
-    assert_eq!(one.len(), 1, "{one:?}");
+    assert_eq!(one.len(), 3, "{one:?}");
+    assert!(one[0].starts_with("m5999 (1.6999) -> m0 (1.1)"), "{one:?}");
     assert!(
-        one[0].starts_with("m0 (1.1) -> vacuum (1): critical angle 65.4"),
+        one[2].starts_with("m0 (1.1) -> vacuum (1): critical angle 65.4"),
         "{one:?}"
     );
-    // Eight media and vacuum: 36 pairs, 28 listed and the rest counted.
-    let eight = scene_of(8).critical_angles();
-    assert_eq!(eight.len(), 29, "{eight:?}");
+    // Seven spheres' media, the plane's and vacuum: 36 pairs, 28 listed and the rest counted.
+    let seven = scene_of(7).critical_angles();
+    assert_eq!(seven.len(), 29, "{seven:?}");
     assert_eq!(
-        eight[28],
+        seven[28],
         "... and 8 more pairs of media (the list stops at 28)"
     );
     assert!(
-        eight[0].starts_with("m7 (1.1007) -> m6 (1.1006)"),
-        "{eight:?}"
+        seven[0].starts_with("m5999 (1.6999) -> m6 (1.1006)"),
+        "{seven:?}"
     );
+    // 3,001 dielectrics (3,000 spheres and the plane) and vacuum.
     let many = scene_of(3000).critical_angles();
     assert_eq!(many.len(), 29);
     assert!(
-        many[28].starts_with("... and 4501472 more pairs"),
+        many[28].starts_with("... and 4504473 more pairs"),
         "{}",
         many[28]
     );

@@ -326,6 +326,11 @@ fn the_table_steps_as_asked_and_refuses_bad_values_with_exit_code_2() {
         table(1.5, false, 0.001).count(),
         lesson05_fresnel::lab::table::MAX_TABLE_ROWS
     );
+    // Called with a finer step than the flag allows, the table still stops at its cap.
+    assert_eq!(
+        table(1.5, false, 1.0e-6).count(),
+        lesson05_fresnel::lab::table::MAX_TABLE_ROWS
+    );
     for bad in [
         &["--table", "--step", "0"][..],
         &["--table", "--step", "1e-300"],
