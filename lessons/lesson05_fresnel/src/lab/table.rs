@@ -80,7 +80,8 @@ pub fn write_table(
 }
 
 /// `--table`: prints the table for the switches' `--ior` (glass when not given) on stdout.
-/// (Only the printing is here; the table and its text, `table` and `write_table`, are tested.) Neither the scene nor its
+/// (Only the printing is here; the table and its text, `table` and `write_table`, are tested,
+/// and a stdout that cannot take it by `tests/hostile.rs`.) Neither the scene nor its
 /// environment map is read.
 pub fn run_table(switches: &Switches, lab: &Lab) -> Result<()> {
     let ior = switches.ior.unwrap_or(TABLE_IOR);
