@@ -203,6 +203,7 @@ impl Renderer {
         let rays = rays_seen / traced.max(1) as f64 * (pixels * spp as u64) as f64;
         CostEstimate {
             rays,
+            // Said to the user only; no decision reads it (refusals go by rays).
             seconds: rays * (seconds / rays_seen) / self.threads() as f64,
             at_least,
         }
@@ -260,6 +261,8 @@ impl Renderer {
                             *pixel_acne = stats.self_hits > self_hits_before;
                             // Told in batches: an atomic add per pixel would cost more
                             // than a cheap pixel.
+                            // (Only the progress lines read the count: they are all a
+                            // slip here would change.)
                             let finished = pixels_to_report(x as u32, width);
                             if finished > 0 {
                                 pixels_done.fetch_add(finished, Ordering::Relaxed);
@@ -479,6 +482,10 @@ mod tests {
             "rendering: 0 % of the pixels after 5.0 s, no pixel finished yet"
         );
         assert_eq!(duration_words(59.9), "59.9 s");
+        // Each unit from the first value it names.
+        assert_eq!(duration_words(60.0), "1.0 min");
+        assert_eq!(duration_words(3600.0), "1.0 h");
+        assert_eq!(duration_words(86400.0), "1.0 days");
         assert_eq!(duration_words(90.0), "1.5 min");
         assert_eq!(duration_words(7200.0), "2.0 h");
         assert_eq!(duration_words(2.0 * 86400.0), "2.0 days");
