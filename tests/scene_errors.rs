@@ -784,6 +784,10 @@ fn an_environment_map_with_a_texel_that_is_not_a_number_is_refused_by_name_and_p
 fn an_environment_map_brighter_than_any_radiance_may_be_is_refused() {
     // 1e17 is allowed alone, not times 100; 1e30 is never.
     assert!(with_sky("sky-bright-ok", [1e17, 0.0, 0.0], "1").is_ok());
+    // Exactly the bound is allowed: 1e9 and 1e9 are exact in f32, and so is their product,
+    // 1e18, in f64.
+    assert!(with_sky("sky-bright-edge", [1e9, 0.0, 0.0], "1e9").is_ok());
+    assert!(with_sky("sky-bright-over", [1.0000001e9, 0.0, 0.0], "1e9").is_err());
     let err = with_sky("sky-bright", [1e17, 0.0, 0.0], "100").unwrap_err();
     let text = err.to_string();
     assert!(
