@@ -60,7 +60,8 @@ impl RayStats {
     /// Counts one ray cast, by its kind and depth; false, counting nothing, once
     /// [`RayStats::ray_limit`] rays are counted: the ray is then not to be cast.
     pub fn count(&mut self, ray: &Ray) -> bool {
-        if self.total() >= self.ray_limit {
+        // A render has no limit: one compare on the hot path, not a sum of the counts.
+        if self.ray_limit != u64::MAX && self.total() >= self.ray_limit {
             return false;
         }
         *self.of_kind_mut(ray.kind) += 1;
