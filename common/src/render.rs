@@ -11,6 +11,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::camera::Camera;
+use crate::medium::Media;
 use crate::ray::Ray;
 use crate::scene::Scene;
 use crate::stats::RayStats;
@@ -201,10 +202,7 @@ impl Renderer {
         let (mut traced, mut at_least) = (0u64, false);
         let start = Instant::now();
         for (x, y) in sample {
-            let (dx, dy) = sample_offset(x, y, 0, spp);
-            let u = (x as f32 + dx) / width as f32;
-            let v = (y as f32 + dy) / height as f32;
-            let ray = camera.ray(u, v).into_media(camera_media);
+            let ray = camera_ray(&camera, &camera_media, settings, x, y, 0);
             trace(scene, &ray, &mut stats);
             traced += 1;
             if stats.total() >= ESTIMATE_RAYS {
@@ -265,10 +263,14 @@ impl Renderer {
                             let self_hits_before = stats.self_hits;
                             let mut sum = Vec3::ZERO;
                             for sample in 0..spp {
-                                let (dx, dy) = sample_offset(x as u32, y as u32, sample, spp);
-                                let u = (x as f32 + dx) / width as f32;
-                                let v = (y as f32 + dy) / height as f32;
-                                let ray = camera.ray(u, v).into_media(camera_media);
+                                let ray = camera_ray(
+                                    &camera,
+                                    &camera_media,
+                                    settings,
+                                    x as u32,
+                                    y as u32,
+                                    sample,
+                                );
                                 sum += trace(scene, &ray, &mut stats);
                             }
                             *pixel = sum / spp as f32;
@@ -300,6 +302,24 @@ impl Renderer {
             seconds: start.elapsed().as_secs_f64(),
         }
     }
+}
+
+/// The camera ray of sample `sample` of pixel `(x, y)`, as every render casts it: through the
+/// sample's place in the pixel ([`sample_offset`]), starting in `camera_media` (the media
+/// around the camera, [`Scene::media_at`]).
+#[inline(always)]
+pub fn camera_ray(
+    camera: &Camera,
+    camera_media: &Media,
+    settings: RenderSettings,
+    x: u32,
+    y: u32,
+    sample: u32,
+) -> Ray {
+    let (dx, dy) = sample_offset(x, y, sample, settings.spp);
+    let u = (x as f32 + dx) / settings.width as f32;
+    let v = (y as f32 + dy) / settings.height as f32;
+    camera.ray(u, v).into_media(*camera_media)
 }
 
 /// How many finished pixels a render thread counts before it tells the progress reporter.

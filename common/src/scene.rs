@@ -128,6 +128,9 @@ impl Scene {
     /// boundary's `t`, so no origin is offset and nothing can be found twice.
     pub fn cast(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
         if !stats.count(ray) {
+            if stats.observed {
+                return self.cast_watched(ray, t_max, stats);
+            }
             return None; // past a cost estimate's budget: the tree ends here
         }
         // The media after the boundaries passed so far, once there are any (most rays pass
@@ -169,6 +172,9 @@ impl Scene {
     /// the nearest-hit search that builds a `Hit` 0.429 s.
     pub fn occluded(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
         if !stats.count(ray) {
+            if stats.observed {
+                return self.occluded_watched(ray, distance, stats);
+            }
             return false;
         }
         let mut blocked_by_other = false;
@@ -215,6 +221,9 @@ impl Scene {
         weight: impl Fn(&Dielectric, f32, f32) -> Vec3,
     ) -> Vec3 {
         if !stats.count(ray) {
+            if stats.observed {
+                return self.transmittance_watched(ray, distance, stats, weight);
+            }
             return Vec3::ONE;
         }
         let mut blocked_by_other = false;
@@ -258,6 +267,47 @@ impl Scene {
             media = after;
         }
         through
+    }
+
+    /// [`Scene::cast`] while `--explain` watches ([`RayStats::observed`]): the same query,
+    /// told to [`crate::watch`], which records its answer or replaces it. Out of the way of
+    /// renders: a watched [`RayStats::count`] refuses every ray, on the path a cost estimate's
+    /// budget already takes, so a render pays nothing for it.
+    #[cold]
+    #[inline(never)]
+    fn cast_watched(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
+        stats.observed = false;
+        let mut hit = self.cast(ray, t_max, stats);
+        stats.observed = true;
+        crate::watch::watch_cast(ray, &mut hit, stats.total_internal_reflections);
+        hit
+    }
+
+    /// [`Scene::occluded`] while `--explain` watches, as [`Scene::cast_watched`].
+    #[cold]
+    #[inline(never)]
+    fn occluded_watched(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
+        stats.observed = false;
+        let blocked = self.occluded(ray, distance, stats);
+        stats.observed = true;
+        let through = if blocked { Vec3::ZERO } else { Vec3::ONE };
+        crate::watch::watch_shadow(ray, through, stats.total_internal_reflections) == Vec3::ZERO
+    }
+
+    /// [`Scene::transmittance`] while `--explain` watches, as [`Scene::cast_watched`].
+    #[cold]
+    #[inline(never)]
+    fn transmittance_watched(
+        &self,
+        ray: &Ray,
+        distance: f32,
+        stats: &mut RayStats,
+        weight: impl Fn(&Dielectric, f32, f32) -> Vec3,
+    ) -> Vec3 {
+        stats.observed = false;
+        let through = self.transmittance(ray, distance, stats, weight);
+        stats.observed = true;
+        crate::watch::watch_shadow(ray, through, stats.total_internal_reflections)
     }
 
     /// True when a hit of `object` at `t` is `ray` finding again, by rounding error, the surface it leaves.

@@ -3,6 +3,7 @@
 use serde::ser::{Serialize, Serializer};
 
 use crate::ray::{Ray, RayKind};
+pub use crate::watch::NotCast;
 
 /// How many depths [`RayStats`] tells apart: rays at depth `DEPTHS - 1` or deeper are counted
 /// together in the last entry. Enough for every depth limit the lessons use.
@@ -37,6 +38,11 @@ pub struct RayStats {
     /// the scene answers as if nothing were there, so that any tree ends at once. A cost
     /// estimate's budget ([`crate::render::Renderer::estimate`]); `u64::MAX` in a render.
     pub ray_limit: u64,
+    /// True while `--explain` watches the rays of one pixel ([`crate::explain`]): each query
+    /// of the scene is then told to [`crate::watch`]. [`RayStats::count`] then refuses every
+    /// ray, and the scene, finding it refused while watched, counts and casts it by way of
+    /// the watch. (So a render, which watches nothing, tests for it nowhere.)
+    pub observed: bool,
 }
 
 impl Default for RayStats {
@@ -52,21 +58,44 @@ impl Default for RayStats {
             out_of_depth: 0,
             below_min_weight: 0,
             ray_limit: u64::MAX,
+            observed: false,
         }
     }
 }
 
 impl RayStats {
+    /// Counts for a trace that `--explain` watches ([`RayStats::observed`]).
+    pub fn watched() -> RayStats {
+        RayStats {
+            observed: true,
+            // Off the hot path's one compare; never reached.
+            ray_limit: u64::MAX - 1,
+            ..RayStats::default()
+        }
+    }
+
     /// Counts one ray cast, by its kind and depth; false, counting nothing, once
     /// [`RayStats::ray_limit`] rays are counted: the ray is then not to be cast.
     pub fn count(&mut self, ray: &Ray) -> bool {
-        // A render has no limit: one compare on the hot path, not a sum of the counts.
-        if self.ray_limit != u64::MAX && self.total() >= self.ray_limit {
+        // A render has no limit and is not watched: one compare on the hot path.
+        if self.ray_limit != u64::MAX && (self.observed || self.total() >= self.ray_limit) {
             return false;
         }
         *self.of_kind_mut(ray.kind) += 1;
         self.by_depth[(ray.depth as usize).min(DEPTHS - 1)] += 1;
         true
+    }
+
+    /// Counts `ray`, which a bounce would have spawned, as not cast, and why
+    /// ([`RayStats::out_of_depth`], [`RayStats::below_min_weight`]).
+    pub fn not_cast(&mut self, ray: &Ray, why: NotCast) {
+        match why {
+            NotCast::OutOfDepth => self.out_of_depth += 1,
+            NotCast::BelowMinWeight => self.below_min_weight += 1,
+        }
+        if self.observed {
+            crate::watch::watch_not_cast(ray, why, self.total_internal_reflections);
+        }
     }
 
     /// Rays cast of `kind`.
@@ -112,6 +141,7 @@ impl RayStats {
         self.out_of_depth += other.out_of_depth;
         self.below_min_weight += other.below_min_weight;
         self.ray_limit = self.ray_limit.min(other.ray_limit);
+        self.observed |= other.observed;
         self
     }
 }

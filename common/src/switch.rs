@@ -467,6 +467,8 @@ macro_rules! switches {
             }
 
             fn describe(&self) -> ::std::string::String {
+                // Not pushed to when no switch has a key.
+                #[allow(unused_mut)]
                 let mut parts: ::std::vec::Vec<::std::string::String> = ::std::vec::Vec::new();
                 $( $(
                     parts.push(format!(

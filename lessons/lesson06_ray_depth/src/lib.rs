@@ -37,7 +37,7 @@ use common::optics::{
 };
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
-use common::stats::{DEPTHS, RayStats};
+use common::stats::{DEPTHS, NotCast, RayStats};
 use common::switch::{Cycle, Decades, Flip, Indices, Steps, Toggle, number_in};
 
 /// The deepest any depth switch goes: the deepest depth `--stats` tells apart.
@@ -327,11 +327,11 @@ impl Switches {
     ) -> Vec3 {
         let branch = self.extend(branch, bounce, factor);
         if !self.within_depth(next.depth, branch) {
-            stats.out_of_depth += 1;
+            stats.not_cast(next, NotCast::OutOfDepth);
             return self.exhausted(scene, next);
         }
         if branch.weight < self.min_weight {
-            stats.below_min_weight += 1;
+            stats.not_cast(next, NotCast::BelowMinWeight);
             return self.exhausted(scene, next);
         }
         self.radiance(scene, next, branch, stats)
