@@ -771,3 +771,50 @@ fn compare_refuses_what_it_cannot_honour() {
     assert!(format!("{err:#}").contains("must end in .png"), "{err:#}");
     assert!(files_in(&dir).is_empty(), "{:?}", files_in(&dir));
 }
+
+/// `--explain` takes a pixel as `X,Y`, and what it cannot honour is exit code 2 with the
+/// reason: another form, `--json` without it, another mode beside it, an instrument, a pixel
+/// outside the image.
+#[test]
+fn explain_refuses_what_it_cannot_honour() {
+    let parsed = |args: &[&str]| {
+        let mut argv = vec!["lesson02_epsilon"];
+        argv.extend_from_slice(args);
+        parse::<Epsilon, _, _>(argv)
+    };
+    let explain = parsed(&["--explain", " 3, 4"]).unwrap().common.explain;
+    assert_eq!(explain, Some((3, 4)));
+    for (args, expected) in [
+        (&["--explain", "3"][..], "expected X,Y"),
+        (&["--explain", "3,-4"], "expected X,Y"),
+        (&["--explain", "3,4,5"], "expected X,Y"),
+        (&["--json"], "--explain"),
+        (
+            &["--explain", "1,1", "--compare", "--offset fixed"],
+            "cannot be used with",
+        ),
+        (&["--explain", "1,1", "--stats"], "cannot be used with"),
+        (
+            &["--explain", "1,1", "--out", "x.png"],
+            "cannot be used with",
+        ),
+    ] {
+        let err = parsed(args).expect_err(&format!("{args:?}"));
+        assert_eq!(err.exit_code(), 2, "{args:?}");
+        assert!(err.to_string().contains(expected), "{args:?}: {err}");
+    }
+    let err = run(cli::<Epsilon>(&["--explain", "1,1", "--sweep"])).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    assert!(
+        format!("{err:#}").contains("--sweep does not go with --explain"),
+        "{err:#}"
+    );
+    let args = ["--width", "16", "--height", "9", "--explain", "3,9"];
+    let err = run(cli::<Epsilon>(&args)).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    assert!(
+        format!("{err:#}")
+            .contains("pixel 3,9 is outside the 16x9 image: X from 0 to 15, Y from 0 to 8"),
+        "{err:#}"
+    );
+}

@@ -1,6 +1,7 @@
 //! Hostile input that only a real process can be given: a standard output that is full or
 //! closed, control characters on the way to a terminal, a render that would run for days, and
-//! the largest environment map the workbook documents, with what it costs in memory.
+//! the largest environment map the workbook documents, with what it costs in memory; and what
+//! `--explain` prints, against the EXR the same command line writes.
 //!
 //! The test binary is also every lesson: with `WORKBOOK_HOSTILE_LESSON` set to a lesson's
 //! name it runs that lesson's `main`, so each process under test is the real lesson code.
@@ -32,7 +33,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 10] = [
+    let checks: [(&str, Check); 11] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -66,6 +67,10 @@ fn main() -> ExitCode {
         (
             "a folder without write permission is refused, to root as well",
             a_folder_without_write_permission_is_refused,
+        ),
+        (
+            "every lesson's --explain: one ray a line, its JSON the EXR's own value",
+            explain_prints_the_tree_the_exr_agrees_with,
         ),
     ];
     let (mut passed, mut failed) = (0, 0);
@@ -189,6 +194,93 @@ fn refused_write(what: &str, outcome: &Outcome) -> Result<(), String> {
         return Err(format!("a panic. {said}"));
     }
     Ok(())
+}
+
+/// `--explain X,Y` prints the tree one ray a line, indented two spaces a level; with `--json`
+/// one object whose `value` is, to the bit, what the EXR of the same command line holds at
+/// that pixel, with as many rays as the text has lines. A pixel outside the image is exit 2;
+/// a closed pipe, exit 1.
+fn explain_prints_the_tree_the_exr_agrees_with() -> Result<(), String> {
+    let dir = scratch("explain");
+    let size = ["--width", "64", "--height", "36"];
+    for lesson in LESSONS {
+        let exr = dir.join(format!("{lesson}.exr"));
+        let mut args = size.to_vec();
+        args.extend(["--out", exr.to_str().expect("a UTF-8 path")]);
+        let outcome = run_lesson(lesson, &args, Stdout::Captured, false);
+        let image = image::open(&exr)
+            .map_err(|err| format!("{lesson}: no EXR ({err}): {}", outcome.stderr))?
+            .to_rgb32f();
+        for (x, y) in [(32, 18), (10, 30), (50, 5)] {
+            let pixel = format!("{x},{y}");
+            let at = format!("{lesson} --explain {pixel}");
+            let mut args = size.to_vec();
+            args.extend(["--explain", &pixel]);
+            let text = run_lesson(lesson, &args, Stdout::Captured, false);
+            let text_out = String::from_utf8_lossy(&text.stdout).into_owned();
+            if text.code != Some(0) || !text_out.starts_with(&format!("pixel {pixel}: ")) {
+                return Err(format!(
+                    "{at}: exit {:?}\n{text_out}{}",
+                    text.code, text.stderr
+                ));
+            }
+            let rays: Vec<&str> = text_out.lines().skip(2).collect();
+            for line in &rays {
+                let indent = line.len() - line.trim_start().len();
+                let depth = line.trim_start().split([' ', ':']).nth(1).unwrap_or("");
+                if depth != format!("d{}", indent / 2) || indent % 2 != 0 {
+                    return Err(format!("{at}: not indented by depth: {line:?}"));
+                }
+            }
+            args.push("--json");
+            let json = run_lesson(lesson, &args, Stdout::Captured, false);
+            let tree: serde_json::Value = serde_json::from_slice(&json.stdout)
+                .map_err(|err| format!("{at} --json: {err}: {}", json.stderr))?;
+            let value: Vec<f32> = (0..3)
+                .map(|i| tree["value"][i].as_f64().unwrap_or(f64::NAN) as f32)
+                .collect();
+            let stored = image.get_pixel(x, y).0;
+            if value
+                .iter()
+                .zip(stored)
+                .any(|(a, b)| a.to_bits() != b.to_bits())
+            {
+                return Err(format!("{at}: value {value:?}, the EXR {stored:?}"));
+            }
+            if tree["pixel"] != serde_json::json!([x, y]) {
+                return Err(format!("{at}: pixel {}", tree["pixel"]));
+            }
+            fn count(node: &serde_json::Value) -> usize {
+                let children = node["children"]
+                    .as_array()
+                    .map_or(&[][..], |c| c.as_slice());
+                1 + children.iter().map(count).sum::<usize>()
+            }
+            if count(&tree["tree"]) != rays.len() || tree["tree"]["kind"] != "camera" {
+                return Err(format!(
+                    "{at}: {} rays in JSON, {} lines",
+                    count(&tree["tree"]),
+                    rays.len()
+                ));
+            }
+        }
+        let mut args = size.to_vec();
+        args.extend(["--explain", "64,0"]);
+        let outside = run_lesson(lesson, &args, Stdout::Captured, false);
+        if outside.code != Some(2) || !outside.stderr.contains("outside the 64x36 image") {
+            return Err(format!(
+                "{lesson} --explain 64,0: exit {:?}, {}",
+                outside.code, outside.stderr
+            ));
+        }
+        args.pop();
+        args.push("1,1");
+        refused_write(
+            &format!("{lesson} --explain, stdout closed"),
+            &run_lesson(lesson, &args, Stdout::Closed, false),
+        )?;
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }
 
 fn stats_into_a_full_or_closed_stdout() -> Result<(), String> {

@@ -51,6 +51,26 @@ pub struct CommonArgs {
     /// max_abs, frac_differ
     #[arg(long, value_name = "SWITCHES", allow_hyphen_values = true)]
     pub compare: Option<String>,
+    /// Print the ray tree of pixel X,Y (column X and row Y, from 0,0 at the top left, of the
+    /// image the other flags describe), one ray a line: what each ray met, the weight it
+    /// carries to the pixel, what it brought back and what that adds; renders no image
+    #[arg(long, value_name = "X,Y", value_parser = parse_pixel,
+          conflicts_with_all = ["compare", "stats", "out"])]
+    pub explain: Option<(u32, u32)>,
+    /// With --explain: print one JSON object instead of the indented tree
+    #[arg(long, requires = "explain")]
+    pub json: bool,
+}
+
+/// A pixel as `X,Y`: two whole numbers from 0, a comma between them.
+fn parse_pixel(text: &str) -> Result<(u32, u32), String> {
+    let expected =
+        || format!("expected X,Y: a column and a row from 0, as in 480,270; got {text:?}");
+    let (x, y) = text.split_once(',').ok_or_else(expected)?;
+    match (x.trim().parse(), y.trim().parse()) {
+        (Ok(x), Ok(y)) => Ok((x, y)),
+        _ => Err(expected()),
+    }
 }
 
 #[cfg(test)]

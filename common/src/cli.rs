@@ -281,13 +281,7 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
     if let Some(switches) = &common.compare {
         // Checked before the scene is read or anything rendered.
         let b = compare_switches::<L>(&argv, switches)?;
-        let lab_flags = flag_ids(<L::Lab as clap::Args>::augment_args(clap::Command::new(
-            "lab",
-        )));
-        if let Some(flag) = given.iter().find(|id| lab_flags.contains(id)) {
-            let flag = flag.replace('_', "-");
-            return Err(BadInput(format!("--{flag} does not go with --compare")).into());
-        }
+        refuse_lab_flags::<L>(&given, "--compare")?;
         if common.stats {
             return Err(BadInput(
                 "--stats does not go with --compare, which prints its own line".to_string(),
@@ -310,6 +304,24 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         let scene = context.scene()?;
         lesson.introduce(&lesson.prepare_scene(scene));
         return run_compare(&lesson, &b, scene, &context, &out);
+    }
+    if let Some(pixel) = common.explain {
+        refuse_lab_flags::<L>(&given, "--explain")?;
+        let scene = context.scene()?;
+        lesson.introduce(&lesson.prepare_scene(scene));
+        if settings.spp > 1 {
+            crate::note!(
+                "{}: --explain traces one sample, at the pixel's centre (not the {} of --spp)",
+                L::NAME,
+                settings.spp
+            );
+        }
+        let explanation = crate::explain::explain(&lesson, scene, settings, pixel)
+            .map_err(|err| BadInput(format!("--explain: {err}")))?;
+        if common.json {
+            return print_lines([explanation.to_json().to_string()]);
+        }
+        return print_lines([explanation.to_string().trim_end()]);
     }
     if let Some(result) = lab.run(&lesson, &context) {
         return result;
@@ -347,6 +359,21 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         print_stats(&lesson, &frame, &scene_path, &renderer)?;
     }
     Ok(())
+}
+
+/// Refuses an instrument's flag among `given` (the ids of the flags set) beside `mode`, which
+/// runs instead of any instrument.
+fn refuse_lab_flags<L: Lesson>(given: &[String], mode: &str) -> Result<()> {
+    let lab_flags = flag_ids(<L::Lab as clap::Args>::augment_args(clap::Command::new(
+        "lab",
+    )));
+    match given.iter().find(|id| lab_flags.contains(id)) {
+        Some(flag) => {
+            let flag = flag.replace('_', "-");
+            Err(BadInput(format!("--{flag} does not go with {mode}")).into())
+        }
+        None => Ok(()),
+    }
 }
 
 /// The switches a window starts with: `lesson` as [`Lesson::for_window`] changes it, where

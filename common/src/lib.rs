@@ -10,6 +10,7 @@ pub mod cli;
 pub mod compare;
 pub mod console;
 pub mod environment;
+pub mod explain;
 pub mod geometry;
 pub mod image_io;
 pub mod lab;
@@ -25,6 +26,7 @@ pub mod scene_file;
 pub mod snapshot;
 pub mod stats;
 pub mod switch;
+pub mod watch;
 pub mod window;
 
 pub use glam::Vec3;

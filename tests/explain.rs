@@ -1,0 +1,269 @@
+//! `--explain`'s ray trees, checked against what they explain on every lesson's default scene:
+//! the value is the render's own pixel, the tree is shaped as the lessons cast it, and the
+//! light that enters it (the sky each escaping ray sees, each light a shadow ray finds, each
+//! matte surface's ambient light), each times the weight `--explain` measured for its ray,
+//! adds up to the pixel.
+
+use common::Vec3;
+use common::explain::{CannotExplain, Explanation, Node, Reached, explain};
+use common::lesson::{Lesson, default_scene, render_lesson};
+use common::material::Material;
+use common::ray::RayKind;
+use common::render::{RenderSettings, Renderer};
+use common::scene::Scene;
+use lesson01_mirror::Switches as Mirror;
+use lesson02_epsilon::Switches as Epsilon;
+use lesson03_snell::Switches as Snell;
+use lesson04_tir::Switches as Tir;
+use lesson05_fresnel::Switches as Fresnel;
+use lesson06_ray_depth::Switches as Depth;
+
+const SETTINGS: RenderSettings = testkit::settings(64, 36);
+
+/// The light that enters `node`'s subtree from the scene, each source times the weight of the
+/// ray that meets it.
+fn entering(scene: &Scene, node: &Node) -> Vec3 {
+    let weight = node.weight.expect("a cast ray has a weight");
+    let own = match &node.reached {
+        Reached::Background => weight * scene.background.radiance(node.direction),
+        Reached::Light { light, through } => {
+            let light = scene.lights[light.expect("a shadow ray goes to a light")];
+            weight * light.intensity * *through
+        }
+        Reached::Surface(surface) => match scene.material(surface.material_id) {
+            Material::Diffuse(diffuse) => weight * diffuse.albedo(surface.local) * scene.ambient,
+            _ => Vec3::ZERO,
+        },
+        Reached::NotCast(_) => unreachable!("not-cast rays are handled by their parent"),
+    };
+    let mut sum = own;
+    for child in &node.children {
+        if !matches!(child.reached, Reached::NotCast(_)) {
+            sum += entering(scene, child);
+        }
+    }
+    // What rays not cast bring back (`--on-depth-exhausted`), the lesson adds at their
+    // parent, without a query: that much of its own light is taken as measured.
+    if node
+        .children
+        .iter()
+        .any(|c| matches!(c.reached, Reached::NotCast(_)))
+    {
+        sum += node.own - own;
+    }
+    sum
+}
+
+/// Checks the shape of a tree: depths, kinds, leaves.
+fn check_shape(node: &Node, path: &str) {
+    for child in &node.children {
+        assert_eq!(child.depth, node.depth + 1, "{path}: a child is one deeper");
+        assert!(
+            matches!(node.reached, Reached::Surface(_)),
+            "{path}: only a ray that hit a surface has children"
+        );
+        assert_ne!(
+            child.kind,
+            RayKind::Camera,
+            "{path}: one camera ray, the root"
+        );
+        check_shape(child, &format!("{path}/{}", child.kind.name()));
+    }
+    if node.kind == RayKind::Shadow {
+        assert!(node.children.is_empty(), "{path}: a shadow ray ends");
+        assert!(matches!(node.reached, Reached::Light { .. }), "{path}");
+    }
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).abs().max_element() <= 1e-5 + 1e-5 * a.abs().max_element().max(b.abs().max_element())
+}
+
+/// Explains every pixel of `lesson`'s default scene at [`SETTINGS`].
+fn every_pixel_adds_up<L: Lesson + Default>() -> Vec<Explanation> {
+    let lesson = L::default();
+    let scene = common::cli::load_scene(&default_scene::<L>()).unwrap();
+    let frame = render_lesson(&lesson, &scene, SETTINGS, &Renderer::new(Some(1)).unwrap());
+    let prepared = lesson.prepare_scene(&scene);
+    let mut explanations = Vec::new();
+    for y in 0..SETTINGS.height {
+        for x in 0..SETTINGS.width {
+            let why = explain(&lesson, &scene, SETTINGS, (x, y)).unwrap();
+            let at = format!("{} pixel {x},{y}", L::NAME);
+            let pixel = frame.pixels[(y * SETTINGS.width + x) as usize];
+            assert_eq!(
+                why.value.to_array(),
+                pixel.to_array(),
+                "{at}: the render's value"
+            );
+            check_shape(&why.tree, &at);
+            let root = &why.tree;
+            assert_eq!(root.kind, RayKind::Camera, "{at}");
+            assert_eq!(
+                root.weight,
+                Some(Vec3::ONE),
+                "{at}: the camera ray carries it all"
+            );
+            let entering = entering(&prepared, root);
+            assert!(
+                close(entering, why.value),
+                "{at}: {entering} enters, {} shown",
+                why.value
+            );
+            let own: Vec3 = root.walk().iter().map(|n| n.own).sum();
+            assert!(close(own, why.value), "{at}: each ray's own light adds up");
+            explanations.push(why);
+        }
+    }
+    explanations
+}
+
+fn nodes(explanations: &[Explanation]) -> Vec<&Node> {
+    explanations.iter().flat_map(|e| e.tree.walk()).collect()
+}
+
+#[test]
+fn lesson01_mirror_trees_add_up() {
+    let all = every_pixel_adds_up::<Mirror>();
+    let reflections = nodes(&all)
+        .into_iter()
+        .filter(|n| n.kind == RayKind::Reflection);
+    assert!(
+        reflections.count() > 100,
+        "the mirror's reflections are explained"
+    );
+}
+
+#[test]
+fn lesson02_epsilon_trees_add_up() {
+    every_pixel_adds_up::<Epsilon>();
+}
+
+#[test]
+fn lesson03_snell_trees_add_up() {
+    let all = every_pixel_adds_up::<Snell>();
+    let refracted = nodes(&all);
+    let fresnel: Vec<_> = refracted
+        .iter()
+        .filter_map(|n| n.fresnel.as_ref())
+        .collect();
+    assert!(!fresnel.is_empty());
+    // Lesson 03 has no Fresnel yet: everything crosses, or is totally reflected.
+    assert!(
+        fresnel
+            .iter()
+            .all(|f| f.model == "none" || f.model == "total internal reflection")
+    );
+}
+
+#[test]
+fn lesson04_tir_trees_add_up() {
+    let all = every_pixel_adds_up::<Tir>();
+    let tir: Vec<&Node> = nodes(&all)
+        .into_iter()
+        .filter(|n| n.total_internal_reflection)
+        .collect();
+    assert!(!tir.is_empty(), "Snell's window's mirror is explained");
+    for node in tir {
+        let Reached::Surface(surface) = &node.reached else {
+            panic!("TIR at a surface");
+        };
+        let critical = (surface.ior_after / surface.ior_before).asin().to_degrees();
+        assert!(
+            surface.angle_degrees >= critical - 1e-3,
+            "beyond the critical angle"
+        );
+        assert!(node.children.iter().all(|c| c.kind != RayKind::Refraction));
+    }
+}
+
+#[test]
+fn lesson05_fresnel_trees_add_up_and_name_the_model() {
+    let all = every_pixel_adds_up::<Fresnel>();
+    let models: Vec<&str> = nodes(&all)
+        .iter()
+        .filter_map(|n| n.fresnel.as_ref().map(|f| f.model))
+        .collect();
+    assert!(models.len() > 50);
+    assert!(
+        models
+            .iter()
+            .all(|m| *m == "exact" || *m == "total internal reflection"),
+        "lesson 05 reflects by the exact formula: {models:?}"
+    );
+}
+
+#[test]
+fn lesson05_fresnel_schlick_is_named_schlick() {
+    let lesson = Fresnel {
+        fresnel: lesson05_fresnel::FresnelModel::Schlick,
+        ..Fresnel::default()
+    };
+    let scene = common::cli::load_scene(&default_scene::<Fresnel>()).unwrap();
+    let mut named = 0;
+    for x in (0..SETTINGS.width).step_by(3) {
+        let why = explain(&lesson, &scene, SETTINGS, (x, SETTINGS.height / 2)).unwrap();
+        for node in why.tree.walk() {
+            if let Some(fresnel) = &node.fresnel
+                && fresnel.model != "total internal reflection"
+            {
+                // Where the two agree (head-on), either name is right.
+                assert!(fresnel.model.starts_with("schlick") || fresnel.model == "exact");
+                named += usize::from(fresnel.model == "schlick");
+            }
+        }
+    }
+    assert!(
+        named > 5,
+        "Schlick's reflections are told apart from exact ones"
+    );
+}
+
+#[test]
+fn lesson06_ray_depth_trees_add_up() {
+    let all = every_pixel_adds_up::<Depth>();
+    assert!(
+        nodes(&all).iter().any(|n| n.depth >= 4),
+        "deep trees are explained"
+    );
+}
+
+#[test]
+fn a_depth_limit_shows_as_rays_not_cast() {
+    let lesson = Depth {
+        max_depth: 2,
+        ..Depth::default()
+    };
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let mut not_cast = 0;
+    for y in (0..SETTINGS.height).step_by(2) {
+        for x in (0..SETTINGS.width).step_by(2) {
+            let why = explain(&lesson, &scene, SETTINGS, (x, y)).unwrap();
+            for node in why.tree.walk() {
+                if let Reached::NotCast(_) = node.reached {
+                    assert_eq!(node.depth, 3, "the ray the limit keeps from being cast");
+                    assert!(node.weight.is_none() && node.contribution.is_none());
+                    not_cast += 1;
+                }
+            }
+            let prepared = lesson.prepare_scene(&scene);
+            assert!(close(entering(&prepared, &why.tree), why.value), "{x},{y}");
+        }
+    }
+    assert!(not_cast > 10, "{not_cast}");
+}
+
+#[test]
+fn a_pixel_outside_the_image_is_refused() {
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let refused = explain(&Mirror::default(), &scene, SETTINGS, (64, 0)).unwrap_err();
+    assert_eq!(
+        refused,
+        CannotExplain::OutsideImage {
+            pixel: (64, 0),
+            size: (64, 36)
+        }
+    );
+    assert!(explain(&Mirror::default(), &scene, SETTINGS, (63, 36)).is_err());
+    assert!(explain(&Mirror::default(), &scene, SETTINGS, (63, 35)).is_ok());
+}
