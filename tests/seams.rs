@@ -421,17 +421,55 @@ fn each_lesson_text_gives_its_tracer_s_length() {
     assert_eq!(lessons, 6);
 }
 
-/// The lessons' folders, `lessons/lessonNN_*`, in order.
+/// The lessons' folders, `lessons/lessonNN_*`, in order (the tools beside them, such as
+/// `lessons/stagediff/`, are no lessons).
 fn lesson_dirs() -> Vec<std::path::PathBuf> {
     let root = common::lesson::workspace_dir();
     let mut dirs: Vec<_> = std::fs::read_dir(root.join("lessons"))
         .unwrap()
         .map(|entry| entry.unwrap().path())
         .filter(|path| path.is_dir())
+        .filter(|path| {
+            path.file_name()
+                .and_then(|name| name.to_str())
+                .is_some_and(is_lesson_name)
+        })
         .collect();
     dirs.sort();
     assert_eq!(dirs.len(), 6, "{dirs:?}");
     dirs
+}
+
+/// True for a lesson's package name: `lesson`, two digits, `_` and a word (`lesson03_snell`).
+fn is_lesson_name(name: &str) -> bool {
+    name.strip_prefix("lesson").is_some_and(|rest| {
+        let bytes = rest.as_bytes();
+        bytes.len() > 3 && bytes[..2].iter().all(u8::is_ascii_digit) && bytes[2] == b'_'
+    })
+}
+
+#[test]
+fn only_lesson_folders_count_as_lessons() {
+    for lesson in ["lesson01_mirror", "lesson06_ray_depth", "lesson10_x"] {
+        assert!(is_lesson_name(lesson), "{lesson}");
+    }
+    for other in [
+        "stagediff",
+        "lesson",
+        "lesson03",
+        "lesson03_",
+        "lesson3_snell",
+        "lessonab_x",
+        "pictures.sh",
+    ] {
+        assert!(!is_lesson_name(other), "{other}");
+    }
+    let names: Vec<String> = lesson_dirs()
+        .iter()
+        .map(|dir| dir.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names[0], "lesson01_mirror");
+    assert_eq!(names[5], "lesson06_ray_depth");
 }
 
 /// Every picture in a lesson's `images/` is shown by its text (or the top README), every
