@@ -1,0 +1,242 @@
+//! `stagediff A B`: what lesson B teaches that lesson A does not, three ways.
+//!
+//! - **The tracer's diff**, on stdout: the unified diff of the two lessons' `src/lib.rs`
+//!   (the file a student reads), coloured when stdout is a terminal. Nothing else goes to
+//!   stdout, so it can be piped to a pager or to `patch`.
+//! - **The switches**, one line on stderr: the flags B adds and those it drops, with their
+//!   keys, and how many of A's it keeps ([`summary`]).
+//! - **The pictures**: both lessons' default renders (their default switches, each on its
+//!   own scene, or both on `--scene`) side by side with their |A − B| heat-map, labelled, written to `--out` as one
+//!   PNG (`common::compare`, the picture of `--compare`); where it went is said on stderr.
+//!
+//! Any two lessons compare, in either order, and a lesson with itself (an empty diff, said
+//! so). Errors are those of every lesson: `error: ...` on stderr, exit code 2 for bad input
+//! (an unknown lesson, a bad `--out`), 1 for a failure (a disk that fills up, a stdout that
+//! cannot be written: the picture is written first).
+
+pub mod diff;
+pub mod stage;
+pub mod summary;
+
+use std::ffi::OsStr;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Result;
+use common::cli::{BadInput, MAX_PIXELS, exit_code};
+use common::compare::{Shown, difference, side_by_side};
+use common::console::print_lines;
+use common::image_io::{
+    OutputFormat, check_output_path, remove_temporary_files_on_signals, write_png,
+};
+use common::lesson::display_path;
+use common::render::{RenderSettings, Renderer};
+
+use crate::stage::{Stage, parse_stage};
+use crate::summary::{summary, switch_changes};
+
+/// The program's name, as its messages start.
+pub const NAME: &str = "stagediff";
+
+/// When the diff is coloured.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorWhen {
+    /// When stdout is a terminal and `NO_COLOR` is unset or empty
+    Auto,
+    /// Always, into a file or a pipe too (`| less -R`)
+    Always,
+    /// Never
+    Never,
+}
+
+/// The command line.
+#[derive(clap::Parser, Debug)]
+#[command(
+    name = NAME,
+    about = "Diff two lessons' tracers, name the switches the second adds, and render both \
+             side by side with their difference",
+    after_help = "The diff goes to stdout; the line about the switches and where the picture \
+                  went, to stderr.\n\nExamples:\n  stagediff 03 04\n  \
+                  stagediff 03 04 --scene scenes/lesson04_tir.toml\n  \
+                  stagediff lesson01 lesson06 --out out/all.png --color never"
+)]
+pub struct Args {
+    /// The first lesson (A): its number (3, 03) or its name (lesson03, lesson03_snell)
+    #[arg(value_parser = parse_stage)]
+    pub a: &'static Stage,
+    /// The second lesson (B), the same way; it may come before A, or be A
+    #[arg(value_parser = parse_stage)]
+    pub b: &'static Stage,
+    /// Write the two renders and their heat-map here, as one PNG [default:
+    /// out/stagediff_AA_BB.png]
+    #[arg(long, value_name = "FILE.png")]
+    pub out: Option<PathBuf>,
+    /// Render both lessons on this scene file [default: each lesson on its own scene,
+    /// scenes/<lesson>.toml]
+    #[arg(long, value_name = "PATH")]
+    pub scene: Option<PathBuf>,
+    /// Width of each render in pixels
+    #[arg(long, default_value_t = 480, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: u32,
+    /// Height of each render in pixels
+    #[arg(long, default_value_t = 270, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: u32,
+    /// Colour the diff: `auto` when stdout is a terminal and NO_COLOR is unset or empty
+    #[arg(long, value_enum, default_value_t = ColorWhen::Auto)]
+    pub color: ColorWhen,
+}
+
+/// Whether the diff is coloured: `always` and `never` say so; `auto` colours a terminal,
+/// unless `NO_COLOR` holds something (<https://no-color.org>: set and not empty).
+pub fn use_colour(when: ColorWhen, stdout_is_terminal: bool, no_color: Option<&OsStr>) -> bool {
+    match when {
+        ColorWhen::Always => true,
+        ColorWhen::Never => false,
+        ColorWhen::Auto => stdout_is_terminal && no_color.is_none_or(OsStr::is_empty),
+    }
+}
+
+/// Where the picture goes without `--out`: `out/stagediff_03_04.png`.
+pub fn default_out(a: &Stage, b: &Stage) -> PathBuf {
+    Path::new("out").join(format!(
+        "{NAME}_{}_{}.png",
+        a.number_text(),
+        b.number_text()
+    ))
+}
+
+/// What is said when the two tracers are the same.
+pub fn same_tracer_line(a: &Stage, b: &Stage) -> String {
+    format!(
+        "{} and {}: the same tracer, the diff is empty",
+        a.name, b.name
+    )
+}
+
+/// Runs `stagediff` with `args`: everything it can refuse is refused before it renders.
+pub fn run(args: Args) -> Result<()> {
+    let Args {
+        a,
+        b,
+        out,
+        scene,
+        width,
+        height,
+        color,
+    } = args;
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > MAX_PIXELS {
+        return Err(BadInput(format!(
+            "--width x --height is {pixels} pixels; at most {MAX_PIXELS} (8192 x 8192)"
+        ))
+        .into());
+    }
+    let out = out.unwrap_or_else(|| default_out(a, b));
+    if check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?
+        != OutputFormat::Png
+    {
+        return Err(BadInput(format!(
+            "--out: {NAME} draws a picture, so {} must end in .png",
+            display_path(&out)
+        ))
+        .into());
+    }
+
+    let coloured = use_colour(
+        color,
+        std::io::stdout().is_terminal(),
+        std::env::var_os("NO_COLOR").as_deref(),
+    );
+    let diff = diff::unified(a.path, b.path, a.source, b.source, coloured);
+    let switches = summary(
+        a.name,
+        b.name,
+        &switch_changes(&a.switches(), &b.switches()),
+    );
+
+    let renderer = Renderer::new(None)?.reporting_progress(NAME);
+    let settings = RenderSettings {
+        width,
+        height,
+        spp: 1,
+    };
+    let (a_frame, b_frame) = (
+        a.render(scene.as_deref(), settings, &renderer)?,
+        b.render(scene.as_deref(), settings, &renderer)?,
+    );
+    let (a_shown, b_shown) = (Shown::new(&a_frame), Shown::new(&b_frame));
+    let measured = difference(&a_shown, &b_shown, a.name, b.name);
+    let heat = format!(
+        "|A - B|: {:.2} % of pixels differ",
+        100.0 * measured.frac_differ
+    );
+    let picture = side_by_side(
+        &a_shown,
+        &b_shown,
+        [&format!("A: {}", a.name), &format!("B: {}", b.name), &heat],
+    );
+    // The picture first: a stdout that cannot take the diff loses the diff only.
+    write_png(&picture, &out)?;
+
+    let printed = print_lines(&diff);
+    common::note!("{switches}");
+    if diff.is_empty() {
+        common::note!("{}", same_tracer_line(a, b));
+    }
+    common::note!("{NAME}: wrote {}", display_path(&out));
+    printed
+}
+
+/// The program: parse, run, and report an error as `error: ...` with the exit code of every
+/// lesson (2 for bad input, which clap's own errors are too; 1 for anything else).
+pub fn main() -> ExitCode {
+    let args = match <Args as clap::Parser>::try_parse() {
+        Ok(args) => args,
+        Err(err) => err.exit(),
+    };
+    // Interrupted, a run leaves no `.partial` file behind.
+    if let Err(err) = remove_temporary_files_on_signals() {
+        common::note!("warning: {err:#}; an interrupted run may leave a .partial file");
+    }
+    match run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            common::note!("error: {err:#}");
+            ExitCode::from(exit_code(&err))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::OsString;
+
+    #[test]
+    fn colour_is_for_terminals_unless_no_color_says_otherwise() {
+        let set = OsString::from("1");
+        let empty = OsString::new();
+        assert!(use_colour(ColorWhen::Auto, true, None));
+        assert!(use_colour(ColorWhen::Auto, true, Some(&empty)));
+        assert!(!use_colour(ColorWhen::Auto, true, Some(&set)));
+        assert!(!use_colour(ColorWhen::Auto, false, None));
+        assert!(use_colour(ColorWhen::Always, false, Some(&set)));
+        assert!(!use_colour(ColorWhen::Never, true, None));
+    }
+
+    #[test]
+    fn the_picture_is_named_after_both_lessons_in_their_order() {
+        let (three, four) = (&stage::STAGES[2], &stage::STAGES[3]);
+        assert_eq!(
+            default_out(three, four),
+            Path::new("out/stagediff_03_04.png")
+        );
+        assert_eq!(
+            default_out(four, three),
+            Path::new("out/stagediff_04_03.png")
+        );
+    }
+}
