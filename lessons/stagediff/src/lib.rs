@@ -135,15 +135,15 @@ pub fn run(args: Args) -> Result<()> {
         .into());
     }
     let out = out.unwrap_or_else(|| default_out(a, b));
-    if check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?
-        != OutputFormat::Png
-    {
+    // The extension first: the shared check would offer `.exr`, which a picture cannot be.
+    if !matches!(OutputFormat::from_path(&out), Ok(OutputFormat::Png)) {
         return Err(BadInput(format!(
             "--out: {NAME} draws a picture, so {} must end in .png",
             display_path(&out)
         ))
         .into());
     }
+    check_output_path(&out).map_err(|err| BadInput(format!("--out: {err}")))?;
 
     let coloured = use_colour(
         color,

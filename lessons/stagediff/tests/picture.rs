@@ -1,0 +1,231 @@
+//! The picture: three panels as `common::compare` lays them out, A and B the lessons'
+//! headless renders (each under its label), and a heat-map black exactly where they agree.
+
+use std::path::Path;
+use std::process::Command;
+
+use common::chart::label;
+use common::compare::GAP;
+use common::image_io::to_rgb8;
+use common::lesson::Lesson;
+use common::snapshot::{DEFAULT_TOLERANCE, compare};
+use image::{Rgb, RgbImage};
+use lesson03_snell::Switches as Snell;
+use lesson04_tir::Switches as Tir;
+
+/// The snapshot tests' size.
+const WIDTH: u32 = 160;
+const HEIGHT: u32 = 90;
+
+/// Runs `stagediff A B` at the snapshot size, with `extra` flags, into a scratch folder, and
+/// reads its picture.
+fn picture(a: &str, b: &str, extra: &[&str]) -> RgbImage {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("slide.png");
+    let output = Command::new(env!("CARGO_BIN_EXE_stagediff"))
+        .args([
+            a,
+            b,
+            "--width",
+            &WIDTH.to_string(),
+            "--height",
+            &HEIGHT.to_string(),
+        ])
+        .args(extra)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let picture = image::open(&out).unwrap().to_rgb8();
+    assert_eq!(
+        (picture.width(), picture.height()),
+        (3 * WIDTH + 2 * GAP, HEIGHT),
+        "three panels, two gaps"
+    );
+    picture
+}
+
+/// The panel `index` (0, 1, 2) of `picture`.
+fn panel(picture: &RgbImage, index: u32) -> RgbImage {
+    let left = index * (WIDTH + GAP);
+    RgbImage::from_fn(WIDTH, HEIGHT, |x, y| *picture.get_pixel(left + x, y))
+}
+
+/// Where a label `text` covers its panel: the pixels it changes on a white panel (its box,
+/// which darkens) or on a black one (its letters, which are white).
+fn label_mask(text: &str) -> Vec<bool> {
+    let changed = |shade: u8| -> Vec<bool> {
+        let plain = RgbImage::from_pixel(WIDTH, HEIGHT, Rgb([shade; 3]));
+        let mut labelled = plain.clone();
+        label(&mut labelled, text, 6, 4);
+        labelled
+            .pixels()
+            .zip(plain.pixels())
+            .map(|(a, b)| a != b)
+            .collect()
+    };
+    changed(255)
+        .into_iter()
+        .zip(changed(0))
+        .map(|(in_box, on_letter)| in_box || on_letter)
+        .collect()
+}
+
+/// `image` with the pixels under `mask` taken from `under`, so that a comparison sees only
+/// the rest.
+fn unmasked(image: &RgbImage, under: &RgbImage, mask: &[bool]) -> RgbImage {
+    RgbImage::from_fn(WIDTH, HEIGHT, |x, y| {
+        if mask[(y * WIDTH + x) as usize] {
+            *under.get_pixel(x, y)
+        } else {
+            *image.get_pixel(x, y)
+        }
+    })
+}
+
+/// Lesson `L` as its own tests render it: default switches, on `scene` or its default one.
+fn headless<L: Lesson + Default>(scene: Option<&Path>) -> RgbImage {
+    let scene = match scene {
+        Some(path) => testkit::load(path),
+        None => testkit::lesson_scene::<L>(),
+    };
+    let frame = testkit::render(&L::default(), &scene, testkit::settings(WIDTH, HEIGHT));
+    to_rgb8(&frame, false)
+}
+
+/// Checks the panels of `picture` against the two renders and the heat-map against their
+/// agreement; returns how many pixels agree and how many differ, outside the labels.
+fn check_panels(
+    picture: &RgbImage,
+    a: &RgbImage,
+    b: &RgbImage,
+    labels: [&str; 3],
+) -> (usize, usize) {
+    for (index, (render, text)) in [(a, labels[0]), (b, labels[1])].into_iter().enumerate() {
+        let shown = panel(picture, index as u32);
+        let mask = label_mask(text);
+        assert!(
+            mask.iter().filter(|&&m| m).count() > 100,
+            "{text}: a label is drawn"
+        );
+        let comparison = compare(
+            &unmasked(&shown, render, &mask),
+            render,
+            DEFAULT_TOLERANCE.max_channel_diff,
+        )
+        .unwrap();
+        assert!(
+            comparison.within(DEFAULT_TOLERANCE),
+            "panel {index} is not the headless render: {}",
+            comparison.describe(DEFAULT_TOLERANCE)
+        );
+        // The label is there: under it, the panel is not the render.
+        let under_label = shown
+            .pixels()
+            .zip(render.pixels())
+            .zip(&mask)
+            .filter(|((p, q), m)| **m && p != q)
+            .count();
+        assert!(under_label > 100, "{text}: {under_label} pixels of a label");
+    }
+    let heat = panel(picture, 2);
+    let mask = label_mask(labels[2]);
+    let (mut agree, mut differ) = (0, 0);
+    for (i, ((p, q), h)) in a.pixels().zip(b.pixels()).zip(heat.pixels()).enumerate() {
+        if mask[i] {
+            continue;
+        }
+        let black = h.0 == [0, 0, 0];
+        assert_eq!(
+            black,
+            p == q,
+            "heat-map pixel {i}: A {p:?}, B {q:?}, heat {h:?}"
+        );
+        if black {
+            agree += 1;
+        } else {
+            differ += 1;
+        }
+    }
+    // The gaps are white, top to bottom.
+    for x in [WIDTH, 2 * WIDTH + GAP] {
+        for gap in 0..GAP {
+            for y in 0..HEIGHT {
+                assert_eq!(
+                    picture.get_pixel(x + gap, y).0,
+                    [255, 255, 255],
+                    "gap at {x}, {y}"
+                );
+            }
+        }
+    }
+    (agree, differ)
+}
+
+/// Each lesson on its own default scene: what the issue asks for, and what a student sees
+/// running each lesson.
+#[test]
+fn the_panels_are_the_lessons_default_renders_and_their_heat_map() {
+    let picture = picture("03", "04", &[]);
+    let (a, b) = (headless::<Snell>(None), headless::<Tir>(None));
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    let percent = 100.0 * differing as f64 / f64::from(WIDTH * HEIGHT);
+    let heat_label = format!("|A - B|: {percent:.2} % of pixels differ");
+    let (_, differ) = check_panels(
+        &picture,
+        &a,
+        &b,
+        ["A: lesson03_snell", "B: lesson04_tir", &heat_label],
+    );
+    assert!(differ > 1000, "two scenes: {differ} pixels differ");
+}
+
+/// Both on lesson 04's scene: lesson 03's black beyond the critical angle is the only
+/// difference, so the heat-map is black inside Snell's window and lit outside it.
+#[test]
+fn on_one_scene_the_heat_map_is_black_where_the_lessons_agree() {
+    let scene = common::lesson::default_scene::<Tir>();
+    let scene_arg = scene.to_str().unwrap();
+    let picture = picture("lesson03_snell", "4", &["--scene", scene_arg]);
+    let (a, b) = (
+        headless::<Snell>(Some(&scene)),
+        headless::<Tir>(Some(&scene)),
+    );
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    let percent = 100.0 * differing as f64 / f64::from(WIDTH * HEIGHT);
+    let heat_label = format!("|A - B|: {percent:.2} % of pixels differ");
+    let (agree, differ) = check_panels(
+        &picture,
+        &a,
+        &b,
+        ["A: lesson03_snell", "B: lesson04_tir", &heat_label],
+    );
+    assert!(
+        agree > 2000 && differ > 2000,
+        "{agree} agree, {differ} differ"
+    );
+}
+
+/// A lesson against itself: the heat-map is black all over but for its label.
+#[test]
+fn a_lesson_against_itself_has_a_black_heat_map() {
+    let picture = picture("05", "05", &[]);
+    let heat = panel(&picture, 2);
+    let mask = label_mask("|A - B|: 0.00 % of pixels differ");
+    for (i, pixel) in heat.pixels().enumerate() {
+        assert!(mask[i] || pixel.0 == [0, 0, 0], "pixel {i}: {pixel:?}");
+    }
+    // Outside both labels, A and B are one picture.
+    let (a_mask, b_mask) = (
+        label_mask("A: lesson05_fresnel"),
+        label_mask("B: lesson05_fresnel"),
+    );
+    let (a, b) = (panel(&picture, 0), panel(&picture, 1));
+    for (i, (p, q)) in a.pixels().zip(b.pixels()).enumerate() {
+        assert!(
+            a_mask[i] || b_mask[i] || p == q,
+            "pixel {i}: {p:?} and {q:?}"
+        );
+    }
+}
