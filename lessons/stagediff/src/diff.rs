@@ -101,7 +101,8 @@ pub fn edits<'a>(old: &[&'a str], new: &[&'a str]) -> Vec<Edit<'a>> {
             removed.push(a[i]);
             added.push(b[j]);
             (i, j) = (i + 1, j + 1);
-        } else if j == m || (i < n && kept[at(i + 1, j)] >= kept[at(i, j + 1)]) {
+        } else if j == m || (i < n && kept[at(i + 1, j)] == kept[at(i, j)]) {
+            // Removing a[i] loses nothing; otherwise adding b[j] cannot.
             removed.push(a[i]);
             i += 1;
         } else {
@@ -281,6 +282,28 @@ mod tests {
             .filter(|e| matches!(e, Edit::Same(_)))
             .count();
         assert_eq!(kept, 3);
+    }
+
+    /// A changed line is paired with its replacement when that loses nothing, so that the
+    /// line after it is kept beside its twin, not matched with a later one that reads the
+    /// same: a first line changed, then a `//!` both files have, in both.
+    #[test]
+    fn a_changed_line_is_paired_with_its_replacement() {
+        // (Their last lines differ, so that no common end is set aside before the walk.)
+        let old = lines("title 3\n//!\nmore\n//!\nend 3\n");
+        let new = lines("title 4\n//!\nend 4\n");
+        assert_eq!(
+            edits(&old, &new),
+            [
+                Edit::Removed("title 3\n"),
+                Edit::Added("title 4\n"),
+                Edit::Same("//!\n"),
+                Edit::Removed("more\n"),
+                Edit::Removed("//!\n"),
+                Edit::Removed("end 3\n"),
+                Edit::Added("end 4\n"),
+            ]
+        );
     }
 
     #[test]

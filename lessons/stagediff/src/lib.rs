@@ -116,6 +116,17 @@ pub fn same_tracer_line(a: &Stage, b: &Stage) -> String {
     )
 }
 
+/// Refuses renders larger than a lesson would make: more than [`MAX_PIXELS`] pixels.
+pub fn check_size(width: u32, height: u32) -> Result<(), BadInput> {
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > MAX_PIXELS {
+        return Err(BadInput(format!(
+            "--width x --height is {pixels} pixels; at most {MAX_PIXELS} (8192 x 8192)"
+        )));
+    }
+    Ok(())
+}
+
 /// Runs `stagediff` with `args`: everything it can refuse is refused before it renders.
 pub fn run(args: Args) -> Result<()> {
     let Args {
@@ -127,13 +138,7 @@ pub fn run(args: Args) -> Result<()> {
         height,
         color,
     } = args;
-    let pixels = u64::from(width) * u64::from(height);
-    if pixels > MAX_PIXELS {
-        return Err(BadInput(format!(
-            "--width x --height is {pixels} pixels; at most {MAX_PIXELS} (8192 x 8192)"
-        ))
-        .into());
-    }
+    check_size(width, height)?;
     let out = out.unwrap_or_else(|| default_out(a, b));
     // The extension first: the shared check would offer `.exr`, which a picture cannot be.
     if !matches!(OutputFormat::from_path(&out), Ok(OutputFormat::Png)) {
@@ -225,6 +230,18 @@ mod tests {
         assert!(!use_colour(ColorWhen::Auto, false, None));
         assert!(use_colour(ColorWhen::Always, false, Some(&set)));
         assert!(!use_colour(ColorWhen::Never, true, None));
+    }
+
+    #[test]
+    fn a_render_may_be_as_large_as_a_lesson_s_and_no_larger() {
+        assert!(check_size(8192, 8192).is_ok());
+        assert!(check_size(16384, 4096).is_ok());
+        assert!(check_size(1, 1).is_ok());
+        let refused = check_size(8192, 8193).unwrap_err();
+        assert_eq!(
+            refused.to_string(),
+            "--width x --height is 67117056 pixels; at most 67108864 (8192 x 8192)"
+        );
     }
 
     #[test]

@@ -145,18 +145,16 @@ pub static STAGES: [Stage; 6] = [
 /// (`lesson03_snell`, `lesson03`). The message of an error says what is accepted.
 pub fn parse_stage(text: &str) -> Result<&'static Stage, String> {
     let digits = text.strip_prefix("lesson").unwrap_or(text);
-    let (number, suffix) = match digits.find('_') {
-        Some(at) if text.starts_with("lesson") => (&digits[..at], Some(&digits[at..])),
-        _ => (digits, None),
-    };
+    // `lesson03_snell`, given whole, must be the lesson's own name: `lesson03_tir` is none.
+    let whole_name = digits.contains('_');
+    let number = digits.split_once('_').map_or(digits, |(number, _)| number);
     // Digits only: `u8::from_str` would take "+3" too.
     let is_number = (1..=2).contains(&number.len()) && number.bytes().all(|b| b.is_ascii_digit());
     let found = is_number
         .then(|| number.parse::<u8>().ok())
         .flatten()
         .and_then(|n| STAGES.iter().find(|stage| stage.number == n))
-        // A name given whole must be the lesson's own: `lesson03_tir` is no lesson.
-        .filter(|stage| suffix.is_none() || stage.name == text);
+        .filter(|stage| !whole_name || stage.name == text);
     found.ok_or_else(|| {
         let names: Vec<&str> = STAGES.iter().map(|stage| stage.name).collect();
         format!(

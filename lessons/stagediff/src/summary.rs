@@ -76,14 +76,11 @@ pub fn summary(a_name: &str, b_name: &str, changes: &SwitchChanges) -> String {
         parts.push(format!("rekeys {}", rekeyed.join(", ")));
     }
     let kept = changes.kept.len();
-    parts.push(if changes.dropped.is_empty() && kept == 1 {
-        format!("keeps the 1 switch of {a_name}")
-    } else if changes.dropped.is_empty() && kept > 1 {
-        format!("keeps all {} of {a_name}", count(kept))
-    } else if kept == 0 {
-        format!("keeps no switch of {a_name}")
-    } else {
-        format!("keeps {} of {a_name}", count(kept))
+    parts.push(match (kept, changes.dropped.is_empty()) {
+        (0, _) => format!("keeps no switch of {a_name}"),
+        (1, true) => format!("keeps the 1 switch of {a_name}"),
+        (_, true) => format!("keeps all {} of {a_name}", count(kept)),
+        (_, false) => format!("keeps {} of {a_name}", count(kept)),
     });
     format!("{b_name} {}", parts.join("; "))
 }
