@@ -3,6 +3,7 @@
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Mutex, OnceLock};
 
 use anyhow::{Context, Result};
@@ -11,7 +12,7 @@ use glam::Vec3;
 use crate::args::CommonArgs;
 use crate::material::Material;
 use crate::ray::Ray;
-use crate::render::{Frame, PROGRESS_AFTER, RenderSettings, Renderer, TooCostly};
+use crate::render::{CostEstimate, Frame, PROGRESS_AFTER, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::stats::RayStats;
 use crate::switch::SwitchSet;
@@ -184,6 +185,21 @@ pub fn render_lesson_within<L: Lesson>(
     renderer: &Renderer,
     max_rays: f64,
 ) -> Result<Frame, TooCostly> {
+    estimate_within(lesson, scene, settings, renderer, max_rays)?;
+    Ok(render_lesson(lesson, scene, settings, renderer))
+}
+
+/// The estimate of what rendering `lesson` will cost ([`Renderer::estimate`]), or why it is
+/// refused: past `max_rays`. A render estimated to take longer than [`PROGRESS_AFTER`] says
+/// so on stderr. [`render_lesson_within`] checks this before it renders; the window, before
+/// it plans its previews.
+pub fn estimate_within<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    max_rays: f64,
+) -> Result<CostEstimate, TooCostly> {
     let prepared = lesson.prepare_scene(scene);
     let estimate = renderer.estimate(&prepared, settings, |scene, ray, stats| {
         lesson.trace(scene, ray, stats)
@@ -195,7 +211,25 @@ pub fn render_lesson_within<L: Lesson>(
     if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
         crate::note!("{}: [{}] will cast {estimate}", L::NAME, lesson.describe());
     }
-    Ok(render_lesson(lesson, scene, settings, renderer))
+    Ok(estimate)
+}
+
+/// [`render_lesson`], given up as soon as `cancel` is set ([`Renderer::render_unless`]):
+/// `None` then, else exactly the frame `render_lesson` gives.
+pub fn render_lesson_unless<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    cancel: &AtomicBool,
+) -> Option<Frame> {
+    let scene = lesson.prepare_scene(scene);
+    renderer.render_unless(
+        &scene,
+        settings,
+        |scene, ray, stats| lesson.trace(scene, ray, stats),
+        cancel,
+    )
 }
 
 /// Renders `lesson` on `scene` `repeats` times (at least once): the median render time, for a

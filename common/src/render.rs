@@ -2,7 +2,7 @@
 //! of threads, and counts of every ray cast.
 
 use std::fmt;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -235,6 +235,39 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
+        self.render_rows(scene, settings, trace, &AtomicBool::new(false))
+    }
+
+    /// [`Renderer::render`], given up as soon as `cancel` is set: `None` then. The window sets
+    /// it when a key makes the running render pointless. It is read once per row, before the
+    /// row starts, so a cancelled render stops within a row's time and an uncancelled one
+    /// costs one relaxed load a row more, and gives exactly the pixels of `render`.
+    pub fn render_unless<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        cancel: &AtomicBool,
+    ) -> Option<Frame>
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
+    {
+        let frame = self.render_rows(scene, settings, trace, cancel);
+        // Rows skipped after the flag was set are black: such a frame is never handed out.
+        (!cancel.load(Ordering::Relaxed)).then_some(frame)
+    }
+
+    /// The render itself; rows that start once `cancel` is set are skipped.
+    fn render_rows<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        cancel: &AtomicBool,
+    ) -> Frame
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
+    {
         let RenderSettings { width, height, spp } = settings;
         let camera = Camera::new(&scene.camera, width, height);
         // Camera rays start in whatever transparent objects surround the camera.
@@ -261,6 +294,9 @@ impl Renderer {
                     .enumerate()
                     .map(|(y, (row, row_acne))| {
                         let mut stats = RayStats::default();
+                        if cancel.load(Ordering::Relaxed) {
+                            return stats;
+                        }
                         for (x, (pixel, pixel_acne)) in row.iter_mut().zip(row_acne).enumerate() {
                             let self_hits_before = stats.self_hits;
                             let mut sum = Vec3::ZERO;
@@ -739,6 +775,47 @@ mod tests {
         assert_eq!(frame.acne_pixels(), 3);
         // 2 million rays in half a second.
         assert_eq!(frame.mrays_per_second(), 4.0);
+    }
+
+    /// A render whose flag is never set gives exactly `render`'s pixels; one whose flag is set
+    /// gives nothing, and stops: no row starts after the flag is seen.
+    #[test]
+    fn a_cancelled_render_stops_and_an_uncancelled_one_is_the_same_render() {
+        let scene = empty_scene();
+        let settings = RenderSettings {
+            width: 6,
+            height: 40,
+            spp: 3,
+        };
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let trace = |_: &Scene, ray: &Ray, stats: &mut RayStats| {
+            stats.count(ray);
+            ray.dir
+        };
+        let whole = renderer.render(&scene, settings, trace);
+        let kept = renderer
+            .render_unless(&scene, settings, trace, &AtomicBool::new(false))
+            .expect("not cancelled");
+        assert_eq!(kept.pixels, whole.pixels);
+        assert_eq!(kept.stats, whole.stats);
+        // The first sample cancels: the row it is in finishes, no other row is traced.
+        let cancel = AtomicBool::new(false);
+        let traced = AtomicU64::new(0);
+        let cancelling = |_: &Scene, ray: &Ray, _: &mut RayStats| {
+            traced.fetch_add(1, Ordering::Relaxed);
+            cancel.store(true, Ordering::Relaxed);
+            ray.dir
+        };
+        assert!(
+            renderer
+                .render_unless(&scene, settings, cancelling, &cancel)
+                .is_none()
+        );
+        assert_eq!(
+            traced.load(Ordering::Relaxed),
+            6 * 3,
+            "one row of 6 pixels, 3 samples"
+        );
     }
 
     #[test]
