@@ -197,6 +197,14 @@ pub fn display_color(radiance: Vec3) -> [u8; 3] {
 /// Rows are converted in parallel (on rayon's global pool): on one thread this took about a
 /// tenth of a single-core run.
 pub fn to_rgb8(frame: &Frame, show_acne: bool) -> RgbImage {
+    to_rgb8_exposed(frame, show_acne, 0)
+}
+
+/// [`to_rgb8`] with the exposure set `stops` stops up (down when negative): each linear
+/// radiance is multiplied by 2^`stops` before the sRGB curve, as a camera's exposure would.
+/// At 0 stops the pixels go through unscaled, so the plain conversion is unchanged.
+pub fn to_rgb8_exposed(frame: &Frame, show_acne: bool, stops: i32) -> RgbImage {
+    let scale = 2.0f32.powi(stops);
     let mut image = RgbImage::new(frame.width, frame.height);
     let row = frame.width as usize;
     image
@@ -208,7 +216,8 @@ pub fn to_rgb8(frame: &Frame, show_acne: bool) -> RgbImage {
                 rgb.copy_from_slice(&if show_acne && acne {
                     ACNE_COLOR
                 } else {
-                    display_color(radiance)
+                    // (A NaN stays NaN when scaled: it still shows green.)
+                    display_color(if stops == 0 { radiance } else { radiance * scale })
                 });
             }
         });
@@ -418,6 +427,33 @@ mod tests {
         // sRGB 128 (the classic mid grey) is linear 0.2159.
         assert_eq!(srgb_encode(0.2159), 128);
         assert_eq!(srgb_encode(0.2140), 127);
+    }
+
+    /// +1 stop shows each pixel as twice its radiance, -2 stops as a quarter; 0 stops is the
+    /// plain conversion. Acne and NaN keep their colours at any exposure.
+    #[test]
+    fn exposure_scales_the_linear_radiance_by_powers_of_two() {
+        let mut frame = Frame::row(vec![
+            Vec3::new(0.1, 0.2, 0.4),
+            Vec3::splat(0.3),
+            Vec3::new(f32::NAN, 0.0, 0.0),
+        ]);
+        frame.acne[1] = true;
+        let shown = |stops| to_rgb8_exposed(&frame, true, stops);
+        assert_eq!(shown(0), to_rgb8(&frame, true));
+        assert_eq!(
+            shown(1).get_pixel(0, 0).0,
+            display_color(Vec3::new(0.2, 0.4, 0.8))
+        );
+        assert_eq!(
+            shown(-2).get_pixel(0, 0).0,
+            display_color(Vec3::new(0.025, 0.05, 0.1))
+        );
+        assert_ne!(shown(1).get_pixel(0, 0), shown(0).get_pixel(0, 0));
+        for stops in [-3, 2] {
+            assert_eq!(shown(stops).get_pixel(1, 0).0, ACNE_COLOR);
+            assert_eq!(shown(stops).get_pixel(2, 0).0, NAN_COLOR);
+        }
     }
 
     #[test]
