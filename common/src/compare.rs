@@ -75,13 +75,32 @@ pub fn difference(a: &Shown, b: &Shown, a_name: &str, b_name: &str) -> Differenc
     }
 }
 
+/// The heat-map of how `b` differs from `a` as their PNGs show them: black where equal, blue
+/// for a level or two, through red to yellow ([`diff_image`]). `--compare` and the window's
+/// |A − B| view both draw this one.
+pub fn heat_map(a: &Shown, b: &Shown) -> RgbImage {
+    diff_image(&b.srgb, &a.srgb)
+}
+
+/// The heat-map's colour scale, `width` pixels wide and `height` high: from a difference of 0
+/// levels on the left to 255 on the right, in [`heat_map`]'s own colours.
+pub fn heat_scale(width: u32, height: u32) -> RgbImage {
+    let width = width.max(1);
+    let black = RgbImage::new(width, height);
+    let ramp = RgbImage::from_fn(width, height, |x, _| {
+        let level = (x * 255 / (width - 1).max(1)) as u8;
+        Rgb([level, level, level])
+    });
+    diff_image(&ramp, &black)
+}
+
 /// The gap between the three pictures, in pixels, white.
 pub const GAP: u32 = 4;
 
 /// A, B and their heat-map side by side, [`GAP`] pixels apart, each with its label in its
 /// top left corner.
 pub fn side_by_side(a: &Shown, b: &Shown, labels: [&str; 3]) -> RgbImage {
-    let heat = diff_image(&b.srgb, &a.srgb);
+    let heat = heat_map(a, b);
     let (a, b) = (&a.srgb, &b.srgb);
     let (width, height) = (a.width(), a.height());
     let mut out = RgbImage::from_pixel(3 * width + 2 * GAP, height, Rgb([255, 255, 255]));
@@ -167,6 +186,17 @@ mod tests {
                 "picture {i}: past it"
             );
         }
+    }
+
+    #[test]
+    fn the_scale_runs_from_black_to_the_hottest_colour() {
+        let scale = heat_scale(256, 2);
+        assert_eq!(scale.dimensions(), (256, 2));
+        assert_eq!(scale.get_pixel(0, 1).0, [0, 0, 0], "no difference: black");
+        let white = RgbImage::from_pixel(1, 1, Rgb([255, 255, 255]));
+        let hottest = diff_image(&white, &RgbImage::new(1, 1));
+        assert_eq!(scale.get_pixel(255, 0), hottest.get_pixel(0, 0));
+        assert_eq!(heat_scale(0, 1).width(), 1, "never empty");
     }
 
     #[test]
