@@ -217,7 +217,11 @@ pub fn to_rgb8_exposed(frame: &Frame, show_acne: bool, stops: i32) -> RgbImage {
                     ACNE_COLOR
                 } else {
                     // (A NaN stays NaN when scaled: it still shows green.)
-                    display_color(if stops == 0 { radiance } else { radiance * scale })
+                    display_color(if stops == 0 {
+                        radiance
+                    } else {
+                        radiance * scale
+                    })
                 });
             }
         });

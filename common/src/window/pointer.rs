@@ -1,0 +1,158 @@
+//! The mouse: a press and release in place is a click on a pixel, a press that moves is a
+//! drag (the split view's divider follows it).
+
+use glam::Vec3;
+
+use super::compare::{Ab, Source};
+use crate::render::Frame;
+
+/// How far, in pixels, the mouse may move between press and release and still click.
+pub const CLICK_SLACK: f32 = 3.0;
+
+/// What the left button did since the last look.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Gesture {
+    /// Nothing to act on.
+    None,
+    /// Pressed and released in place, on this pixel.
+    Click(u32, u32),
+    /// Held and moved: the pointer is here now.
+    Drag(f32, f32),
+}
+
+/// The left button as polled once a frame: where it went down, and whether it has moved since.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Pointer {
+    pressed_at: Option<(f32, f32)>,
+    dragging: bool,
+}
+
+impl Pointer {
+    /// Takes the pointer's position (`None` outside the window) and the button's state now.
+    pub fn update(&mut self, position: Option<(f32, f32)>, down: bool) -> Gesture {
+        match (self.pressed_at, down, position) {
+            (None, true, Some(at)) => {
+                self.pressed_at = Some(at);
+                Gesture::None
+            }
+            (Some((x0, y0)), true, Some((x, y))) => {
+                if self.dragging || (x - x0).abs().max((y - y0).abs()) > CLICK_SLACK {
+                    self.dragging = true;
+                    Gesture::Drag(x, y)
+                } else {
+                    Gesture::None
+                }
+            }
+            (Some((x0, y0)), false, _) => {
+                let clicked = !self.dragging && x0 >= 0.0 && y0 >= 0.0;
+                *self = Pointer::default();
+                if clicked {
+                    Gesture::Click(x0 as u32, y0 as u32)
+                } else {
+                    Gesture::None
+                }
+            }
+            _ => Gesture::None,
+        }
+    }
+}
+
+/// What a click on pixel `(x, y)` of the picture tells: the exact linear radiance there, in
+/// the frame that column shows (A or B, both on the heat-map), before exposure and sRGB.
+/// `None` off the picture (the heads-up strip).
+pub fn pixel_report(ab: &Ab, b: &Frame, b_label: &str, x: u32, y: u32) -> Option<String> {
+    if x >= b.width || y >= b.height {
+        return None;
+    }
+    let at = |frame: &Frame| {
+        let i = (y * frame.width + x) as usize;
+        let acne = if frame.acne[i] { ", acne" } else { "" };
+        format!("linear radiance {}{acne}", radiance(frame.pixels[i]))
+    };
+    let a = ab.a.as_ref();
+    let said = match (ab.source_at(b, x), a) {
+        (Source::A, Some(a)) => format!("A [{}]: {}", a.label, at(&a.frame)),
+        (Source::Both, Some(a)) => format!(
+            "A [{}]: {}; B [{b_label}]: {}",
+            a.label,
+            at(&a.frame),
+            at(b)
+        ),
+        _ => format!("B [{b_label}]: {}", at(b)),
+    };
+    Some(format!("pixel ({x}, {y}) of {said}"))
+}
+
+/// A radiance as three numbers, each as short as reads back to the same `f32`.
+fn radiance(value: Vec3) -> String {
+    format!("{} {} {}", value.x, value.y, value.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_press_and_release_in_place_is_a_click() {
+        let mut pointer = Pointer::default();
+        assert_eq!(pointer.update(Some((40.2, 30.7)), true), Gesture::None);
+        assert_eq!(pointer.update(Some((41.0, 31.0)), true), Gesture::None);
+        assert_eq!(
+            pointer.update(Some((41.0, 31.0)), false),
+            Gesture::Click(40, 30)
+        );
+        assert_eq!(pointer.update(Some((41.0, 31.0)), false), Gesture::None);
+    }
+
+    #[test]
+    fn a_press_that_moves_is_a_drag_and_no_click() {
+        let mut pointer = Pointer::default();
+        pointer.update(Some((40.0, 30.0)), true);
+        assert_eq!(
+            pointer.update(Some((50.0, 30.0)), true),
+            Gesture::Drag(50.0, 30.0)
+        );
+        // Back near the start, still a drag.
+        assert_eq!(
+            pointer.update(Some((41.0, 30.0)), true),
+            Gesture::Drag(41.0, 30.0)
+        );
+        assert_eq!(pointer.update(Some((41.0, 30.0)), false), Gesture::None);
+        // A press that began outside the window clicks nothing.
+        assert_eq!(pointer.update(None, true), Gesture::None);
+        assert_eq!(pointer.update(None, false), Gesture::None);
+    }
+
+    #[test]
+    fn a_click_tells_the_pixel_of_the_frame_shown_there() {
+        let mut b = Frame::row(vec![Vec3::new(0.25, 0.5, 1.5), Vec3::splat(0.1)]);
+        b.acne[1] = true;
+        let mut ab = Ab::new(2);
+        assert_eq!(
+            pixel_report(&ab, &b, "r on", 0, 0).as_deref(),
+            Some("pixel (0, 0) of B [r on]: linear radiance 0.25 0.5 1.5")
+        );
+        assert_eq!(pixel_report(&ab, &b, "r on", 0, 1), None, "the strip");
+        assert_eq!(pixel_report(&ab, &b, "r on", 2, 0), None);
+        let a = Frame::row(vec![Vec3::ZERO, Vec3::ONE]);
+        ab.freeze_or_release(Some(&a), "r off");
+        ab.toggle_split();
+        ab.divider = 1;
+        assert_eq!(
+            pixel_report(&ab, &b, "r on", 0, 0).as_deref(),
+            Some("pixel (0, 0) of A [r off]: linear radiance 0 0 0")
+        );
+        assert_eq!(
+            pixel_report(&ab, &b, "r on", 1, 0).as_deref(),
+            Some("pixel (1, 0) of B [r on]: linear radiance 0.1 0.1 0.1, acne")
+        );
+        ab.toggle_heat();
+        assert_eq!(
+            pixel_report(&ab, &b, "r on", 1, 0).as_deref(),
+            Some(
+                "pixel (1, 0) of A [r off]: linear radiance 1 1 1; \
+                 B [r on]: linear radiance 0.1 0.1 0.1, acne"
+            )
+        );
+    }
+}

@@ -1,0 +1,232 @@
+//! Never frozen: a render that will take longer than a frame is shown first as a coarse
+//! preview, then refined, and each pass can be given up between rows when a key makes it
+//! pointless.
+//!
+//! The passes ([`schedule`]): blocks (one sample per block of pixels, drawn as blocks) when
+//! even one sample per pixel takes longer than a frame; every pixel at one sample when the
+//! render asks for more; then the render asked for, which is exactly the headless render of
+//! the same switches ([`crate::lesson::render_lesson`]). Only that last one is logged.
+
+use std::sync::atomic::AtomicBool;
+
+use crate::lesson::{Lesson, estimate_within, render_lesson_unless};
+use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
+use crate::scene::Scene;
+
+/// A frame's time at the window's pace: a pass expected to take longer is worth a preview.
+pub const FRAME_SECONDS: f64 = 1.0 / 30.0;
+
+/// The block sizes a blocks pass may use, finest first: the finest whose pass fits in a
+/// frame is taken, and the coarsest when none does.
+pub const BLOCK_SIZES: [u32; 3] = [8, 16, 32];
+
+/// One pass of a progressive render.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    /// One sample at the centre of each `n` × `n` block of pixels, each block one colour.
+    Blocks(u32),
+    /// Every pixel, one sample at its centre.
+    OneSample,
+    /// The render asked for: every pixel at its `--spp`.
+    Full,
+}
+
+impl Pass {
+    /// The size and samples this pass renders at.
+    pub fn settings(self, full: RenderSettings) -> RenderSettings {
+        match self {
+            Pass::Blocks(n) => RenderSettings {
+                width: full.width.div_ceil(n),
+                height: full.height.div_ceil(n),
+                spp: 1,
+            },
+            Pass::OneSample => RenderSettings { spp: 1, ..full },
+            Pass::Full => full,
+        }
+    }
+
+    /// What the heads-up line says of a frame of this pass: nothing for the full render.
+    pub fn describe(self) -> Option<String> {
+        match self {
+            Pass::Blocks(n) => Some(format!("preview {n}x{n} blocks")),
+            Pass::OneSample => Some("preview 1 spp".to_string()),
+            Pass::Full => None,
+        }
+    }
+}
+
+/// The passes of a render of `settings` estimated to take `seconds`: the full render alone
+/// when it fits in a frame; else one sample per pixel first (when the render asks for more),
+/// and blocks before that when one sample per pixel does not fit in a frame either.
+pub fn schedule(settings: RenderSettings, seconds: f64) -> Vec<Pass> {
+    if seconds <= FRAME_SECONDS {
+        return vec![Pass::Full];
+    }
+    let spp = settings.spp.max(1) as f64;
+    let one_sample = seconds / spp;
+    let mut passes = Vec::new();
+    if one_sample > FRAME_SECONDS {
+        let fits = |n: u32| one_sample / (n * n) as f64 <= FRAME_SECONDS;
+        let coarsest = BLOCK_SIZES[BLOCK_SIZES.len() - 1];
+        let n = BLOCK_SIZES
+            .into_iter()
+            .find(|&n| fits(n))
+            .unwrap_or(coarsest);
+        // An image no wider or higher than a block would be one colour: no preview at all.
+        if settings.width > n && settings.height > n {
+            passes.push(Pass::Blocks(n));
+        }
+    }
+    if settings.spp > 1 {
+        passes.push(Pass::OneSample);
+    }
+    passes.push(Pass::Full);
+    passes
+}
+
+/// `frame`, rendered one pixel per `n` × `n` block, blown up to `width` × `height`: each pixel
+/// takes its block's colour and acne (nearest neighbour). Its ray counts and time stay the
+/// small render's.
+pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
+    let n = n.max(1);
+    let source = |x: u32, y: u32| {
+        let (sx, sy) = ((x / n).min(frame.width - 1), (y / n).min(frame.height - 1));
+        (sy * frame.width + sx) as usize
+    };
+    let indices: Vec<usize> = (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .map(|(x, y)| source(x, y))
+        .collect();
+    Frame {
+        width,
+        height,
+        spp: frame.spp,
+        pixels: indices.iter().map(|&i| frame.pixels[i]).collect(),
+        acne: indices.iter().map(|&i| frame.acne[i]).collect(),
+        stats: frame.stats.clone(),
+        seconds: frame.seconds,
+    }
+}
+
+/// What a render job hands the window, pass by pass.
+pub enum Update {
+    /// A pass is done: its frame, at the window's size.
+    Frame { frame: Frame, pass: Pass },
+    /// The render was not started: its estimate is past `--max-rays`.
+    Refused(TooCostly),
+}
+
+/// Renders `lesson` pass by pass ([`schedule`]), handing each finished pass to `show`, until
+/// the full render is done or `cancel` is set. A render estimated past `max_rays` is refused
+/// before any pass, as [`crate::lesson::render_lesson_within`] refuses it.
+pub fn render<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    max_rays: f64,
+    cancel: &AtomicBool,
+    mut show: impl FnMut(Update),
+) {
+    let estimate = match estimate_within(lesson, scene, settings, renderer, max_rays) {
+        Ok(estimate) => estimate,
+        Err(too_costly) => return show(Update::Refused(too_costly)),
+    };
+    for pass in schedule(settings, estimate.seconds) {
+        let Some(frame) =
+            render_lesson_unless(lesson, scene, pass.settings(settings), renderer, cancel)
+        else {
+            return;
+        };
+        let frame = match pass {
+            Pass::Blocks(n) => upscale(&frame, n, settings.width, settings.height),
+            Pass::OneSample | Pass::Full => frame,
+        };
+        show(Update::Frame { frame, pass });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn settings(width: u32, height: u32, spp: u32) -> RenderSettings {
+        RenderSettings { width, height, spp }
+    }
+
+    #[test]
+    fn a_render_within_a_frame_has_no_preview() {
+        assert_eq!(schedule(settings(160, 90, 1), 0.01), [Pass::Full]);
+        assert_eq!(
+            schedule(settings(1920, 1080, 16), FRAME_SECONDS),
+            [Pass::Full]
+        );
+    }
+
+    #[test]
+    fn more_samples_than_one_are_previewed_at_one_first() {
+        // 0.2 s at 16 spp: one sample a pixel is 12.5 ms, within a frame, so no blocks.
+        assert_eq!(
+            schedule(settings(160, 90, 16), 0.2),
+            [Pass::OneSample, Pass::Full]
+        );
+        // At one sample already, a render just past a frame needs blocks of 8 only.
+        assert_eq!(
+            schedule(settings(960, 540, 1), 0.1),
+            [Pass::Blocks(8), Pass::Full]
+        );
+    }
+
+    /// Lesson 06 at depth 16, 16 spp, 1920 x 1080 on two cores: about a minute. One sample per
+    /// pixel is near 4 s, blocks of 8 near 60 ms, of 16 near 15 ms: blocks of 16 come first.
+    #[test]
+    fn the_finest_blocks_that_fit_in_a_frame_are_taken() {
+        assert_eq!(
+            schedule(settings(1920, 1080, 16), 60.0),
+            [Pass::Blocks(16), Pass::OneSample, Pass::Full]
+        );
+        // Slower than any block fits: the coarsest.
+        assert_eq!(
+            schedule(settings(1920, 1080, 1), 1.0e4),
+            [Pass::Blocks(32), Pass::Full]
+        );
+        // An image smaller than a block gets no blocks.
+        assert_eq!(
+            schedule(settings(20, 20, 4), 1.0e4),
+            [Pass::OneSample, Pass::Full]
+        );
+    }
+
+    #[test]
+    fn each_pass_renders_at_its_own_size_and_samples() {
+        let full = settings(161, 90, 16);
+        assert_eq!(Pass::Blocks(8).settings(full), settings(21, 12, 1));
+        assert_eq!(Pass::OneSample.settings(full), settings(161, 90, 1));
+        assert_eq!(Pass::Full.settings(full), full);
+        assert_eq!(Pass::Full.describe(), None);
+        assert_eq!(
+            Pass::Blocks(16).describe().as_deref(),
+            Some("preview 16x16 blocks")
+        );
+    }
+
+    #[test]
+    fn blocks_are_blown_up_to_the_window_by_nearest_neighbour() {
+        // 2 x 2 blocks of 3 x 3 pixels, shown 5 x 4: the last block is cut off.
+        let mut small = Frame::row(vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE]);
+        small.width = 2;
+        small.height = 2;
+        small.acne[3] = true;
+        let big = upscale(&small, 3, 5, 4);
+        assert_eq!((big.width, big.height), (5, 4));
+        let at = |x: usize, y: usize| big.pixels[y * 5 + x];
+        assert_eq!(
+            [at(0, 0), at(2, 2), at(3, 0), at(4, 2)],
+            [Vec3::X, Vec3::X, Vec3::Y, Vec3::Y]
+        );
+        assert_eq!([at(0, 3), at(4, 3)], [Vec3::Z, Vec3::ONE]);
+        assert_eq!(big.acne.iter().filter(|&&a| a).count(), 2, "only (3..5, 3)");
+        assert!(big.acne[3 * 5 + 3] && big.acne[3 * 5 + 4]);
+    }
+}
