@@ -14,6 +14,7 @@ use std::thread::sleep;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail, ensure};
+use common::compare::Shown;
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::render::{Frame, RenderSettings, Renderer};
 use common::snapshot::DEFAULT_TOLERANCE;
@@ -71,6 +72,8 @@ fn main() -> ExitCode {
             lesson05_scenario(&mut report, &xvfb.display, &dir);
             lesson06_scenario(&mut report, &xvfb.display, &dir);
             lesson06_too_deep_scenario(&mut report, &xvfb.display, &dir);
+            classroom_scenario(&mut report, &xvfb.display, &dir);
+            cancel_scenario(&mut report, &xvfb.display, &dir);
             let check = "window: lesson01_mirror --out opens no window, even with a display";
             report.record(check, out_opens_no_window(&xvfb.display, &dir));
         }
@@ -511,6 +514,259 @@ fn lesson06_too_deep_scenario(report: &mut Report, display: &str, dir: &Path) {
     run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
 }
 
+/// The classroom on lesson 01, reflections on as A and off as B: flip, split, heat-map,
+/// exposure, the heads-up line and a click, each against what the headless renders give.
+fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let on = Mirror::default();
+    let off = Mirror {
+        reflections: common::switch::Toggle::Off,
+    };
+    let freeze = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.shoot_matching("1-opens", &headless(&on)?)?;
+        let title = w.press_until_title("space", |t| t.contains("A frozen"))?;
+        ensure!(
+            title.contains("A/B: showing B [reflections on] | A frozen [reflections on]"),
+            "{title}"
+        );
+        let line = w.press_for_render("r")?;
+        ensure!(line.contains("[reflections off]"), "{line}");
+        w.shoot_matching("2-b", &headless(&off)?)?;
+        Ok(())
+    };
+    let flip = |w: &mut LessonWindow| {
+        w.press_until_title("Tab", |t| t.contains("A/B: showing A [reflections on]"))?;
+        w.shoot_matching("3-flip-a", &headless(&on)?)?;
+        w.press_until_title("Tab", |t| t.contains("A/B: showing B [reflections off]"))?;
+        w.shoot_matching("4-flip-b", &headless(&off)?)?;
+        Ok(())
+    };
+    let split = |w: &mut LessonWindow| {
+        let (a, b) = (headless(&on)?, headless(&off)?);
+        w.press_until_title("v", |t| t.contains("A/B: split A|B at x 80"))?;
+        w.shoot_split("5-split", &a, &b, 80)?;
+        // One step of the keys is a 32nd of the width.
+        w.press_until_title("period", |t| t.contains("split A|B at x 85"))?;
+        w.shoot_split("6-split-key", &a, &b, 85)?;
+        w.drag(85, 60, 40, 60)?;
+        let title = w.title()?;
+        ensure!(
+            title.contains("split A|B at x 40"),
+            "after the drag: {title}"
+        );
+        w.shoot_split("7-split-dragged", &a, &b, 40)?;
+        Ok(())
+    };
+    let heat_map = |w: &mut LessonWindow| {
+        let (a, b) = (headless_frame(&on)?, headless_frame(&off)?);
+        let (a, b) = (Shown::new(&a), Shown::new(&b));
+        let max = common::compare::difference(&a, &b, "on", "off").max_abs;
+        let wanted = format!("A/B: |A-B| max {max:.3}");
+        let title = w.press_until_title("m", |t| t.contains("|A-B| max"))?;
+        ensure!(title.contains(&wanted), "expected {wanted:?} in {title}");
+        // Below the legend, the heat-map is --compare's, pixel for pixel.
+        let expected = common::compare::heat_map(&a, &b);
+        let top = 40;
+        // (The screenshot holds the heads-up strip too: only the picture is compared.)
+        let below = |image: &RgbImage| crop(image, 0, top, SETTINGS.width, SETTINGS.height - top);
+        w.shoot_until("8-heat-map", &expected, |shot| {
+            compare_within(&below(shot), &below(&expected))
+        })?;
+        w.press_until_title("m", |t| t.contains("A/B: showing B"))?;
+        Ok(())
+    };
+    let exposure = |w: &mut LessonWindow| {
+        let frame = headless_frame(&off)?;
+        w.press_until_title("equal", |t| t.contains("exposure +1 stop"))?;
+        let brighter = common::image_io::to_rgb8_exposed(&frame, false, 1);
+        let shot = w.shoot_matching("9-exposure-plus-1", &brighter)?;
+        // A few pixels by hand: twice the linear radiance, through the sRGB curve.
+        for (x, y) in [(20, 70), (80, 45), (140, 20)] {
+            let doubled = frame.pixels[y * 160 + x] * 2.0;
+            let want = common::image_io::display_color(doubled);
+            let got = shot.get_pixel(x as u32, y as u32).0;
+            ensure!(
+                got.iter().zip(want).all(|(&g, w)| g.abs_diff(w) <= 1),
+                "pixel ({x}, {y}) is {got:?}, twice its radiance is {want:?}"
+            );
+        }
+        w.press_until_title("minus", |t| t.contains("exposure 0 |"))?;
+        w.press_until_title("minus", |t| t.contains("exposure -1 stop"))?;
+        let darker = common::image_io::to_rgb8_exposed(&frame, false, -1);
+        w.shoot_matching("10-exposure-minus-1", &darker)?;
+        w.press_until_title("equal", |t| t.contains("exposure 0 |"))?;
+        Ok(())
+    };
+    let heads_up = |w: &mut LessonWindow| {
+        let title = w.title()?;
+        for part in [
+            "lesson01_mirror [reflections off] | ",
+            " ms, ",
+            " Mrays/s | exposure 0 | A/B: showing B [reflections off] | A frozen [reflections on]",
+            "Space freeze A",
+        ] {
+            ensure!(
+                title.contains(part),
+                "{part:?} missing from the title {title:?}"
+            );
+        }
+        // The strip under the picture holds the title's words.
+        let lines = title_lines(&title, "lesson01_mirror")?;
+        let strip = common::window::hud::draw(160, &lines);
+        let height = SETTINGS.height;
+        w.shoot_until("11-heads-up", &strip, |shot| {
+            ensure!(
+                shot.height() >= height + strip.height(),
+                "the screenshot is {} high: no strip under the picture",
+                shot.height()
+            );
+            compare_within(&crop(shot, 0, height, 160, strip.height()), &strip)
+        })?;
+        Ok(())
+    };
+    let click = |w: &mut LessonWindow| {
+        let frame = headless_frame(&off)?;
+        w.click(40, 30)?;
+        let line = w
+            .next_line_containing("pixel (40, 30)", Duration::from_secs(5))?
+            .context("no line about the pixel clicked")?;
+        let values: Vec<f32> = line
+            .rsplit_once("linear radiance ")
+            .context("no radiance in the line")?
+            .1
+            .split(' ')
+            .map(str::parse)
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("in {line:?}"))?;
+        let want = frame.pixels[30 * 160 + 40].to_array();
+        ensure!(
+            values == want,
+            "the click says {values:?}, the render has {want:?}: {line}"
+        );
+        ensure!(line.contains("of B [reflections off]"), "{line}");
+        Ok(())
+    };
+    let steps: [Step; 8] = [
+        (
+            "flip: Space freezes A (reflections on), R renders B (off)",
+            &freeze,
+        ),
+        ("flip: Tab shows A, Tab again B, each as rendered", &flip),
+        (
+            "split: V shows A left of the divider and B right of it; the keys and a drag move it",
+            &split,
+        ),
+        (
+            "heat-map: M shows |A - B| as --compare draws it, with its largest difference",
+            &heat_map,
+        ),
+        (
+            "exposure: = shows twice the linear radiance, - half",
+            &exposure,
+        ),
+        (
+            "heads-up: the title and the strip say the switches, the frame's cost, exposure and A/B",
+            &heads_up,
+        ),
+        (
+            "click: a click says the pixel's exact linear radiance",
+            &click,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
+}
+
+/// A slow render (4096 samples a pixel) shows its one-sample preview at once; a key pressed
+/// meanwhile gives it up and the new setting's preview follows; the window closes at once,
+/// and the render given up never logs a frame.
+fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let magenta = Depth {
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Magenta,
+        ..Depth::default()
+    };
+    let black = Depth {
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Black,
+        ..magenta.clone()
+    };
+    let one_sample = testkit::settings(160, 90);
+    let preview = |w: &mut LessonWindow| {
+        w.find_window()?;
+        w.shoot_matching("1-preview", &headless_at(&magenta, one_sample)?)?;
+        let title = w.title()?;
+        ensure!(
+            title.contains("preview 1 spp") && title.contains("rendering..."),
+            "{title}"
+        );
+        Ok(())
+    };
+    let key = |w: &mut LessonWindow| {
+        w.press_until_title("x", |t| t.contains("on-depth-exhausted black"))?;
+        // Only a render given up lets the new one start: otherwise this waits for 4096 spp.
+        w.shoot_matching("2-new-preview", &headless_at(&black, one_sample)?)?;
+        let title = w.title()?;
+        ensure!(title.contains("preview 1 spp"), "{title}");
+        Ok(())
+    };
+    let closes = |w: &mut LessonWindow| {
+        w.close_with_escape()?;
+        w.log.extend(w.stderr.try_iter());
+        let logged: Vec<&String> = w.log.iter().filter(|l| l.contains("] rendered ")).collect();
+        ensure!(logged.is_empty(), "a render given up logged: {logged:?}");
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        (
+            "cancel: a render of 4096 spp shows its 1 spp preview first",
+            &preview,
+        ),
+        (
+            "cancel: X mid-render gives it up, and the new setting's preview follows at once",
+            &key,
+        ),
+        (
+            "cancel: Esc closes it at once, and no render given up logged a frame",
+            &closes,
+        ),
+    ];
+    let args = [&SIZE_ARGS[..], &["--spp", "4096"]].concat();
+    run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
+}
+
+/// The two heads-up lines as the title holds them: "NAME line0 | line1 | keys: ...", line0
+/// being the switches in brackets.
+fn title_lines(title: &str, name: &str) -> Result<[String; 2]> {
+    let rest = title
+        .strip_prefix(&format!("{name} "))
+        .context("the title does not start with the lesson")?;
+    let (lines, _) = rest
+        .split_once(" | keys: ")
+        .context("no keys in the title")?;
+    let (first, second) = lines
+        .split_once("] | ")
+        .context("no switches in the title")?;
+    Ok([format!("{first}]"), second.to_string()])
+}
+
+fn crop(image: &RgbImage, x: u32, y: u32, width: u32, height: u32) -> RgbImage {
+    image::imageops::crop_imm(image, x, y, width, height).to_image()
+}
+
+/// `shot` equals `expected` within the snapshot tests' rounding.
+fn compare_within(shot: &RgbImage, expected: &RgbImage) -> Result<()> {
+    let cmp = common::snapshot::compare(shot, expected, DEFAULT_TOLERANCE.max_channel_diff)
+        .map_err(|e| anyhow!(e))?;
+    ensure!(
+        cmp.within(DEFAULT_TOLERANCE),
+        "{}",
+        cmp.describe(DEFAULT_TOLERANCE)
+    );
+    Ok(())
+}
+
 /// Pixels of exactly the acne highlight's colour.
 fn magenta_pixels(image: &RgbImage) -> usize {
     image
@@ -524,11 +780,22 @@ fn headless<L: Lesson>(lesson: &L) -> Result<RgbImage> {
 }
 
 fn headless_frame<L: Lesson>(lesson: &L) -> Result<Frame> {
+    headless_frame_at(lesson, SETTINGS)
+}
+
+fn headless_at<L: Lesson>(lesson: &L, settings: RenderSettings) -> Result<RgbImage> {
+    Ok(common::image_io::to_rgb8(
+        &headless_frame_at(lesson, settings)?,
+        false,
+    ))
+}
+
+fn headless_frame_at<L: Lesson>(lesson: &L, settings: RenderSettings) -> Result<Frame> {
     let scene = common::cli::load_scene(&default_scene::<L>())?;
     Ok(render_lesson(
         lesson,
         &scene,
-        SETTINGS,
+        settings,
         &Renderer::new(None)?,
     ))
 }
@@ -821,6 +1088,90 @@ impl LessonWindow {
             );
         }
         bail!("the lesson still runs after pressing Escape 3 times")
+    }
+
+    /// Screenshots the window until `check` passes on it (within 5 s, as [`Self::shoot_matching`]
+    /// waits); `expected` is saved beside it for a person to look at.
+    fn shoot_until(
+        &self,
+        step: &str,
+        expected: &RgbImage,
+        check: impl Fn(&RgbImage) -> Result<()>,
+    ) -> Result<RgbImage> {
+        let id = self.window.clone().context("window not found yet")?;
+        let path = |what: &str| self.dir.join(format!("{}-{step}-{what}.png", self.name));
+        let (shot_path, expected_path) = (path("window"), path("expected"));
+        common::image_io::write_png(expected, &expected_path)?;
+        let deadline = Instant::now() + Duration::from_secs(5);
+        loop {
+            let target = format!("png:{}", shot_path.display());
+            tool(&self.display, "import", &["-window", &id, &target])?;
+            let shot = image::open(&shot_path)?.to_rgb8();
+            match check(&shot) {
+                Ok(()) => return Ok(shot),
+                Err(why) if Instant::now() > deadline => {
+                    bail!("window {}: {why:#}", shot_path.display())
+                }
+                Err(_) => sleep(Duration::from_millis(200)),
+            }
+        }
+    }
+
+    /// Screenshots the split view until its left of `divider` is `a` and its right `b`, but
+    /// for the line (two pixels either side) and the labels (the top 32 rows).
+    fn shoot_split(&self, step: &str, a: &RgbImage, b: &RgbImage, divider: u32) -> Result<()> {
+        let (width, height) = a.dimensions();
+        let (top, left, right) = (32, divider - 2, divider + 2);
+        let halves = |shot: &RgbImage| {
+            ensure!(
+                shot.width() >= width && shot.height() >= height,
+                "screenshot too small"
+            );
+            let part =
+                |image: &RgbImage, x0: u32, x1: u32| crop(image, x0, top, x1 - x0, height - top);
+            compare_within(&part(shot, 0, left), &part(a, 0, left)).context("left half: A")?;
+            compare_within(&part(shot, right, width), &part(b, right, width))
+                .context("right half: B")
+        };
+        self.shoot_until(step, b, halves).map(drop)
+    }
+
+    /// Drags the mouse with the left button from `(x0, y0)` to `(x1, y1)` in small steps, each
+    /// held longer than a frame (the window polls the mouse once a frame).
+    fn drag(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> Result<()> {
+        let id = self.window.as_deref().context("window not found yet")?;
+        let mut args: Vec<String> = [
+            "mousemove",
+            "--window",
+            id,
+            &x0.to_string(),
+            &y0.to_string(),
+        ]
+        .map(String::from)
+        .to_vec();
+        args.extend(["windowfocus", id, "mousedown", "1", "sleep", "0.1"].map(String::from));
+        for i in 1..=4 {
+            let x = x0 as i64 + (x1 as i64 - x0 as i64) * i / 4;
+            let y = y0 as i64 + (y1 as i64 - y0 as i64) * i / 4;
+            args.extend(["mousemove", "--window", id].map(String::from));
+            args.extend([x.to_string(), y.to_string(), "sleep".into(), "0.1".into()]);
+        }
+        args.extend(["mouseup", "1", "sleep", "0.2"].map(String::from));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        tool(&self.display, "xdotool", &args).map(drop)
+    }
+
+    /// Clicks the left button on pixel `(x, y)` of the window, held longer than a frame.
+    fn click(&self, x: u32, y: u32) -> Result<()> {
+        let id = self.window.as_deref().context("window not found yet")?;
+        let (x, y) = (x.to_string(), y.to_string());
+        let args = ["mousemove", "--window", id, &x, &y, "windowfocus", id];
+        let args = [
+            &args[..],
+            &["mousedown", "1", "sleep", "0.15", "mouseup", "1"],
+        ]
+        .concat();
+        tool(&self.display, "xdotool", &args).map(drop)
     }
 
     /// Screenshots the window until it shows `expected`: the "rendered" line is logged just

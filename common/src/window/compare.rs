@@ -213,10 +213,11 @@ pub fn split(a: &RgbImage, b: &RgbImage, divider: u32, a_label: &str, b_label: &
     out
 }
 
-/// The heat-map's label (its largest difference, in linear radiance) and, under it, its
-/// colour scale from 0 to 255 levels, in the top left corner.
+/// The heat-map's label (its largest difference, in linear radiance; what its colours
+/// measure) and, under it, its colour scale from 0 to 255 levels, in the top left corner.
 fn draw_heat_legend(image: &mut RgbImage, max_abs: f64) {
-    crate::chart::label(image, &format!("|A-B| max {max_abs:.3}"), 6, 4);
+    let words = format!("|A-B| max {max_abs:.3}; colours: 0 to 255 sRGB levels");
+    crate::chart::label(image, &words, 6, 4);
     let width = image.width().saturating_sub(12).min(128);
     if width == 0 || image.height() < 40 {
         return;

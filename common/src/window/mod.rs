@@ -8,7 +8,7 @@
 //! ([`pointer`]).
 
 mod compare;
-mod hud;
+pub mod hud;
 mod pointer;
 mod progressive;
 
@@ -29,15 +29,10 @@ use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
 use crate::switch::{Key, KeyBinding};
-use compare::Ab;
+use compare::{Ab, View};
 use hud::Hud;
-use pointer::{Gesture, Pointer};
+use pointer::{Gesture, Pointer, pixel_report};
 use progressive::{Pass, Update};
-
-pub use compare::{Source, View, split};
-pub use hud::exposure_words;
-pub use pointer::pixel_report;
-pub use progressive::{FRAME_SECONDS, schedule};
 
 /// A key every window has: its binding, for `--help` and [`help_lines`].
 const fn common(key: Key, label: &'static str, action: &'static str) -> KeyBinding {
