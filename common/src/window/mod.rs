@@ -293,10 +293,11 @@ impl<'a, L: Lesson> Class<'a, L> {
         if let Some(job) = job {
             // Closed before anything was shown: the first pass is the frame (it is quick,
             // its pass within a frame or so); any render still running is given up.
-            if self.full.is_none() && self.preview.is_none() {
-                if let Ok(update) = job.updates.recv() {
-                    self.take(update, &job.switches);
-                }
+            if self.full.is_none()
+                && self.preview.is_none()
+                && let Ok(update) = job.updates.recv()
+            {
+                self.take(update, &job.switches);
             }
             job.cancel.store(true, Ordering::Relaxed);
             job.thread
@@ -317,13 +318,13 @@ impl<'a, L: Lesson> Class<'a, L> {
                 frame,
                 pass: Pass::Full,
             } => {
-                self.full = Some((frame, switches.clone()));
+                self.full = Some((*frame, switches.clone()));
                 self.preview = None;
                 self.refused = None;
                 true
             }
             Update::Frame { frame, pass } => {
-                self.preview = Some((frame, switches.clone(), pass));
+                self.preview = Some((*frame, switches.clone(), pass));
                 self.refused = None;
                 false
             }

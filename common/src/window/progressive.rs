@@ -103,7 +103,7 @@ pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
         spp: frame.spp,
         pixels: indices.iter().map(|&i| frame.pixels[i]).collect(),
         acne: indices.iter().map(|&i| frame.acne[i]).collect(),
-        stats: frame.stats.clone(),
+        stats: frame.stats,
         seconds: frame.seconds,
     }
 }
@@ -111,7 +111,7 @@ pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
 /// What a render job hands the window, pass by pass.
 pub enum Update {
     /// A pass is done: its frame, at the window's size.
-    Frame { frame: Frame, pass: Pass },
+    Frame { frame: Box<Frame>, pass: Pass },
     /// The render was not started: its estimate is past `--max-rays`.
     Refused(TooCostly),
 }
@@ -142,7 +142,10 @@ pub fn render<L: Lesson>(
             Pass::Blocks(n) => upscale(&frame, n, settings.width, settings.height),
             Pass::OneSample | Pass::Full => frame,
         };
-        show(Update::Frame { frame, pass });
+        show(Update::Frame {
+            frame: Box::new(frame),
+            pass,
+        });
     }
 }
 
