@@ -74,6 +74,7 @@ fn main() -> ExitCode {
             lesson06_too_deep_scenario(&mut report, &xvfb.display, &dir);
             classroom_scenario(&mut report, &xvfb.display, &dir);
             cancel_scenario(&mut report, &xvfb.display, &dir);
+            orbit_scenario(&mut report, &xvfb.display, &dir);
             let check = "window: lesson01_mirror --out opens no window, even with a display";
             report.record(check, out_opens_no_window(&xvfb.display, &dir));
         }
@@ -734,6 +735,54 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
     ];
     let args = [&SIZE_ARGS[..], &["--spp", "4096"]].concat();
     run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
+}
+
+/// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
+/// there; Page Up moves it closer; Home brings back the scene's own camera.
+fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
+    use common::window::orbit::{Orbit, STEP_DEGREES};
+    let moved = |orbit: Orbit| -> Result<RgbImage> {
+        let mut scene = common::cli::load_scene(&default_scene::<Mirror>())?;
+        scene.camera = orbit.apply(&scene.camera);
+        let frame = render_lesson(&Mirror::default(), &scene, SETTINGS, &Renderer::new(None)?);
+        Ok(common::image_io::to_rgb8(&frame, false))
+    };
+    let scene_camera = common::cli::load_scene(&default_scene::<Mirror>())
+        .map(|scene| scene.camera)
+        .ok();
+    let keys = |w: &mut LessonWindow| {
+        let camera = scene_camera.context("no scene")?;
+        w.first_render()?;
+        w.find_window()?;
+        let mut orbit = Orbit::default();
+        orbit.turn(-STEP_DEGREES, 0.0, &camera);
+        let line = w.press_for_render("Left")?;
+        ensure!(line.contains("camera turned -10 deg"), "{line}");
+        let turned = moved(orbit)?;
+        ensure!(
+            turned != headless(&Mirror::default())?,
+            "the turn changes nothing"
+        );
+        w.shoot_matching("1-left", &turned)?;
+        orbit.zoom_by(1);
+        let line = w.press_for_render("Prior")?;
+        ensure!(line.contains("zoom +1"), "{line}");
+        w.shoot_matching("2-closer", &moved(orbit)?)?;
+        let line = w.press_for_render("Home")?;
+        ensure!(line.contains("[reflections on] rendered"), "{line}");
+        w.shoot_matching("3-home", &headless(&Mirror::default())?)?;
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "orbit: Left turns the camera, PgUp moves it closer, Home brings it back",
+            &keys,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
 }
 
 /// The two heads-up lines as the title holds them: "NAME line0 | line1 | keys: ...", line0

@@ -23,6 +23,8 @@ pub struct Hud {
     pub cost: Option<(f64, f64)>,
     /// The frame shown is a preview: which ([`super::progressive::Pass::describe`]).
     pub preview: Option<String>,
+    /// The camera as moved from the scene's, if it is ([`super::orbit::Orbit::describe`]).
+    pub camera: Option<String>,
     /// Exposure in stops.
     pub exposure: i32,
     /// What the A/B view shows ([`super::compare::Composed::status`]).
@@ -60,6 +62,7 @@ impl Hud {
             None => parts.push("no frame yet".to_string()),
         }
         parts.extend(self.preview.clone());
+        parts.extend(self.camera.clone());
         parts.push(exposure_words(self.exposure));
         parts.push(self.ab.clone());
         [first, parts.join(" | ")]
@@ -109,6 +112,7 @@ mod tests {
             rendering: true,
             cost: Some((0.0123, 31.54)),
             preview: Some("preview 1 spp".into()),
+            camera: Some("camera turned 10 deg, raised 0 deg, zoom +0".into()),
             exposure: 1,
             ab: "A/B: split A|B at x 80".into(),
         };
@@ -116,7 +120,8 @@ mod tests {
             hud.lines(),
             [
                 "[reflections on, acne shown] rendering...".to_string(),
-                "12 ms, 31.5 Mrays/s | preview 1 spp | exposure +1 stop | A/B: split A|B at x 80"
+                "12 ms, 31.5 Mrays/s | preview 1 spp | camera turned 10 deg, raised 0 deg, \
+                 zoom +0 | exposure +1 stop | A/B: split A|B at x 80"
                     .to_string()
             ]
         );

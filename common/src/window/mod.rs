@@ -9,6 +9,7 @@
 
 mod compare;
 pub mod hud;
+pub mod orbit;
 mod pointer;
 mod progressive;
 
@@ -24,6 +25,7 @@ use anyhow::{Result, anyhow};
 use image::RgbImage;
 use minifb::{InputCallback, MouseButton, MouseMode, Window, WindowOptions};
 
+use crate::camera::CameraSpec;
 use crate::image_io::{OutputFormat, write_frame, write_png};
 use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
@@ -31,6 +33,7 @@ use crate::scene::Scene;
 use crate::switch::{Key, KeyBinding};
 use compare::{Ab, View};
 use hud::Hud;
+use orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
 use pointer::{Gesture, Pointer, pixel_report};
 use progressive::{Pass, Update};
 
@@ -87,20 +90,41 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
         "=",
         "exposure +1 stop (doubles the linear radiance shown)",
     ),
+    common(
+        Key::Left,
+        "Left",
+        "orbit the camera left round the point it looks at (or drag the mouse)",
+    ),
+    common(Key::Right, "Right", "orbit the camera right"),
+    common(Key::Up, "Up", "orbit the camera up over its target"),
+    common(Key::Down, "Down", "orbit the camera down"),
+    common(
+        Key::PageUp,
+        "PgUp",
+        "move the camera toward its target (or scroll up)",
+    ),
+    common(
+        Key::PageDown,
+        "PgDn",
+        "move the camera away from its target",
+    ),
+    common(Key::Home, "Home", "the scene's own camera again"),
     common(Key::H, "H", "list the keys on stderr"),
     common(Key::Escape, "Esc", "close the window"),
 ];
 
 /// The common keys as the title lists them, after the lesson's.
 const TITLE_KEYS: &str = "A acne | P save | Space freeze A | Tab flip A/B | V split | \
-                          , . divider | M |A-B| | - = exposure | H help | Esc quit";
+                          , . divider | M |A-B| | - = exposure | Left Right Up Down orbit | \
+                          PgUp PgDn zoom | Home camera | H help | Esc quit";
 
 /// The most stops the exposure keys go either way: 2^16, past any radiance worth seeing.
 pub const MAX_STOPS: i32 = 16;
 
 /// What the mouse does, for [`help_lines`]: it has no key of its own.
 const MOUSE_HELP: &str = "left click: the pixel's linear radiance on stderr; \
-                          drag in the split view: move the divider";
+                          drag: move the split view's divider, else orbit the camera; \
+                          scroll: zoom";
 
 /// The keys of lesson `L`'s window and what each does, one a line: what H prints.
 pub fn help_lines<L: Lesson>() -> Vec<String> {
@@ -161,6 +185,9 @@ pub fn run<L: Lesson>(
         pointer: Pointer::default(),
         full: None,
         preview: None,
+        orbit: Orbit::default(),
+        scene_camera: scene.camera,
+        last_drag: None,
         refused: None,
         save_path,
     };
@@ -173,7 +200,7 @@ pub fn run<L: Lesson>(
 
 /// A render running on its worker thread.
 struct Job<'scope, L> {
-    switches: L,
+    setup: Setup<L>,
     cancel: Arc<AtomicBool>,
     updates: Receiver<Update>,
     thread: ScopedJoinHandle<'scope, ()>,
@@ -192,9 +219,15 @@ struct Class<'a, L> {
     ab: Ab,
     pointer: Pointer,
     /// The last full render and its switches.
-    full: Option<(Frame, L)>,
+    full: Option<(Frame, Setup<L>)>,
     /// A preview shown over it, of a render still running, and its switches.
-    preview: Option<(Frame, L, Pass)>,
+    preview: Option<(Frame, Setup<L>, Pass)>,
+    /// The camera as moved from the scene's (the next render's).
+    orbit: Orbit,
+    /// The scene's own camera, which the orbit is counted from.
+    scene_camera: CameraSpec,
+    /// Where the last frame of a mouse drag that orbits was.
+    last_drag: Option<(f32, f32)>,
     /// Why the last render was not started, while its switches are still the latest.
     refused: Option<String>,
     save_path: &'a Path,
@@ -209,14 +242,22 @@ impl<'a, L: Lesson> Class<'a, L> {
         max_rays: f64,
     ) -> Result<Option<(Frame, L)>> {
         let settings = self.settings;
-        let start = |switches: L| {
+        let start = |setup: Setup<L>| {
             let cancel = Arc::new(AtomicBool::new(false));
             let (send, updates) = mpsc::channel();
-            let (flag, worker_switches) = (cancel.clone(), switches.clone());
+            let (flag, worker) = (cancel.clone(), setup.clone());
             let thread = scope.spawn(move || {
+                // A moved camera renders a copy of the scene (the environment map is shared).
+                let scene = match worker.orbit.is_home() {
+                    true => Cow::Borrowed(scene),
+                    false => Cow::Owned(Scene {
+                        camera: worker.orbit.apply(&scene.camera),
+                        ..scene.clone()
+                    }),
+                };
                 progressive::render(
-                    &worker_switches,
-                    scene,
+                    &worker.switches,
+                    &scene,
                     settings,
                     renderer,
                     max_rays,
@@ -226,13 +267,13 @@ impl<'a, L: Lesson> Class<'a, L> {
                 );
             });
             Job {
-                switches,
+                setup,
                 cancel,
                 updates,
                 thread,
             }
         };
-        let mut job = Some(start(self.lesson.clone()));
+        let mut job = Some(start(self.setup()));
         // The switches changed since the running job started.
         let mut stale = false;
         let mut buffer = Vec::new();
@@ -248,7 +289,11 @@ impl<'a, L: Lesson> Class<'a, L> {
                     Pressed::Nothing => {}
                 }
             }
-            redraw |= self.mouse();
+            match self.mouse() {
+                Pressed::Switch => stale = true,
+                Pressed::Redraw => redraw = true,
+                Pressed::Quit | Pressed::Nothing => {}
+            }
             if quit {
                 break;
             }
@@ -261,7 +306,7 @@ impl<'a, L: Lesson> Class<'a, L> {
                 for update in running.updates.try_iter() {
                     // A given-up render's last pass may still come: it is for no one.
                     if !running.cancel.load(Ordering::Relaxed) {
-                        full_arrived |= self.take(update, &running.switches);
+                        full_arrived |= self.take(update, &running.setup);
                         redraw = true;
                     }
                 }
@@ -273,7 +318,7 @@ impl<'a, L: Lesson> Class<'a, L> {
                 redraw = true;
             }
             if job.is_none() && stale {
-                job = Some(start(self.lesson.clone()));
+                job = Some(start(self.setup()));
                 stale = false;
                 redraw = true;
             }
@@ -285,9 +330,9 @@ impl<'a, L: Lesson> Class<'a, L> {
             self.window
                 .update_with_buffer(&buffer, self.settings.width as usize, window_height)
                 .map_err(|err| anyhow!("cannot draw in the window: {err}"))?;
-            if full_arrived && let Some((frame, switches)) = &self.full {
+            if full_arrived && let Some((frame, setup)) = &self.full {
                 // Said once the frame is on screen, so a reader of the log can rely on it.
-                log_frame(switches, frame);
+                log_frame::<L>(&setup.label(Pass::Full), frame);
             }
         }
         if let Some(job) = job {
@@ -297,39 +342,47 @@ impl<'a, L: Lesson> Class<'a, L> {
                 && self.preview.is_none()
                 && let Ok(update) = job.updates.recv()
             {
-                self.take(update, &job.switches);
+                self.take(update, &job.setup);
             }
             job.cancel.store(true, Ordering::Relaxed);
             job.thread
                 .join()
                 .map_err(|_| anyhow!("the render thread failed"))?;
         }
-        Ok(self.full.take().or_else(|| {
-            self.preview
-                .take()
-                .map(|(frame, switches, _)| (frame, switches))
-        }))
+        let last = self
+            .full
+            .take()
+            .or_else(|| self.preview.take().map(|(frame, setup, _)| (frame, setup)));
+        Ok(last.map(|(frame, setup)| (frame, setup.switches)))
     }
 
-    /// Takes a pass of the render of `switches`; true when it is the full render.
-    fn take(&mut self, update: Update, switches: &L) -> bool {
+    /// The switches and camera as they are now: the next render's.
+    fn setup(&self) -> Setup<L> {
+        Setup {
+            switches: self.lesson.clone(),
+            orbit: self.orbit,
+        }
+    }
+
+    /// Takes a pass of the render of `setup`; true when it is the full render.
+    fn take(&mut self, update: Update, setup: &Setup<L>) -> bool {
         match update {
             Update::Frame {
                 frame,
                 pass: Pass::Full,
             } => {
-                self.full = Some((*frame, switches.clone()));
+                self.full = Some((*frame, setup.clone()));
                 self.preview = None;
                 self.refused = None;
                 true
             }
             Update::Frame { frame, pass } => {
-                self.preview = Some((*frame, switches.clone(), pass));
+                self.preview = Some((*frame, setup.clone(), pass));
                 self.refused = None;
                 false
             }
             Update::Refused(too_costly) => {
-                let why = format!("[{}] not rendered: {too_costly}", switches.describe());
+                let why = format!("[{}] not rendered: {too_costly}", setup.label(Pass::Full));
                 crate::note!("{}: {why}", L::NAME);
                 self.refused = Some(why);
                 false
@@ -345,9 +398,7 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::A => self.show_acne = !self.show_acne,
             Key::P => self.save(),
             Key::Space => {
-                let label = self
-                    .shown()
-                    .map(|(_, switches, pass)| label(switches, pass));
+                let label = self.shown().map(|(_, setup, pass)| setup.label(pass));
                 let frame = self.shown().map(|(frame, _, _)| frame.clone());
                 self.ab
                     .freeze_or_release(frame.as_ref(), label.as_deref().unwrap_or(""));
@@ -359,6 +410,13 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::Period => self.ab.move_divider(step, self.settings.width),
             Key::Minus => self.exposure = (self.exposure - 1).max(-MAX_STOPS),
             Key::Equal => self.exposure = (self.exposure + 1).min(MAX_STOPS),
+            Key::Left => self.orbit.turn(-STEP_DEGREES, 0.0, &self.scene_camera),
+            Key::Right => self.orbit.turn(STEP_DEGREES, 0.0, &self.scene_camera),
+            Key::Up => self.orbit.turn(0.0, STEP_DEGREES, &self.scene_camera),
+            Key::Down => self.orbit.turn(0.0, -STEP_DEGREES, &self.scene_camera),
+            Key::PageUp => self.orbit.zoom_by(1),
+            Key::PageDown => self.orbit.zoom_by(-1),
+            Key::Home => self.orbit = Orbit::default(),
             Key::H => {
                 for line in help_lines::<L>() {
                     crate::note!("{line}");
@@ -373,6 +431,9 @@ impl<'a, L: Lesson> Class<'a, L> {
                 };
             }
         }
+        if CAMERA_KEYS.contains(&key) {
+            return Pressed::Switch;
+        }
         Pressed::Redraw
     }
 
@@ -386,51 +447,71 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 
-    /// Polls the mouse: a click tells its pixel, a drag in the split view moves the divider.
-    /// True when the picture changed.
-    fn mouse(&mut self) -> bool {
+    /// Polls the mouse: a click tells its pixel, a drag moves the split view's divider or
+    /// else orbits the camera, the wheel zooms.
+    fn mouse(&mut self) -> Pressed {
         let position = self.window.get_mouse_pos(MouseMode::Discard);
         let down = self.window.get_mouse_down(MouseButton::Left);
-        match self.pointer.update(position, down) {
+        let gesture = self.pointer.update(position, down);
+        let last_drag = self.last_drag.take();
+        let mut pressed = match gesture {
             Gesture::Click(x, y) => {
                 self.on_click(x, y);
-                false
+                Pressed::Nothing
             }
             Gesture::Drag(x, _) if self.ab.view == View::Split => {
                 self.ab.set_divider(x, self.settings.width);
-                true
+                Pressed::Redraw
             }
-            Gesture::Drag(..) | Gesture::None => false,
+            Gesture::Drag(x, y) => {
+                self.last_drag = Some((x, y));
+                match last_drag {
+                    Some((x0, y0)) if (x, y) != (x0, y0) => {
+                        let (yaw, pitch) = ((x0 - x) * DRAG_DEGREES, (y - y0) * DRAG_DEGREES);
+                        self.orbit.turn(yaw, pitch, &self.scene_camera);
+                        Pressed::Switch
+                    }
+                    _ => Pressed::Nothing,
+                }
+            }
+            Gesture::None => Pressed::Nothing,
+        };
+        if let Some((_, wheel)) = self.window.get_scroll_wheel()
+            && wheel != 0.0
+        {
+            self.orbit.zoom_by(if wheel > 0.0 { 1 } else { -1 });
+            pressed = Pressed::Switch;
         }
+        pressed
     }
 
     /// A left click on pixel `(x, y)` that was not a drag: says the pixel's exact linear
     /// radiance in the frame shown there, on stderr (what an HDR viewer shows under the
     /// cursor). The one place a click on the picture is handled.
     fn on_click(&self, x: u32, y: u32) {
-        let Some((frame, switches, pass)) = self.shown() else {
+        let Some((frame, setup, pass)) = self.shown() else {
             return;
         };
-        if let Some(report) = pixel_report(&self.ab, frame, &label(switches, pass), x, y) {
+        if let Some(report) = pixel_report(&self.ab, frame, &setup.label(pass), x, y) {
             crate::note!("{}: {report}", L::NAME);
         }
     }
 
     /// The frame shown as B: the preview of a render running, else the last full render.
-    fn shown(&self) -> Option<(&Frame, &L, Pass)> {
+    fn shown(&self) -> Option<(&Frame, &Setup<L>, Pass)> {
         match (&self.preview, &self.full) {
-            (Some((frame, switches, pass)), _) => Some((frame, switches, *pass)),
-            (None, Some((frame, switches))) => Some((frame, switches, Pass::Full)),
+            (Some((frame, setup, pass)), _) => Some((frame, setup, *pass)),
+            (None, Some((frame, setup))) => Some((frame, setup, Pass::Full)),
             (None, None) => None,
         }
     }
 
     /// The picture as shown now, without the heads-up strip, and what the A/B view shows.
     fn picture(&self) -> Option<(RgbImage, String)> {
-        let (frame, switches, pass) = self.shown()?;
-        let composed =
-            self.ab
-                .compose(frame, &label(switches, pass), self.exposure, self.show_acne);
+        let (frame, setup, pass) = self.shown()?;
+        let composed = self
+            .ab
+            .compose(frame, &setup.label(pass), self.exposure, self.show_acne);
         Some((composed.image, composed.status))
     }
 
@@ -447,6 +528,7 @@ impl<'a, L: Lesson> Class<'a, L> {
             rendering,
             cost: shown.map(|(frame, _, _)| (frame.seconds, frame.mrays_per_second())),
             preview: shown.and_then(|(_, _, pass)| pass.describe()),
+            camera: self.orbit.describe(),
             exposure: self.exposure,
             ab: status,
         };
@@ -486,6 +568,17 @@ impl<'a, L: Lesson> Class<'a, L> {
     }
 }
 
+/// The keys that move the camera: each renders again.
+const CAMERA_KEYS: [Key; 7] = [
+    Key::Left,
+    Key::Right,
+    Key::Up,
+    Key::Down,
+    Key::PageUp,
+    Key::PageDown,
+    Key::Home,
+];
+
 /// What a key press asks of the loop.
 enum Pressed {
     Quit,
@@ -496,11 +589,25 @@ enum Pressed {
     Nothing,
 }
 
-/// A frame's switches as its A/B label and click reports say them, a preview marked so.
-fn label<L: Lesson>(switches: &L, pass: Pass) -> String {
-    match pass.describe() {
-        Some(preview) => format!("{} ({preview})", switches.describe()),
-        None => switches.describe(),
+/// What a render is of: the switches and the camera.
+#[derive(Clone)]
+struct Setup<L> {
+    switches: L,
+    orbit: Orbit,
+}
+
+impl<L: Lesson> Setup<L> {
+    /// The switches (and a moved camera) as a frame's A/B label, click reports and log line
+    /// say them, a preview marked so.
+    fn label(&self, pass: Pass) -> String {
+        let mut label = self.switches.describe();
+        if let Some(camera) = self.orbit.describe() {
+            label = format!("{label}; {camera}");
+        }
+        match pass.describe() {
+            Some(preview) => format!("{label} ({preview})"),
+            None => label,
+        }
     }
 }
 
@@ -549,11 +656,11 @@ impl InputCallback for KeyPresses {
 
 /// One line a full frame on stderr, once it is on screen (an instructor's log; tests read
 /// it). Previews are not logged: each render is said once, when done.
-fn log_frame<L: Lesson>(switches: &L, frame: &Frame) {
+fn log_frame<L: Lesson>(label: &str, frame: &Frame) {
     crate::note!(
         "{}: [{}] rendered {}x{} in {:.3} s ({:.1} Mrays/s), {} acne pixels",
         L::NAME,
-        switches.describe(),
+        label,
         frame.width,
         frame.height,
         frame.seconds,

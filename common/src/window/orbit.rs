@@ -1,0 +1,154 @@
+//! The camera moved from the window: orbited around the point it looks at, and moved toward
+//! or away from it, always counted from the scene's own camera so that Home goes back exactly.
+
+use glam::{Quat, Vec3};
+
+use crate::camera::CameraSpec;
+
+/// Degrees an arrow key turns the camera.
+pub const STEP_DEGREES: f32 = 10.0;
+/// Degrees a pixel of mouse drag turns the camera.
+pub const DRAG_DEGREES: f32 = 0.25;
+/// The distance to the target is multiplied by this for each step in (PageUp, scroll up).
+pub const ZOOM_STEP: f32 = 0.8;
+/// Steps in and out allowed: in to about 1 % of the scene's distance, out to about 9 times it.
+pub const ZOOM_STEPS: (i32, i32) = (-10, 20);
+/// Closest the camera comes to straight above or below its target, in degrees: at the pole
+/// "up" would be along the view and the picture would spin.
+const POLE_MARGIN: f32 = 5.0;
+
+/// How far the camera has been moved from the scene's.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Orbit {
+    /// Degrees around the scene's up axis (positive: the camera moves right).
+    pub yaw: f32,
+    /// Degrees up over the target (positive: the camera rises).
+    pub pitch: f32,
+    /// Zoom steps of [`ZOOM_STEP`] (positive: closer).
+    pub zoom: i32,
+}
+
+impl Orbit {
+    /// True when the camera is the scene's own.
+    pub fn is_home(&self) -> bool {
+        *self == Orbit::default()
+    }
+
+    /// Turns by `yaw` and `pitch` degrees; the pitch stops short of either pole of `scene`'s
+    /// camera.
+    pub fn turn(&mut self, yaw: f32, pitch: f32, scene: &CameraSpec) {
+        self.yaw = (self.yaw + yaw) % 360.0;
+        let offset = scene.position - scene.look_at;
+        let polar = offset.angle_between(scene.up).to_degrees();
+        // Rising by `pitch` brings the polar angle down by as much.
+        let lowest = polar - (180.0 - POLE_MARGIN);
+        let highest = polar - POLE_MARGIN;
+        self.pitch = (self.pitch + pitch).clamp(lowest.min(0.0), highest.max(0.0));
+    }
+
+    /// Zooms `steps` in (negative: out), within [`ZOOM_STEPS`].
+    pub fn zoom_by(&mut self, steps: i32) {
+        self.zoom = (self.zoom + steps).clamp(ZOOM_STEPS.0, ZOOM_STEPS.1);
+    }
+
+    /// `scene`'s camera moved by this orbit: the same target, up and field of view.
+    pub fn apply(&self, scene: &CameraSpec) -> CameraSpec {
+        if self.is_home() {
+            return *scene;
+        }
+        let up = scene.up.normalize_or(Vec3::Y);
+        let offset = scene.position - scene.look_at;
+        let around = Quat::from_axis_angle(up, self.yaw.to_radians());
+        let turned = around * offset;
+        let right = turned.cross(up).normalize_or(Vec3::X);
+        // Rising: the offset turns toward `up`, about the axis to the camera's right.
+        let rise = Quat::from_axis_angle(right, self.pitch.to_radians());
+        let moved = rise * turned * ZOOM_STEP.powi(self.zoom);
+        CameraSpec {
+            position: scene.look_at + moved,
+            ..*scene
+        }
+    }
+
+    /// "camera turned 10 deg, raised -5 deg, 2 steps closer", for the heads-up line.
+    pub fn describe(&self) -> Option<String> {
+        (!self.is_home()).then(|| {
+            format!(
+                "camera turned {:.0} deg, raised {:.0} deg, zoom {:+}",
+                self.yaw, self.pitch, self.zoom
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene_camera() -> CameraSpec {
+        CameraSpec {
+            position: Vec3::new(0.0, 0.0, 10.0),
+            look_at: Vec3::ZERO,
+            up: Vec3::Y,
+            vfov: 40.0,
+        }
+    }
+
+    fn near(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-4
+    }
+
+    #[test]
+    fn home_is_the_scene_camera_exactly() {
+        let scene = scene_camera();
+        assert_eq!(Orbit::default().apply(&scene), scene);
+        assert_eq!(Orbit::default().describe(), None);
+    }
+
+    #[test]
+    fn turning_goes_round_the_target_at_the_same_distance() {
+        let scene = scene_camera();
+        let mut orbit = Orbit::default();
+        orbit.turn(90.0, 0.0, &scene);
+        let moved = orbit.apply(&scene);
+        assert!(near(moved.position, Vec3::new(10.0, 0.0, 0.0)), "{moved:?}");
+        assert_eq!(
+            (moved.look_at, moved.up, moved.vfov),
+            (scene.look_at, scene.up, scene.vfov)
+        );
+        let mut orbit = Orbit::default();
+        orbit.turn(0.0, 30.0, &scene);
+        let risen = orbit.apply(&scene).position;
+        assert!((risen.length() - 10.0).abs() < 1e-4);
+        assert!(
+            near(risen, Vec3::new(0.0, 5.0, 10.0 * 0.866_025_4)),
+            "{risen}"
+        );
+    }
+
+    #[test]
+    fn rising_stops_short_of_the_poles() {
+        let scene = scene_camera();
+        let mut orbit = Orbit::default();
+        orbit.turn(0.0, 200.0, &scene);
+        assert_eq!(orbit.pitch, 85.0);
+        orbit.turn(0.0, -400.0, &scene);
+        assert_eq!(orbit.pitch, -85.0);
+    }
+
+    #[test]
+    fn zooming_moves_along_the_view_within_bounds() {
+        let scene = scene_camera();
+        let mut orbit = Orbit::default();
+        orbit.zoom_by(2);
+        assert!(near(orbit.apply(&scene).position, Vec3::new(0.0, 0.0, 6.4)));
+        orbit.zoom_by(100);
+        assert_eq!(orbit.zoom, ZOOM_STEPS.1);
+        orbit.zoom_by(-200);
+        assert_eq!(orbit.zoom, ZOOM_STEPS.0);
+        assert_eq!(
+            orbit.describe().as_deref(),
+            Some("camera turned 0 deg, raised 0 deg, zoom -10")
+        );
+    }
+}
