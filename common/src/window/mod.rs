@@ -9,132 +9,35 @@
 
 mod compare;
 pub mod hud;
+mod keys;
 pub mod orbit;
 mod pointer;
 mod progressive;
 
 use std::borrow::Cow;
-use std::collections::HashSet;
 use std::path::Path;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver};
-use std::sync::{Arc, Mutex};
 use std::thread::ScopedJoinHandle;
 
 use anyhow::{Result, anyhow};
 use image::RgbImage;
-use minifb::{InputCallback, MouseButton, MouseMode, Window, WindowOptions};
+use minifb::{MouseButton, MouseMode, Window, WindowOptions};
 
 use crate::camera::CameraSpec;
 use crate::image_io::{OutputFormat, write_frame, write_png};
 use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
-use crate::switch::{Key, KeyBinding};
+use crate::switch::Key;
 use compare::{Ab, View};
 use hud::Hud;
+use keys::{CAMERA_KEYS, KeyPresses, TITLE_KEYS};
+pub use keys::{COMMON_KEYS, MAX_STOPS, help_lines};
 use orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
 use pointer::{Gesture, Pointer, pixel_report};
 use progressive::{Pass, Update};
-
-/// A key every window has: its binding, for `--help` and [`help_lines`].
-const fn common(key: Key, label: &'static str, action: &'static str) -> KeyBinding {
-    KeyBinding {
-        key,
-        label: Cow::Borrowed(label),
-        action: Cow::Borrowed(action),
-    }
-}
-
-/// Keys every lesson's window has, after the lesson's own.
-pub const COMMON_KEYS: &[KeyBinding] = &[
-    common(
-        Key::A,
-        "A",
-        "highlight acne (self-intersection) in magenta, on/off",
-    ),
-    common(
-        Key::P,
-        "P",
-        "save the image shown, as shown (to out/, named after the lesson)",
-    ),
-    common(
-        Key::Space,
-        "Space",
-        "freeze the image shown as A (the renders after it are B); again: let A go",
-    ),
-    common(Key::Tab, "Tab", "flip between A and B in place"),
-    common(
-        Key::V,
-        "V",
-        "split view: A left of the divider, B right, each labelled with its switches",
-    ),
-    common(
-        Key::M,
-        "M",
-        "heat-map of |A - B| (as --compare draws it), with its largest difference",
-    ),
-    common(
-        Key::Comma,
-        ",",
-        "move the split view's divider left (or drag it with the mouse)",
-    ),
-    common(Key::Period, ".", "move the split view's divider right"),
-    common(
-        Key::Minus,
-        "-",
-        "exposure -1 stop (halves the linear radiance shown)",
-    ),
-    common(
-        Key::Equal,
-        "=",
-        "exposure +1 stop (doubles the linear radiance shown)",
-    ),
-    common(
-        Key::Left,
-        "Left",
-        "orbit the camera left round the point it looks at (or drag the mouse)",
-    ),
-    common(Key::Right, "Right", "orbit the camera right"),
-    common(Key::Up, "Up", "orbit the camera up over its target"),
-    common(Key::Down, "Down", "orbit the camera down"),
-    common(
-        Key::PageUp,
-        "PgUp",
-        "move the camera toward its target (or scroll up)",
-    ),
-    common(
-        Key::PageDown,
-        "PgDn",
-        "move the camera away from its target",
-    ),
-    common(Key::Home, "Home", "the scene's own camera again"),
-    common(Key::H, "H", "list the keys on stderr"),
-    common(Key::Escape, "Esc", "close the window"),
-];
-
-/// The common keys as the title lists them, after the lesson's.
-const TITLE_KEYS: &str = "A acne | P save | Space freeze A | Tab flip A/B | V split | \
-                          , . divider | M |A-B| | - = exposure | Left Right Up Down orbit | \
-                          PgUp PgDn zoom | Home camera | H help | Esc quit";
-
-/// The most stops the exposure keys go either way: 2^16, past any radiance worth seeing.
-pub const MAX_STOPS: i32 = 16;
-
-/// What the mouse does, for [`help_lines`]: it has no key of its own.
-const MOUSE_HELP: &str = "left click: the pixel's linear radiance on stderr; \
-                          drag: move the split view's divider, else orbit the camera; \
-                          scroll: zoom";
-
-/// The keys of lesson `L`'s window and what each does, one a line: what H prints.
-pub fn help_lines<L: Lesson>() -> Vec<String> {
-    let mut lines = vec![format!("{}: keys", L::NAME)];
-    for binding in L::keys().iter().chain(COMMON_KEYS) {
-        lines.push(format!("  {:<6} {}", binding.label, binding.action));
-    }
-    lines.push(format!("  mouse  {MOUSE_HELP}"));
-    lines
-}
 
 /// Shows `lesson` in a window until it is closed, and returns the last frame and the switches
 /// it was rendered with. Returns `Ok(None)` when there is no display to open a window on.
@@ -568,17 +471,6 @@ impl<'a, L: Lesson> Class<'a, L> {
     }
 }
 
-/// The keys that move the camera: each renders again.
-const CAMERA_KEYS: [Key; 7] = [
-    Key::Left,
-    Key::Right,
-    Key::Up,
-    Key::Down,
-    Key::PageUp,
-    Key::PageDown,
-    Key::Home,
-];
-
 /// What a key press asks of the loop.
 enum Pressed {
     Quit,
@@ -611,49 +503,6 @@ impl<L: Lesson> Setup<L> {
     }
 }
 
-/// Key presses as the window system reports them, with the state of Shift at the time.
-///
-/// Polling the window once a frame misses a tap shorter than a frame (minifb only reports a
-/// key that is still down); the callback sees every press.
-#[derive(Clone, Default)]
-struct KeyPresses(Arc<Mutex<KeyState>>);
-
-#[derive(Default)]
-struct KeyState {
-    presses: Vec<(Key, bool)>,
-    down: HashSet<Key>,
-}
-
-impl KeyPresses {
-    /// The presses since the last call, oldest first.
-    fn take(&self) -> Vec<(Key, bool)> {
-        match self.0.lock() {
-            Ok(mut state) => std::mem::take(&mut state.presses),
-            Err(_) => Vec::new(),
-        }
-    }
-}
-
-impl InputCallback for KeyPresses {
-    fn add_char(&mut self, _uni_char: u32) {}
-
-    fn set_key_state(&mut self, key: Key, down: bool) {
-        let Ok(mut state) = self.0.lock() else {
-            return;
-        };
-        if !down {
-            state.down.remove(&key);
-            return;
-        }
-        // A key held down repeats; only its first press counts.
-        if state.down.insert(key) && !matches!(key, Key::LeftShift | Key::RightShift) {
-            let shift =
-                state.down.contains(&Key::LeftShift) || state.down.contains(&Key::RightShift);
-            state.presses.push((key, shift));
-        }
-    }
-}
-
 /// One line a full frame on stderr, once it is on screen (an instructor's log; tests read
 /// it). Previews are not logged: each render is said once, when done.
 fn log_frame<L: Lesson>(label: &str, frame: &Frame) {
@@ -682,48 +531,4 @@ fn title<L: Lesson>(lines: &[String; 2]) -> String {
         lines[1],
         keys.join(" | ")
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_press_is_kept_with_its_shift_state_and_repeats_are_not() {
-        let presses = KeyPresses::default();
-        let mut callback = presses.clone();
-        callback.set_key_state(Key::E, true);
-        callback.set_key_state(Key::E, false);
-        callback.set_key_state(Key::LeftShift, true);
-        callback.set_key_state(Key::S, true);
-        callback.set_key_state(Key::S, true); // held: the system repeats it
-        callback.set_key_state(Key::S, false);
-        callback.set_key_state(Key::LeftShift, false);
-        callback.set_key_state(Key::S, true);
-        assert_eq!(
-            presses.take(),
-            [(Key::E, false), (Key::S, true), (Key::S, false)]
-        );
-        assert!(presses.take().is_empty(), "taken presses are gone");
-    }
-
-    /// The title lists every common key by its label, and `--help` (from [`COMMON_KEYS`])
-    /// says what each does; no two common keys are one key.
-    #[test]
-    fn every_common_key_is_in_the_title_and_distinct() {
-        for (i, binding) in COMMON_KEYS.iter().enumerate() {
-            assert!(
-                TITLE_KEYS.contains(&format!("{} ", binding.label)),
-                "{} missing from the title",
-                binding.label
-            );
-            assert!(
-                COMMON_KEYS[i + 1..]
-                    .iter()
-                    .all(|other| other.key != binding.key),
-                "{} twice",
-                binding.label
-            );
-        }
-    }
 }
