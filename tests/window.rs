@@ -646,6 +646,20 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             "the click says {values:?}, the render has {want:?}: {line}"
         );
         ensure!(line.contains("of B [reflections off]"), "{line}");
+        // Then why: the pixel's ray tree, as --explain prints it for B's switches.
+        let scene = common::cli::load_scene(&default_scene::<Mirror>())?;
+        let why = common::explain::explain(&off, &scene, SETTINGS, (40, 30))
+            .map_err(|err| anyhow!("{err}"))?
+            .to_string();
+        let said = w
+            .next_line_containing("why B [reflections off] has it:", Duration::from_secs(5))?
+            .context("no ray tree after the click")?;
+        for want in why.lines() {
+            let got = w
+                .next_line_containing("", Duration::from_secs(5))?
+                .with_context(|| format!("the tree stops after {said:?}"))?;
+            ensure!(got == format!("  {want}"), "expected {want:?}, got {got:?}");
+        }
         Ok(())
     };
     let steps: [Step; 8] = [
@@ -671,7 +685,7 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             &heads_up,
         ),
         (
-            "click: a click says the pixel's exact linear radiance",
+            "click: a click says the pixel's exact linear radiance, and its ray tree (explain)",
             &click,
         ),
         ("Esc closes it with exit status 0", &|w| {
@@ -1307,7 +1321,9 @@ impl Xvfb {
             }
             let log = File::create(dir.join("xvfb.log"))?;
             let child = Command::new("Xvfb")
-                .args([&format!(":{n}"), "-screen", "0", "1280x800x24"])
+                // -noreset: by default the server resets when its last client leaves, and a
+                // window opened during the reset fails (XOpenDisplay), between scenarios.
+                .args([&format!(":{n}"), "-noreset", "-screen", "0", "1280x800x24"])
                 .stdin(Stdio::null())
                 .stdout(log.try_clone()?)
                 .stderr(log)

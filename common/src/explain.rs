@@ -193,7 +193,7 @@ pub fn explain<L: Lesson>(
 }
 
 /// [`explain`], refusing a tree of more than `max_queries` queries.
-fn explain_within<L: Lesson>(
+pub fn explain_within<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,

@@ -31,7 +31,7 @@ use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
 use crate::switch::Key;
-use compare::{Ab, View};
+use compare::{Ab, Source, View};
 use hud::Hud;
 use keys::{CAMERA_KEYS, KeyPresses, TITLE_KEYS};
 pub use keys::{COMMON_KEYS, MAX_STOPS, help_lines};
@@ -92,6 +92,7 @@ pub fn run<L: Lesson>(
         scene_camera: scene.camera,
         last_drag: None,
         refused: None,
+        a_setup: None,
         save_path,
     };
     class.window.set_target_fps(60);
@@ -133,6 +134,8 @@ struct Class<'a, L> {
     last_drag: Option<(f32, f32)>,
     /// Why the last render was not started, while its switches are still the latest.
     refused: Option<String>,
+    /// What the frozen A was rendered with, for a click on A to explain.
+    a_setup: Option<Setup<L>>,
     save_path: &'a Path,
 }
 
@@ -192,7 +195,7 @@ impl<'a, L: Lesson> Class<'a, L> {
                     Pressed::Nothing => {}
                 }
             }
-            match self.mouse() {
+            match self.mouse(scene) {
                 Pressed::Switch => stale = true,
                 Pressed::Redraw => redraw = true,
                 Pressed::Quit | Pressed::Nothing => {}
@@ -303,8 +306,10 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::Space => {
                 let label = self.shown().map(|(_, setup, pass)| setup.label(pass));
                 let frame = self.shown().map(|(frame, _, _)| frame.clone());
+                let setup = self.shown().map(|(_, setup, _)| setup.clone());
                 self.ab
                     .freeze_or_release(frame.as_ref(), label.as_deref().unwrap_or(""));
+                self.a_setup = setup.filter(|_| self.ab.a.is_some());
             }
             Key::Tab => self.needs_a(|ab| ab.flip()),
             Key::V => self.needs_a(|ab| ab.toggle_split()),
@@ -352,14 +357,14 @@ impl<'a, L: Lesson> Class<'a, L> {
 
     /// Polls the mouse: a click tells its pixel, a drag moves the split view's divider or
     /// else orbits the camera, the wheel zooms.
-    fn mouse(&mut self) -> Pressed {
+    fn mouse(&mut self, scene: &Scene) -> Pressed {
         let position = self.window.get_mouse_pos(MouseMode::Discard);
         let down = self.window.get_mouse_down(MouseButton::Left);
         let gesture = self.pointer.update(position, down);
         let last_drag = self.last_drag.take();
         let mut pressed = match gesture {
             Gesture::Click(x, y) => {
-                self.on_click(x, y);
+                self.on_click(x, y, scene);
                 Pressed::Nothing
             }
             Gesture::Drag(x, _) if self.ab.view == View::Split => {
@@ -389,14 +394,59 @@ impl<'a, L: Lesson> Class<'a, L> {
     }
 
     /// A left click on pixel `(x, y)` that was not a drag: says the pixel's exact linear
-    /// radiance in the frame shown there, on stderr (what an HDR viewer shows under the
-    /// cursor). The one place a click on the picture is handled.
-    fn on_click(&self, x: u32, y: u32) {
+    /// radiance in the frame shown there (what an HDR viewer shows under the cursor), then
+    /// why it has it: its ray tree, as `--explain X,Y` prints it (A's and B's on the
+    /// heat-map), on stderr. The one place a click on the picture is handled.
+    fn on_click(&self, x: u32, y: u32, scene: &Scene) {
         let Some((frame, setup, pass)) = self.shown() else {
             return;
         };
-        if let Some(report) = pixel_report(&self.ab, frame, &setup.label(pass), x, y) {
-            crate::note!("{}: {report}", L::NAME);
+        let Some(report) = pixel_report(&self.ab, frame, &setup.label(pass), x, y) else {
+            return;
+        };
+        crate::note!("{}: {report}", L::NAME);
+        let explained = match (self.ab.source_at(frame, x), &self.a_setup) {
+            (Source::A, Some(a)) => vec![("A", a)],
+            (Source::Both, Some(a)) => vec![("A", a), ("B", setup)],
+            _ => vec![("B", setup)],
+        };
+        for (name, setup) in explained {
+            self.explain(name, setup, scene, x, y);
+        }
+    }
+
+    /// The ray tree of pixel `(x, y)` as `setup` renders it, on stderr. A tree too large to
+    /// measure within a frame or so is left to `--explain`, so that a click never freezes the
+    /// window.
+    fn explain(&self, name: &str, setup: &Setup<L>, scene: &Scene, x: u32, y: u32) {
+        let scene = match setup.orbit.is_home() {
+            true => Cow::Borrowed(scene),
+            false => Cow::Owned(Scene {
+                camera: setup.orbit.apply(&scene.camera),
+                ..scene.clone()
+            }),
+        };
+        let label = setup.label(Pass::Full);
+        let pixel = (x, y);
+        match crate::explain::explain_within(
+            &setup.switches,
+            &scene,
+            self.settings,
+            pixel,
+            CLICK_RAYS,
+        ) {
+            Ok(why) => {
+                crate::note!("{}: why {name} [{label}] has it:", L::NAME);
+                for line in why.to_string().lines() {
+                    crate::note!("  {line}");
+                }
+            }
+            Err(err) => crate::note!(
+                "{}: {name} [{label}]: {err} (a click measures up to {CLICK_RAYS}; \
+                 --explain {x},{y} up to {})",
+                L::NAME,
+                crate::explain::MAX_QUERIES
+            ),
         }
     }
 
@@ -470,6 +520,9 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 }
+
+/// The most rays of a tree a click explains: about 0.2 s of measuring (2 535 rays took 0.36 s).
+const CLICK_RAYS: usize = 2_000;
 
 /// What a key press asks of the loop.
 enum Pressed {
