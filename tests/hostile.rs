@@ -33,7 +33,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 11] = [
+    let checks: [(&str, Check); 12] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -50,6 +50,10 @@ fn main() -> ExitCode {
         (
             "a long render says how far it has got",
             a_long_render_reports_its_progress,
+        ),
+        (
+            "on a terminal a long render draws a bar, and --quiet none",
+            a_long_render_on_a_terminal_draws_a_bar,
         ),
         (
             "no control character reaches the terminal, and lessons 04-06 list critical angles",
@@ -144,7 +148,14 @@ fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) ->
         .env("WAYLAND_DISPLAY", "")
         .stdin(Stdio::null());
     command.stdout(match stdout {
-        Stdout::Captured | Stdout::Closed => Stdio::piped(),
+        Stdout::Captured => Stdio::piped(),
+        // Its reading end closed before the process starts: a process quick enough to write
+        // before this side could close it must still find it closed.
+        Stdout::Closed => {
+            let (reader, writer) = std::io::pipe().expect("a pipe");
+            drop(reader);
+            Stdio::from(writer)
+        }
         Stdout::Full => Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full")),
     });
     command.stderr(if stderr_full {
@@ -159,8 +170,7 @@ fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) ->
         Stdout::Captured => {
             let _ = child.stdout.take().expect("piped").read_to_end(&mut out);
         }
-        Stdout::Closed => drop(child.stdout.take()),
-        Stdout::Full => {}
+        Stdout::Closed | Stdout::Full => {}
     }
     let mut stderr = String::new();
     if let Some(mut pipe) = child.stderr.take() {
@@ -463,8 +473,53 @@ fn a_long_render_reports_its_progress() -> Result<(), String> {
     let Some(line) = progress else {
         return Err(format!("no progress line: {said:?}"));
     };
+    if said
+        .iter()
+        .any(|line| line.contains('\r') || line.contains("=>"))
+    {
+        return Err(format!("a bar was drawn into a pipe: {said:?}"));
+    }
     if !line.contains("% of the pixels after") || !line.contains(" to go") {
         return Err(format!("no pixel counted done after 3 s: {line}"));
+    }
+    if out.exists() {
+        return Err("a stopped render wrote its image".to_string());
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// The same render of minutes on a terminal (a pseudo-terminal that `script` makes): after
+/// [`common::progress::SHOW_AFTER`] a bar counts its pixels; with `--quiet`, nothing does.
+/// `timeout` stops each run after a few seconds.
+fn a_long_render_on_a_terminal_draws_a_bar() -> Result<(), String> {
+    let dir = scratch("bar");
+    let out = dir.join("deep.png");
+    let on_a_terminal = |seconds: u32, quiet: bool| -> Result<String, String> {
+        let exe = std::env::current_exe().map_err(|err| err.to_string())?;
+        let line = format!(
+            "timeout -s KILL {seconds} '{}' --max-depth 30 --max-rays 1e13 --out '{}'{}",
+            exe.display(),
+            out.display(),
+            if quiet { " --quiet" } else { "" }
+        );
+        let run = Command::new("script")
+            .args(["-qfec", &line, "/dev/null"])
+            .env(LESSON_VAR, "lesson06_ray_depth")
+            .env("DISPLAY", "")
+            .env("WAYLAND_DISPLAY", "")
+            .stdin(Stdio::null())
+            .output()
+            .map_err(|err| format!("script (util-linux) could not run: {err}"))?;
+        Ok(String::from_utf8_lossy(&run.stdout).into_owned())
+    };
+    let shown = on_a_terminal(4, false)?;
+    let bar = "lesson06_ray_depth: rendering [";
+    if !shown.contains(bar) || !shown.contains("to go)") {
+        return Err(format!("no bar on the terminal: {shown:?}"));
+    }
+    let quiet = on_a_terminal(3, true)?;
+    if quiet.contains(bar) || quiet.contains("rendering: ") {
+        return Err(format!("--quiet still drew: {quiet:?}"));
     }
     if out.exists() {
         return Err("a stopped render wrote its image".to_string());

@@ -60,6 +60,9 @@ pub struct CommonArgs {
     /// With --explain: print one JSON object instead of the indented tree
     #[arg(long, requires = "explain")]
     pub json: bool,
+    /// No progress: no bar on the terminal, no progress lines for long renders
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// A pixel as `X,Y`: two whole numbers from 0, a comma between them.

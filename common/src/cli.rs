@@ -271,7 +271,11 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         ))
         .into());
     }
-    let renderer = Renderer::new(common.threads.map(|t| t as usize))?.reporting_progress(L::NAME);
+    crate::progress::set_quiet(common.quiet);
+    let mut renderer = Renderer::new(common.threads.map(|t| t as usize))?;
+    if !common.quiet {
+        renderer = renderer.reporting_progress(L::NAME);
+    }
     let settings = RenderSettings {
         width: common.width,
         height: common.height,

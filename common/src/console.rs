@@ -37,7 +37,10 @@ fn needs_escape(c: char) -> bool {
 /// disk, a closed pipe) loses the note and nothing else: a note never stops a run.
 pub fn note(line: std::fmt::Arguments<'_>) {
     let text = line.to_string();
-    let _ = writeln!(std::io::stderr().lock(), "{}", printable(&text));
+    // Above any progress bar on the terminal, not through it.
+    crate::progress::suspend(|| {
+        let _ = writeln!(std::io::stderr().lock(), "{}", printable(&text));
+    });
 }
 
 /// [`note`] with `format!` arguments: the workbook's `eprintln!`.

@@ -19,6 +19,7 @@ pub mod material;
 pub mod medium;
 pub mod object;
 pub mod optics;
+pub mod progress;
 pub mod ray;
 pub mod render;
 pub mod scene;

@@ -1,9 +1,10 @@
 //! The parallel renderer: pixels spread over all cores, the same pixels whatever the number
 //! of threads, and counts of every ray cast.
 
+use std::borrow::Cow;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::mpsc;
+use std::sync::{Mutex, mpsc};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -12,6 +13,7 @@ use rayon::prelude::*;
 
 use crate::camera::Camera;
 use crate::medium::Media;
+use crate::progress::{self, Progress};
 use crate::ray::Ray;
 use crate::scene::Scene;
 use crate::stats::RayStats;
@@ -147,6 +149,27 @@ pub struct Renderer {
     pool: rayon::ThreadPool,
     /// The name long renders report their progress under; none, no reports.
     progress: Option<&'static str>,
+    /// A task of many renders (a sweep, a chart) that every render finished counts towards
+    /// ([`Renderer::task`]): its bar stands for theirs.
+    task: Mutex<Option<Task>>,
+}
+
+/// A task of many renders, and how many are done.
+struct Task {
+    progress: Progress,
+    renders: u64,
+}
+
+/// While alive, every render of its renderer counts towards its task; dropped, the task's
+/// bar goes.
+pub struct TaskGuard<'a>(&'a Renderer);
+
+impl Drop for TaskGuard<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut task) = self.0.task.lock() {
+            task.take();
+        }
+    }
 }
 
 impl Renderer {
@@ -160,6 +183,7 @@ impl Renderer {
         Ok(Renderer {
             pool,
             progress: None,
+            task: Mutex::new(None),
         })
     }
 
@@ -168,6 +192,39 @@ impl Renderer {
     pub fn reporting_progress(mut self, name: &'static str) -> Self {
         self.progress = Some(name);
         self
+    }
+
+    /// Starts a task of about `renders` renders, called `what` ("lesson02_epsilon: --sweep"):
+    /// until the guard is dropped, each render finished counts towards it, and on a terminal
+    /// its bar (once it has run a second) shows how many are done, instead of a bar for each.
+    pub fn task(&self, what: impl Into<Cow<'static, str>>, renders: u64) -> TaskGuard<'_> {
+        if let Ok(mut task) = self.task.lock() {
+            *task = Some(Task {
+                progress: Progress::new(what, renders),
+                renders: 0,
+            });
+        }
+        TaskGuard(self)
+    }
+
+    /// Counts one render done towards the task, if there is one.
+    fn count_towards_task(&self) {
+        if let Ok(mut task) = self.task.lock()
+            && let Some(task) = task.as_mut()
+        {
+            task.renders += 1;
+            task.progress.set(task.renders);
+        }
+    }
+
+    /// How many renders the running task has counted; `None` without a task.
+    pub fn task_renders(&self) -> Option<u64> {
+        self.task.lock().ok()?.as_ref().map(|task| task.renders)
+    }
+
+    /// Whether a task is running.
+    fn in_task(&self) -> bool {
+        self.task.lock().is_ok_and(|task| task.is_some())
     }
 
     /// Estimates what `render` with these arguments will cost, by tracing one sample in each
@@ -278,12 +335,19 @@ impl Renderer {
         let stats = std::thread::scope(|scope| {
             if let Some(name) = self.progress {
                 let (done, all) = (&pixels_done, width as u64 * height as u64);
-                let times = (PROGRESS_AFTER, PROGRESS_EVERY);
-                scope.spawn(move || {
-                    report_progress(all, done, times, reporter, |line| {
-                        crate::note!("{name}: {line}")
-                    })
-                });
+                if progress::enabled() {
+                    // On a terminal, a bar; a task's bar stands for its renders'.
+                    if !self.in_task() {
+                        scope.spawn(move || show_bar(name, all, done, reporter));
+                    }
+                } else {
+                    let times = (PROGRESS_AFTER, PROGRESS_EVERY);
+                    scope.spawn(move || {
+                        report_progress(all, done, times, reporter, |line| {
+                            crate::note!("{name}: {line}")
+                        })
+                    });
+                }
             }
             let stats = self.pool.install(|| {
                 pixels
@@ -328,6 +392,8 @@ impl Renderer {
             drop(finished); // the reporter stops at once
             stats
         });
+        let seconds = start.elapsed().as_secs_f64();
+        self.count_towards_task();
         Frame {
             width,
             height,
@@ -335,7 +401,7 @@ impl Renderer {
             pixels,
             acne,
             stats,
-            seconds: start.elapsed().as_secs_f64(),
+            seconds,
         }
     }
 }
@@ -373,6 +439,18 @@ fn pixels_to_report(x: u32, width: u32) -> u64 {
         (false, false) => 0,
     }
 }
+
+/// A render's bar on the terminal ([`Progress`]), of `pixels_done` of `pixels`, until the
+/// render ends.
+fn show_bar(name: &str, pixels: u64, pixels_done: &AtomicU64, finished: mpsc::Receiver<()>) {
+    let mut progress = Progress::new(format!("{name}: rendering"), pixels);
+    while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(BAR_EVERY) {
+        progress.set(pixels_done.load(Ordering::Relaxed));
+    }
+}
+
+/// How often a bar is brought up to date.
+const BAR_EVERY: Duration = Duration::from_millis(100);
 
 /// A long render's progress: nothing for `after`, then a line to `say` every `every` until
 /// `finished` hangs up (the render calls it with [`PROGRESS_AFTER`], [`PROGRESS_EVERY`] and

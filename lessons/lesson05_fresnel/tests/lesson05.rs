@@ -752,12 +752,16 @@ fn the_render_costs_compare_each_model_with_exact() {
     let scene = default_lesson_scene();
     let settings = testkit::settings(96, 54);
     let renderer = Renderer::new(None).unwrap();
+    let _task = renderer.task("chart", 0);
     let costs = lesson05_fresnel::lab::charts::render_costs(
         &Fresnel::default(),
         &scene,
         settings,
         &renderer,
     );
+    // The chart's progress bar counts its renders right.
+    let renders = lesson05_fresnel::lab::charts::chart_renders();
+    assert_eq!(renderer.task_renders(), Some(renders));
     let models: Vec<FresnelModel> = costs.iter().map(|c| c.model).collect();
     use FresnelModel::{Exact, Schlick, SchlickNaive};
     assert_eq!(models, [Exact, Schlick, SchlickNaive]);

@@ -1016,7 +1016,11 @@ fn the_reference_s_own_error_is_measured_and_small() {
     let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
     let settings = testkit::settings(96, 54);
     let renderer = Renderer::new(None).unwrap();
+    let _task = renderer.task("chart", 0);
     let measured = measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[]);
+    // The chart's progress bar counts its renders right.
+    let renders = lesson06_ray_depth::lab::charts::chart_renders(0, 0);
+    assert_eq!(renderer.task_renders(), Some(renders));
     let uncertainty = measured.reference_uncertainty;
     assert!(uncertainty > 0.0 && uncertainty < 1e-4, "{uncertainty}");
     // Depth 0 sees no mirror and no glass: a large error.

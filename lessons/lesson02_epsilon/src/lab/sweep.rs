@@ -317,6 +317,17 @@ fn off_surface(scene: &Scene, hit: &common::geometry::Hit) -> f64 {
     }
 }
 
+/// How many renders [`sweep`] at `scales` makes: a reference, then one per method and scale.
+pub fn sweep_renders(scales: &[f32]) -> u64 {
+    (1 + methods().len() * scales.len()) as u64
+}
+
+/// How many renders [`telephoto_sweep`] at `ratios` makes: a reference, then one per method,
+/// sphere intersection and ratio.
+pub fn telephoto_renders(ratios: &[f32]) -> u64 {
+    (1 + methods().len() * 2 * ratios.len()) as u64
+}
+
 /// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart to
 /// `--out` (a `.png`) or `out/lesson02_epsilon_sweep.png`.
 pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
@@ -339,6 +350,9 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
         .into());
     }
     let telephoto_scene = common::cli::load_scene(&scenes_dir().join(TELEPHOTO_SCENE))?;
+    let task = format!("{}: --sweep", Switches::NAME);
+    let renders = sweep_renders(&SCALES) + telephoto_renders(&RATIOS);
+    let _progress = context.renderer.task(task, renders);
     let rows = sweep(
         context.scene()?,
         context.settings,
@@ -706,8 +720,10 @@ mod tests {
     fn sweep_measures_each_method_at_each_scale_against_the_scaled_offset() {
         let scene = scaled(&scene_of_lesson(), 1.0e-2);
         let renderer = Renderer::new(Some(1)).unwrap();
+        let _task = renderer.task("sweep", 0);
         let rows = sweep(&scene, TINY, &renderer, &[1.0, 1.0e2]);
         assert_eq!(rows.len(), 14);
+        assert_eq!(renderer.task_renders(), Some(sweep_renders(&[1.0, 1.0e2])));
         let row = |method: &str, scale: f32| {
             rows.iter()
                 .find(|r| r.method == method && r.scale == scale)
@@ -741,7 +757,12 @@ mod tests {
         let scene =
             common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
         let renderer = Renderer::new(Some(1)).unwrap();
+        let _task = renderer.task("telephoto", 0);
         let rows = telephoto_sweep(&scene, TINY, &renderer, &[REFERENCE_RATIO, 3000.0]);
+        assert_eq!(
+            renderer.task_renders(),
+            Some(telephoto_renders(&[1.0, 2.0]))
+        );
         assert_eq!(rows.len(), 28);
         let row = |intersection: SphereIntersection, method: &str, ratio: f32| {
             rows.iter()

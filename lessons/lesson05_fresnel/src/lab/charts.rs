@@ -187,6 +187,18 @@ pub struct RenderCost {
     pub rays_per_pixel: f64,
 }
 
+/// The models the speed chart renders with, exact first.
+const MODELS: [FresnelModel; 3] = [
+    FresnelModel::Exact,
+    FresnelModel::Schlick,
+    FresnelModel::SchlickNaive,
+];
+
+/// How many renders [`render_costs`] makes: each model, timed.
+pub fn chart_renders() -> u64 {
+    (MODELS.len() * RENDER_REPEATS) as u64
+}
+
 /// Renders `scene` with each `--fresnel` model (the other switches as given), times it and
 /// compares it with the exact render.
 pub fn render_costs(
@@ -195,12 +207,7 @@ pub fn render_costs(
     settings: RenderSettings,
     renderer: &Renderer,
 ) -> Vec<RenderCost> {
-    let models = [
-        FresnelModel::Exact,
-        FresnelModel::Schlick,
-        FresnelModel::SchlickNaive,
-    ];
-    let frames: Vec<_> = models
+    let frames: Vec<_> = MODELS
         .iter()
         .map(|&model| {
             let lesson = Switches {
@@ -472,6 +479,8 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     let scene = switches.prepare_scene(context.scene()?).into_owned();
     let (curves, errors) = charts();
     let costs = measure_costs();
+    let task = format!("{}: --chart", Switches::NAME);
+    let _progress = context.renderer.task(task, chart_renders());
     let renders = render_costs(switches, &scene, RENDER_SIZE, context.renderer);
     let pictures = [curves, errors, speed_charts(&costs, &renders)];
     let mut files = Vec::with_capacity(pictures.len());

@@ -300,11 +300,23 @@ pub fn csv_row(kind: &str, point: &DepthPoint) -> String {
     )
 }
 
+/// How many renders [`measure_depths`] makes up to `deepest` and at `weights` minimum
+/// weights: the reference, timed, and one with a tenth of its minimum weight, then each depth
+/// and each minimum weight, timed.
+pub fn chart_renders(deepest: u32, weights: usize) -> u64 {
+    let timed = 1 + (deepest as usize + 1) + weights;
+    (timed * RENDER_REPEATS + 1) as u64
+}
+
 /// `--chart`: checks the chart's path, measures, draws the chart, and then prints the
 /// measurements as CSV: a stdout that cannot take them loses no chart.
 pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     let path = chart_path(context.common.out.as_deref());
     check_output_path(&path).map_err(|err| BadInput(format!("--chart: {err:#}")))?;
+    let task = format!("{}: --chart", Switches::NAME);
+    let _progress = context
+        .renderer
+        .task(task, chart_renders(DEPTHS_CHARTED, MIN_WEIGHTS.len()));
     let measured = measure_depths(
         switches,
         context.scene()?,
