@@ -628,10 +628,17 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
     };
     let click = |w: &mut LessonWindow| {
         let frame = headless_frame(&off)?;
-        w.click(40, 30)?;
-        let line = w
-            .next_line_containing("pixel (40, 30)", Duration::from_secs(5))?
-            .context("no line about the pixel clicked")?;
+        // As with keys, minifb can miss a press and release that falls between two polls of
+        // the mouse: a click that says nothing is tried again, twice.
+        let mut line = None;
+        for _ in 0..3 {
+            w.click(40, 30)?;
+            line = w.next_line_containing("pixel (40, 30)", Duration::from_secs(3))?;
+            if line.is_some() {
+                break;
+            }
+        }
+        let line = line.context("no line about the pixel clicked, in three clicks")?;
         let values: Vec<f32> = line
             .rsplit_once("linear radiance ")
             .context("no radiance in the line")?
