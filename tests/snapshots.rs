@@ -199,3 +199,43 @@ fn the_snapshot_check_fails_on_another_picture() {
     assert!(message.contains("does not match"), "{message}");
     let _ = std::fs::remove_dir_all(failure_dir("lesson01_mirror"));
 }
+
+/// The benchmark scene (`scenes/bench_whitted.toml`, BENCHMARKS.md) at depth 4, as the
+/// benchmark renders it: its picture against the reference committed with the straightforward
+/// renderer, so that no speed-up of the scene's queries or of the renderer changes it beyond
+/// the tolerance; and its rays per pixel, which BENCHMARKS.md's per-ray figures divide by.
+#[test]
+fn bench_whitted_is_the_picture_and_the_rays_the_benchmark_reports() {
+    let scene = common::cli::load_scene(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/bench_whitted.toml"
+    )))
+    .unwrap();
+    let lesson = lesson06_ray_depth::Switches {
+        max_depth: 4,
+        ..Default::default()
+    };
+    let settings = testkit::settings(256, 192);
+    let frame = render_lesson(&lesson, &scene, settings, &Renderer::new(None).unwrap());
+    if let Err(message) = check("bench_whitted", &to_rgb8(&frame, false), DEFAULT_TOLERANCE) {
+        panic!("{message}");
+    }
+    // Per pixel, as BENCHMARKS.md gives them at 1024 x 768: 1 camera ray, 0.31 reflection,
+    // 0.21 refraction, 1.90 shadow, 3.42 in all (at this size within a percent of those).
+    let pixels = (256 * 192) as f64;
+    let per_pixel = |rays: u64| rays as f64 / pixels;
+    let rays = &frame.stats;
+    assert_eq!(per_pixel(rays.camera), 1.0);
+    for (kind, got, want) in [
+        ("reflection", per_pixel(rays.reflection), 0.311),
+        ("refraction", per_pixel(rays.refraction), 0.208),
+        ("shadow", per_pixel(rays.shadow), 1.897),
+        ("all", per_pixel(rays.total()), 3.416),
+    ] {
+        assert!(
+            (got / want - 1.0).abs() < 0.01,
+            "{kind} rays per pixel {got:.4}, the benchmark's {want}"
+        );
+    }
+    assert_eq!((rays.self_hits, frame.nan_pixels()), (0, 0));
+}

@@ -113,6 +113,7 @@ impl std::fmt::Display for SphereIntersection {
 
 impl Sphere {
     /// The nearest intersection with `t_min < t < t_max`, if any, solved by `method`.
+    #[inline]
     pub fn intersect(
         &self,
         ray: &Ray,
@@ -128,6 +129,7 @@ impl Sphere {
     }
 
     /// Both roots, nearest first, solved by `method`; `None` when the ray misses.
+    #[inline]
     pub fn roots(&self, ray: &Ray, method: SphereIntersection) -> Option<(f32, f32)> {
         match method {
             SphereIntersection::Textbook => self.roots_textbook(ray),
@@ -139,6 +141,7 @@ impl Sphere {
     /// when the ray misses. Its rounding error is what makes a ray that starts exactly on the
     /// surface find the surface again at a tiny `t` (acne), and what loses small, distant
     /// spheres (see [`SphereIntersection`]).
+    #[inline]
     pub fn roots_textbook(&self, ray: &Ray) -> Option<(f32, f32)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
@@ -154,7 +157,42 @@ impl Sphere {
 
     /// The two roots by Ray Tracing Gems ch. 7, nearest first, or `None` when the ray misses
     /// (see [`SphereIntersection`] for why each step is there).
+    ///
+    /// Most rays of a frame miss most spheres, so a miss is first looked for without a
+    /// division: [`Sphere::certainly_missed`]. Where that cannot tell, the full test decides,
+    /// so the answer is bit for bit [`Sphere::roots_stable_unscreened`]'s (a property test
+    /// checks it over rays and spheres at every scale).
+    #[inline]
     pub fn roots_stable(&self, ray: &Ray) -> Option<(f32, f32)> {
+        if self.certainly_missed(ray) {
+            return None;
+        }
+        self.roots_stable_unscreened(ray)
+    }
+
+    /// The relative margin of [`Sphere::certainly_missed`]: 2⁻¹⁷, 64 units in the last place,
+    /// far above the few units that either discriminant can be off by.
+    pub const MISS_MARGIN: f32 = 64.0 * f32::EPSILON;
+
+    /// True when `ray`'s line passes so far from the sphere that no rounding could make the
+    /// stable test find it: the textbook discriminant `b² − |d|²c` is below `−MISS_MARGIN ·
+    /// |d|²|oc|²`. Both discriminants are wrong by a few units in the last place of
+    /// `|d|²|oc|²` at most, so where this says "missed", the stable test says so too. It costs
+    /// a few multiplications; the stable test's division, square root and second division
+    /// are the long chain it spares. NaN or overflow compare false: not certain.
+    #[inline]
+    pub fn certainly_missed(&self, ray: &Ray) -> bool {
+        let oc = ray.origin - self.center;
+        let a = ray.dir.length_squared();
+        let half_b = oc.dot(ray.dir);
+        let oc2 = oc.length_squared();
+        let c = oc2 - self.radius * self.radius;
+        half_b * half_b - a * c < -Self::MISS_MARGIN * (a * oc2)
+    }
+
+    /// [`Sphere::roots_stable`] without its screen for certain misses.
+    #[inline]
+    pub fn roots_stable_unscreened(&self, ray: &Ray) -> Option<(f32, f32)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
         let half_b = oc.dot(ray.dir);
@@ -406,6 +444,63 @@ mod tests {
             let t = s.intersect(&back, 0.0, f32::INFINITY, method).unwrap();
             assert!((t - expected).abs() < 1e-6, "{method}: {t}");
         }
+    }
+
+    /// Bit for bit, so that `None` and `Some` must agree too; NaN equals NaN here.
+    fn same_roots(a: Option<(f32, f32)>, b: Option<(f32, f32)>) -> bool {
+        a.map(|(n, f)| (n.to_bits(), f.to_bits())) == b.map(|(n, f)| (n.to_bits(), f.to_bits()))
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(20_000))]
+        /// The screen for certain misses never turns away a ray the full stable test would
+        /// find, at any scale and any distance: the answers are the same bits. Rays are aimed
+        /// within a few radii of the sphere (`aim`), where a screen could be wrong, and at a
+        /// distance of up to 10⁶ radii, where the textbook discriminant is noise.
+        #[test]
+        fn screening_for_misses_changes_no_answer(
+            scale in -12.0f32..12.0,
+            distance in -2.0f32..6.0,
+            from in proptest::array::uniform3(-1.0f32..1.0),
+            aim in proptest::array::uniform3(-3.0f32..3.0),
+            stretch in 0.5f32..2.0,
+        ) {
+            let radius = 10f32.powf(scale);
+            let sphere = Sphere { center: Vec3::splat(radius * 0.37), radius, material: MaterialId(0) };
+            let from = Vec3::from(from);
+            proptest::prop_assume!(from.length() > 1e-3);
+            let origin = sphere.center + from.normalize() * radius * 10f32.powf(distance);
+            let target = sphere.center + Vec3::from(aim) * radius;
+            let dir = (target - origin).normalize() * stretch;
+            proptest::prop_assume!(dir.is_finite() && dir != Vec3::ZERO);
+            let ray = Ray::camera(origin, dir);
+            proptest::prop_assert!(
+                same_roots(sphere.roots_stable(&ray), sphere.roots_stable_unscreened(&ray)),
+                "{:?} vs {:?}", sphere.roots_stable(&ray), sphere.roots_stable_unscreened(&ray)
+            );
+        }
+    }
+
+    #[test]
+    fn the_screen_turns_away_clear_misses_and_never_near_ones() {
+        let sphere = sphere();
+        let miss = |offset: f32| {
+            let ray = Ray::camera(sphere.center + Vec3::new(offset, 0.0, 10.0), -Vec3::Z);
+            sphere.certainly_missed(&ray)
+        };
+        let r = sphere.radius;
+        assert!(
+            miss(2.0 * r) && miss(-1.01 * r),
+            "clear misses are screened"
+        );
+        assert!(!miss(0.0) && !miss(0.999 * r), "hits are not");
+        assert!(
+            !miss(r * (1.0 + 1e-7)),
+            "a graze within rounding is left to the full test"
+        );
+        // Behind the ray, on its line's far side, the line still passes through the sphere.
+        let behind = Ray::camera(sphere.center + Vec3::new(0.0, 0.0, -10.0), -Vec3::Z);
+        assert!(!sphere.certainly_missed(&behind));
     }
 
     #[test]
