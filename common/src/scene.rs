@@ -99,6 +99,22 @@ impl Scene {
         }
     }
 
+    /// [`Scene::each_object`] until `stop` says true: whether it did.
+    #[inline(always)]
+    pub fn any_object<'a>(&'a self, mut stop: impl FnMut(ObjectId, Shape<'a>) -> bool) -> bool {
+        for (i, sphere) in self.spheres.iter().enumerate() {
+            if stop(ObjectId::Sphere(i as u32), Shape::Sphere(sphere)) {
+                return true;
+            }
+        }
+        for (i, plane) in self.planes.iter().enumerate() {
+            if stop(ObjectId::Plane(i as u32), Shape::Plane(plane)) {
+                return true;
+            }
+        }
+        false
+    }
+
     /// The nearest hit with `0 < t < t_max`, over every object.
     pub fn hit(&self, ray: &Ray, t_max: f32) -> Option<Hit> {
         self.hit_between(ray, 0.0, t_max)
@@ -160,16 +176,11 @@ impl Scene {
     /// Casts a shadow ray: true when anything lies on `ray` with `0 < t < distance` (the
     /// light's distance; anything beyond the light casts no shadow on this point).
     ///
-    /// It asks "is anything in the way?", not "what is nearest?", so it builds no [`Hit`].
-    /// Every object is tested, without stopping at the first blocker, so that it can tell
-    /// whether the surface the ray leaves was the *only* thing in its way: the point is then
-    /// wrongly in shadow, which the eye sees as acne, and that is counted as a
-    /// self-intersection.
-    ///
-    /// Measured on lesson 02's default scene, 1920 × 1080 on one thread (8 runs each, the
-    /// fastest): this loop 0.387 s; returning at the first blocker 0.385 s (4 % fewer
-    /// instructions under callgrind, but no faster: the exit is a hard-to-predict branch);
-    /// the nearest-hit search that builds a `Hit` 0.429 s.
+    /// It asks "is anything in the way?", not "what is nearest?", so it builds no [`Hit`],
+    /// and it stops at the first object in the way other than the surface the ray leaves.
+    /// That surface alone does not stop it: when it is the *only* thing in the way, the
+    /// point is wrongly in shadow, which the eye sees as acne, and that is counted as a
+    /// self-intersection; so until another blocker turns up, the search goes on.
     pub fn occluded(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
         if !stats.count(ray) {
             if stats.observed {
@@ -177,15 +188,14 @@ impl Scene {
             }
             return false;
         }
-        let mut blocked_by_other = false;
         let mut blocked_by_self = false;
-        self.each_object(|object, shape| {
-            if let Some(t) = shape.nearest_crossing(ray, 0.0, distance, self.sphere_intersection) {
-                if self.is_self_hit(ray, object, t) {
+        let blocked_by_other = self.any_object(|object, shape| {
+            match shape.nearest_crossing(ray, 0.0, distance, self.sphere_intersection) {
+                Some(t) if self.is_self_hit(ray, object, t) => {
                     blocked_by_self = true;
-                } else {
-                    blocked_by_other = true;
+                    false
                 }
+                found => found.is_some(),
             }
         });
         if blocked_by_self && !blocked_by_other {
