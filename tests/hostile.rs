@@ -210,6 +210,9 @@ fn refused_write(what: &str, outcome: &Outcome) -> Result<(), String> {
 /// one object whose `value` is, to the bit, what the EXR of the same command line holds at
 /// that pixel, with as many rays as the text has lines. A pixel outside the image is exit 2;
 /// a closed pipe, exit 1.
+/// What `--explain` notes when `--spp` asks for more than the one sample it traces.
+const ONE_SAMPLE: &str = "--explain traces one sample, at the pixel's centre (not the 4 of --spp)";
+
 fn explain_prints_the_tree_the_exr_agrees_with() -> Result<(), String> {
     let dir = scratch("explain");
     let size = ["--width", "64", "--height", "36"];
@@ -232,6 +235,12 @@ fn explain_prints_the_tree_the_exr_agrees_with() -> Result<(), String> {
                 return Err(format!(
                     "{at}: exit {:?}\n{text_out}{}",
                     text.code, text.stderr
+                ));
+            }
+            if text.stderr.contains("--explain traces one sample") {
+                return Err(format!(
+                    "{at}: a note about --spp at 1 sample: {}",
+                    text.stderr
                 ));
             }
             let rays: Vec<&str> = text_out.lines().skip(2).collect();
@@ -285,6 +294,15 @@ fn explain_prints_the_tree_the_exr_agrees_with() -> Result<(), String> {
         }
         args.pop();
         args.push("1,1");
+        let mut sampled = args.clone();
+        sampled.extend(["--spp", "4"]);
+        let note = run_lesson(lesson, &sampled, Stdout::Captured, false);
+        if note.code != Some(0) || !note.stderr.contains(ONE_SAMPLE) {
+            return Err(format!(
+                "{lesson} --explain --spp 4 says nothing of it: {}",
+                note.stderr
+            ));
+        }
         refused_write(
             &format!("{lesson} --explain, stdout closed"),
             &run_lesson(lesson, &args, Stdout::Closed, false),

@@ -196,6 +196,16 @@ mod tests {
         let white = RgbImage::from_pixel(1, 1, Rgb([255, 255, 255]));
         let hottest = diff_image(&white, &RgbImage::new(1, 1));
         assert_eq!(scale.get_pixel(255, 0), hottest.get_pixel(0, 0));
+        // In between, in proportion: a quarter of the way is a difference of 64 levels.
+        let quarter = RgbImage::from_pixel(1, 1, Rgb([64, 64, 64]));
+        let at_64 = diff_image(&quarter, &RgbImage::new(1, 1));
+        assert_eq!(scale.get_pixel(64, 0), at_64.get_pixel(0, 0));
+        let narrow = heat_scale(52, 1);
+        assert_eq!(
+            narrow.get_pixel(51, 0),
+            hottest.get_pixel(0, 0),
+            "any width ends hot"
+        );
         assert_eq!(heat_scale(0, 1).width(), 1, "never empty");
     }
 
