@@ -113,7 +113,7 @@ impl std::fmt::Display for SphereIntersection {
 
 impl Sphere {
     /// The nearest intersection with `t_min < t < t_max`, if any, solved by `method`.
-    #[inline]
+    #[inline(always)]
     pub fn intersect(
         &self,
         ray: &Ray,
@@ -129,7 +129,7 @@ impl Sphere {
     }
 
     /// Both roots, nearest first, solved by `method`; `None` when the ray misses.
-    #[inline]
+    #[inline(always)]
     pub fn roots(&self, ray: &Ray, method: SphereIntersection) -> Option<(f32, f32)> {
         match method {
             SphereIntersection::Textbook => self.roots_textbook(ray),
@@ -141,7 +141,7 @@ impl Sphere {
     /// when the ray misses. Its rounding error is what makes a ray that starts exactly on the
     /// surface find the surface again at a tiny `t` (acne), and what loses small, distant
     /// spheres (see [`SphereIntersection`]).
-    #[inline]
+    #[inline(always)]
     pub fn roots_textbook(&self, ray: &Ray) -> Option<(f32, f32)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
@@ -162,7 +162,7 @@ impl Sphere {
     /// division: [`Sphere::certainly_missed`]. Where that cannot tell, the full test decides,
     /// so the answer is bit for bit [`Sphere::roots_stable_unscreened`]'s (a property test
     /// checks it over rays and spheres at every scale).
-    #[inline]
+    #[inline(always)]
     pub fn roots_stable(&self, ray: &Ray) -> Option<(f32, f32)> {
         if self.certainly_missed(ray) {
             return None;
@@ -180,7 +180,7 @@ impl Sphere {
     /// `|d|²|oc|²` at most, so where this says "missed", the stable test says so too. It costs
     /// a few multiplications; the stable test's division, square root and second division
     /// are the long chain it spares. NaN or overflow compare false: not certain.
-    #[inline]
+    #[inline(always)]
     pub fn certainly_missed(&self, ray: &Ray) -> bool {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
@@ -191,7 +191,7 @@ impl Sphere {
     }
 
     /// [`Sphere::roots_stable`] without its screen for certain misses.
-    #[inline]
+    #[inline(always)]
     pub fn roots_stable_unscreened(&self, ray: &Ray) -> Option<(f32, f32)> {
         let oc = ray.origin - self.center;
         let a = ray.dir.length_squared();
@@ -243,6 +243,7 @@ pub struct Plane {
 
 impl Plane {
     /// The intersection with `t_min < t < t_max`, if any. A ray parallel to the plane misses.
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<f32> {
         let denominator = ray.dir.dot(self.normal);
         if denominator == 0.0 {
@@ -276,6 +277,12 @@ impl Shape<'_> {
     }
 
     /// The nearest crossing of `ray` with the surface with `t_min < t < t_max`.
+    ///
+    /// Inlined, with the sphere and plane tests it calls (all `#[inline(always)]`), into the
+    /// loop of each scene query, so that the method's `match` and the per-ray values leave
+    /// the loop: 17 % fewer instructions and 1.16 times as fast on the benchmark scene
+    /// (BENCHMARKS.md), pixels unchanged.
+    #[inline(always)]
     pub fn nearest_crossing(
         self,
         ray: &Ray,
