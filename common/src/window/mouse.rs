@@ -1,0 +1,113 @@
+//! What the window does with the mouse: a click says the pixel's value and why it has it (its
+//! ray tree), a drag moves the split view's divider or orbits the camera, the wheel zooms.
+//! [`super::pointer`] tells a click from a drag.
+
+use std::borrow::Cow;
+
+use minifb::{MouseButton, MouseMode};
+
+use super::compare::{Source, View};
+use super::pointer::Gesture;
+use super::{Class, DRAG_DEGREES, Pass, Pressed, Setup, pixel_report};
+use crate::lesson::Lesson;
+use crate::scene::Scene;
+
+/// The most rays of a tree a click explains: about 0.2 s of measuring (2 535 rays took 0.36 s).
+const CLICK_RAYS: usize = 2_000;
+
+impl<L: Lesson> Class<'_, L> {
+    /// Polls the mouse: a click tells its pixel, a drag moves the split view's divider or
+    /// else orbits the camera, the wheel zooms.
+    pub(super) fn mouse(&mut self, scene: &Scene) -> Pressed {
+        let position = self.window.get_mouse_pos(MouseMode::Discard);
+        let down = self.window.get_mouse_down(MouseButton::Left);
+        let gesture = self.pointer.update(position, down);
+        let last_drag = self.last_drag.take();
+        let mut pressed = match gesture {
+            Gesture::Click(x, y) => {
+                self.on_click(x, y, scene);
+                Pressed::Nothing
+            }
+            Gesture::Drag(x, _) if self.ab.view == View::Split => {
+                self.ab.set_divider(x, self.settings.width);
+                Pressed::Redraw
+            }
+            Gesture::Drag(x, y) => {
+                self.last_drag = Some((x, y));
+                match last_drag {
+                    Some((x0, y0)) if (x, y) != (x0, y0) => {
+                        let (yaw, pitch) = ((x0 - x) * DRAG_DEGREES, (y - y0) * DRAG_DEGREES);
+                        self.orbit.turn(yaw, pitch, &self.scene_camera);
+                        Pressed::Switch
+                    }
+                    _ => Pressed::Nothing,
+                }
+            }
+            Gesture::None => Pressed::Nothing,
+        };
+        if let Some((_, wheel)) = self.window.get_scroll_wheel()
+            && wheel != 0.0
+        {
+            self.orbit.zoom_by(if wheel > 0.0 { 1 } else { -1 });
+            pressed = Pressed::Switch;
+        }
+        pressed
+    }
+
+    /// A left click on pixel `(x, y)` that was not a drag: says the pixel's exact linear
+    /// radiance in the frame shown there (what an HDR viewer shows under the cursor), then
+    /// why it has it: its ray tree, as `--explain X,Y` prints it (A's and B's on the
+    /// heat-map), on stderr. The one place a click on the picture is handled.
+    fn on_click(&self, x: u32, y: u32, scene: &Scene) {
+        let Some((frame, setup, pass)) = self.shown() else {
+            return;
+        };
+        let Some(report) = pixel_report(&self.ab, frame, &setup.label(pass), x, y) else {
+            return;
+        };
+        crate::note!("{}: {report}", L::NAME);
+        let explained = match (self.ab.source_at(frame, x), &self.a_setup) {
+            (Source::A, Some(a)) => vec![("A", a)],
+            (Source::Both, Some(a)) => vec![("A", a), ("B", setup)],
+            _ => vec![("B", setup)],
+        };
+        for (name, setup) in explained {
+            self.explain(name, setup, scene, x, y);
+        }
+    }
+
+    /// The ray tree of pixel `(x, y)` as `setup` renders it, on stderr. A tree too large to
+    /// measure within a frame or so is left to `--explain`, so that a click never freezes the
+    /// window.
+    fn explain(&self, name: &str, setup: &Setup<L>, scene: &Scene, x: u32, y: u32) {
+        let scene = match setup.orbit.is_home() {
+            true => Cow::Borrowed(scene),
+            false => Cow::Owned(Scene {
+                camera: setup.orbit.apply(&scene.camera),
+                ..scene.clone()
+            }),
+        };
+        let label = setup.label(Pass::Full);
+        let pixel = (x, y);
+        match crate::explain::explain_within(
+            &setup.switches,
+            &scene,
+            self.settings,
+            pixel,
+            CLICK_RAYS,
+        ) {
+            Ok(why) => {
+                crate::note!("{}: why {name} [{label}] has it:", L::NAME);
+                for line in why.to_string().lines() {
+                    crate::note!("  {line}");
+                }
+            }
+            Err(err) => crate::note!(
+                "{}: {name} [{label}]: {err} (a click measures up to {CLICK_RAYS}; \
+                 --explain {x},{y} up to {})",
+                L::NAME,
+                crate::explain::MAX_QUERIES
+            ),
+        }
+    }
+}
