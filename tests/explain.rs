@@ -81,7 +81,11 @@ fn close(a: Vec3, b: Vec3) -> bool {
 
 /// Explains every pixel of `lesson`'s default scene at [`SETTINGS`].
 fn every_pixel_adds_up<L: Lesson + Default>() -> Vec<Explanation> {
-    let lesson = L::default();
+    every_pixel_adds_up_with(L::default())
+}
+
+/// [`every_pixel_adds_up`] with the lesson's switches set as `lesson` says.
+fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
     let scene = common::cli::load_scene(&default_scene::<L>()).unwrap();
     let frame = render_lesson(&lesson, &scene, SETTINGS, &Renderer::new(Some(1)).unwrap());
     let prepared = lesson.prepare_scene(&scene);
@@ -190,6 +194,29 @@ fn lesson05_fresnel_trees_add_up_and_name_the_model() {
             .iter()
             .all(|m| *m == "exact" || *m == "total internal reflection"),
         "lesson 05 reflects by the exact formula: {models:?}"
+    );
+}
+
+#[test]
+fn lesson05_shadows_through_glass_add_up_and_say_what_passed() {
+    let lesson = Fresnel {
+        glass_shadows: lesson05_fresnel::GlassShadows::Transmit,
+        ..Fresnel::default()
+    };
+    let all = every_pixel_adds_up_with(lesson);
+    let through: Vec<Vec3> = nodes(&all)
+        .iter()
+        .filter_map(|n| match n.reached {
+            common::explain::Reached::Light { through, .. } => Some(through),
+            _ => None,
+        })
+        .collect();
+    assert!(through.contains(&Vec3::ONE), "lights seen in the clear");
+    assert!(
+        through
+            .iter()
+            .any(|t| t.max_element() < 1.0 && t.min_element() > 0.0),
+        "and lights seen through glass, dimmed by its T at both faces"
     );
 }
 

@@ -500,6 +500,15 @@ fn a_long_render_reports_its_progress() -> Result<(), String> {
     if !line.contains("% of the pixels after") || !line.contains(" to go") {
         return Err(format!("no pixel counted done after 3 s: {line}"));
     }
+    // Of all the pixels: a render of minutes is not done, nor past done, after 3 s.
+    let percent = line
+        .split("rendering: ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse::<f64>().ok());
+    if !percent.is_some_and(|p| (0.0..100.0).contains(&p)) {
+        return Err(format!("not a share of the pixels: {line}"));
+    }
     if out.exists() {
         return Err("a stopped render wrote its image".to_string());
     }

@@ -90,6 +90,7 @@ impl Progress {
             self.bar = Some(bars().add(bar));
         }
         if let Some(bar) = &self.bar {
+            // (`>=` would set the length it already has: an equivalent mutant.)
             if done > self.total {
                 self.total = done;
                 bar.set_length(done);
@@ -149,6 +150,19 @@ mod tests {
         assert_eq!((bar.position(), bar.length()), (12, Some(12)));
         slow.set(3);
         assert_eq!((bar.position(), bar.length()), (3, Some(12)));
+    }
+
+    #[test]
+    fn a_bar_is_finished_and_cleared_when_its_progress_is_dropped() {
+        let mut slow = Progress::showing_after("slow", 10, Duration::ZERO, true);
+        slow.set(4);
+        let bar = slow.bar.clone().unwrap();
+        assert!(!bar.is_finished());
+        drop(slow);
+        assert!(
+            bar.is_finished(),
+            "no bar stays on the terminal after its task"
+        );
     }
 
     #[test]

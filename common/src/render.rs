@@ -768,6 +768,34 @@ mod tests {
     }
 
     #[test]
+    fn renders_count_towards_a_task_only_while_its_guard_lives() {
+        let scene = empty_scene();
+        let settings = RenderSettings {
+            width: 2,
+            height: 2,
+            spp: 1,
+        };
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let trace = |_: &Scene, ray: &Ray, _: &mut RayStats| ray.dir;
+        assert_eq!((renderer.task_renders(), renderer.in_task()), (None, false));
+        renderer.render(&scene, settings, trace);
+        {
+            let _task = renderer.task("a sweep", 3);
+            assert_eq!(
+                (renderer.task_renders(), renderer.in_task()),
+                (Some(0), true)
+            );
+            for done in 1..=3 {
+                renderer.render(&scene, settings, trace);
+                assert_eq!(renderer.task_renders(), Some(done));
+            }
+        }
+        assert_eq!((renderer.task_renders(), renderer.in_task()), (None, false));
+        renderer.render(&scene, settings, trace);
+        assert_eq!(renderer.task_renders(), None, "no task, nothing counted");
+    }
+
+    #[test]
     fn each_pixel_traces_the_ray_through_its_centre() {
         let scene = empty_scene();
         let settings = RenderSettings {

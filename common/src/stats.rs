@@ -230,6 +230,19 @@ mod tests {
     }
 
     #[test]
+    fn merged_counts_are_watched_if_either_part_was() {
+        let watched = || RayStats::watched();
+        assert!(watched().merge(RayStats::default()).observed);
+        assert!(RayStats::default().merge(watched()).observed);
+        assert!(!RayStats::default().merge(RayStats::default()).observed);
+        assert_eq!(
+            watched().merge(RayStats::default()).ray_limit,
+            watched().ray_limit,
+            "the tighter limit"
+        );
+    }
+
+    #[test]
     fn serialises_as_counts_by_kind_name_and_total() {
         let mut stats = RayStats::default();
         stats.count(&ray(RayKind::Camera, 0));
