@@ -294,3 +294,81 @@ fn a_pixel_outside_the_image_is_refused() {
     assert!(explain(&Mirror::default(), &scene, SETTINGS, (63, 36)).is_err());
     assert!(explain(&Mirror::default(), &scene, SETTINGS, (63, 35)).is_ok());
 }
+
+#[test]
+fn rays_not_cast_that_bring_back_magenta_leave_every_weight_measured() {
+    // What a ray past the limit brings back is light no query answers: in the world where
+    // only one ray's light counts, it is still there, and each weight is what is left when
+    // the ray is blocked taken away.
+    // With no reflective depth, a glass surface's reflection is not cast while its
+    // refraction goes on: the magenta stands beside the refracted ray, at every depth.
+    let lesson = Depth {
+        max_depth: 3,
+        reflect_depth: Some(0),
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Magenta,
+        ..Depth::default()
+    };
+    let all = every_pixel_adds_up_with(lesson);
+    assert!(
+        nodes(&all)
+            .iter()
+            .any(|n| matches!(n.reached, Reached::NotCast(_))),
+        "the limit is reached"
+    );
+}
+
+#[test]
+fn a_pixel_is_explained_at_its_centre_whatever_spp_says() {
+    let scene = common::cli::load_scene(&default_scene::<Fresnel>()).unwrap();
+    let many = RenderSettings { spp: 4, ..SETTINGS };
+    for pixel in [(20, 18), (40, 10)] {
+        let one = explain(&Fresnel::default(), &scene, SETTINGS, pixel).unwrap();
+        let four = explain(&Fresnel::default(), &scene, many, pixel).unwrap();
+        assert_eq!(one.value.to_array(), four.value.to_array(), "{pixel:?}");
+    }
+}
+
+#[test]
+fn glass_that_no_light_reaches_the_pixel_through_names_no_reflectance() {
+    // A black mirror fills the view (intensity 0) and reflects a glass ball behind the
+    // camera: the ray at the glass carries no weight, so R cannot be measured there.
+    let source = r#"
+        [camera]
+        position = [0.0, 0.0, 5.0]
+        look_at  = [0.0, 0.0, 0.0]
+        vfov     = 20.0
+        [[light]]
+        position  = [0.0, 10.0, 5.0]
+        intensity = [1.0, 1.0, 1.0]
+        [[plane]]
+        point    = [0.0, 0.0, -5.0]
+        normal   = [0.0, 0.0, 1.0]
+        material = "black_mirror"
+        [[sphere]]
+        center   = [0.0, 0.0, 10.0]
+        radius   = 3.0
+        material = "glass"
+        [materials.black_mirror]
+        kind      = "mirror"
+        intensity = 0.0
+        [materials.glass]
+        kind = "dielectric"
+        ior  = 1.5
+    "#;
+    let scene = Scene::from_toml(source, "black_mirror.toml").unwrap();
+    let why = explain(&Fresnel::default(), &scene, SETTINGS, (32, 18)).unwrap();
+    let at_glass: Vec<&Node> = why
+        .tree
+        .walk()
+        .into_iter()
+        .filter(|n| match &n.reached {
+            Reached::Surface(s) => s.material == "glass",
+            _ => false,
+        })
+        .collect();
+    assert!(!at_glass.is_empty(), "the mirror shows the glass: {why}");
+    for node in at_glass {
+        assert_eq!(node.weight, Some(Vec3::ZERO));
+        assert!(node.fresnel.is_none(), "{:?}", node.fresnel);
+    }
+}

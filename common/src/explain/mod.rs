@@ -378,6 +378,9 @@ fn surface(scene: &Scene, ray: &Ray, hit: &Hit) -> Surface {
     let arriving = hit.arriving(ray);
     let material = scene.material(hit.material);
     let before = arriving.media.ior();
+    // A hit that `Scene::cast` returns is always an interface (it passes through the rest),
+    // so the guard holds for every hit seen here: `true` for it is an equivalent mutant. It
+    // stays, so that the function says what it means for any hit.
     let after = match material.solid_medium() {
         Some(medium) if arriving.media.is_interface(hit.object, medium) => {
             arriving.media.crossing(hit.object, medium).ior()
