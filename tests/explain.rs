@@ -195,6 +195,11 @@ fn lesson05_fresnel_trees_add_up_and_name_the_model() {
             .all(|m| *m == "exact" || *m == "total internal reflection"),
         "lesson 05 reflects by the exact formula: {models:?}"
     );
+    for node in nodes(&all) {
+        if let Some(f) = &node.fresnel {
+            assert!((f.r + f.t - 1.0).abs() < 1e-6, "R + T = 1: {f:?}");
+        }
+    }
 }
 
 #[test]
@@ -234,8 +239,17 @@ fn lesson05_fresnel_schlick_is_named_schlick() {
             if let Some(fresnel) = &node.fresnel
                 && fresnel.model != "total internal reflection"
             {
-                // Where the two agree (head-on), either name is right.
+                // Where the two agree (head-on), either name is right; where they differ by
+                // more than a thousandth of R, only Schlick's is.
                 assert!(fresnel.model.starts_with("schlick") || fresnel.model == "exact");
+                if let Reached::Surface(s) = &node.reached {
+                    let cos = s.angle_degrees.to_radians().cos();
+                    let exact = common::optics::fresnel(cos, s.ior_before, s.ior_after);
+                    let approx = common::optics::schlick(cos, s.ior_before, s.ior_after);
+                    if (exact.reflectance() - approx).abs() > 1e-3 * fresnel.r {
+                        assert_eq!(fresnel.model, "schlick", "{fresnel:?} at {cos}");
+                    }
+                }
                 named += usize::from(fresnel.model == "schlick");
             }
         }

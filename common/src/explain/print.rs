@@ -221,6 +221,99 @@ fn number(v: f32) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::explain::{FresnelAt, Surface};
+    use crate::material::MaterialId;
+    use crate::ray::RayKind;
+
+    fn glass(ior_before: f32, ior_after: f32) -> Reached {
+        Reached::Surface(Surface {
+            object: ObjectId::Sphere(1),
+            material_id: MaterialId(0),
+            material: "glass".to_string(),
+            material_kind: "dielectric",
+            distance: 2.0,
+            point: Vec3::ZERO,
+            local: Vec3::ZERO,
+            front_face: true,
+            angle_degrees: 30.0,
+            ior_before,
+            ior_after,
+        })
+    }
+
+    fn node(kind: RayKind, depth: u32, reached: Reached, children: Vec<Node>) -> Node {
+        Node {
+            kind,
+            depth,
+            origin: Vec3::ZERO,
+            direction: Vec3::Z,
+            reached,
+            weight: Some(Vec3::splat(0.5)),
+            contribution: Some(Vec3::splat(0.25)),
+            own: Vec3::ZERO,
+            fresnel: None,
+            total_internal_reflection: false,
+            children,
+        }
+    }
+
+    /// The line `write_node` gives `node` alone, at depth 0.
+    fn line(node: &Node) -> String {
+        let why = Explanation {
+            pixel: (0, 0),
+            value: Vec3::ZERO,
+            tree: node.clone(),
+        };
+        why.to_string().lines().nth(2).unwrap().to_string()
+    }
+
+    #[test]
+    fn a_surface_line_says_the_indices_on_both_sides_or_the_one_it_is_in() {
+        let crossing = line(&node(RayKind::Camera, 0, glass(1.0, 1.5), vec![]));
+        assert!(crossing.contains(", n 1.000 -> 1.500"), "{crossing}");
+        let within = line(&node(RayKind::Camera, 0, glass(1.333, 1.333), vec![]));
+        assert!(
+            within.contains(", in n 1.333") && !within.contains("->"),
+            "{within}"
+        );
+        let in_vacuum = line(&node(RayKind::Camera, 0, glass(1.0, 1.0), vec![]));
+        assert!(!in_vacuum.contains(" n "), "{in_vacuum}");
+    }
+
+    #[test]
+    fn a_line_says_fresnel_or_tir_and_its_own_light_only_where_it_has_some() {
+        let leaf = node(RayKind::Reflection, 1, Reached::Background, vec![]);
+        let mut parent = node(RayKind::Camera, 0, glass(1.0, 1.5), vec![leaf.clone()]);
+        parent.fresnel = Some(FresnelAt {
+            r: 0.25,
+            t: 0.75,
+            model: "exact",
+        });
+        let text = line(&parent);
+        assert!(text.contains("; R 0.2500 T 0.7500 (exact)"), "{text}");
+        assert!(!text.contains("itself"), "no light of its own: {text}");
+        assert!(
+            !text.contains("nothing traced on"),
+            "it has children: {text}"
+        );
+        parent.own = Vec3::splat(0.125);
+        let text = line(&parent);
+        assert!(
+            text.contains(" (itself [0.1250, 0.1250, 0.1250])"),
+            "{text}"
+        );
+        let mut lone = parent.clone();
+        lone.children.clear();
+        let text = line(&lone);
+        assert!(
+            !text.contains("itself"),
+            "a leaf's light is all its own: {text}"
+        );
+        assert!(text.ends_with("; nothing traced on from here (a depth limit, or the switches)"));
+        lone.fresnel = None;
+        lone.total_internal_reflection = true;
+        assert!(line(&lone).contains("; total internal reflection"));
+    }
 
     #[test]
     fn numbers_keep_four_digits_however_small() {
