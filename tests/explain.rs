@@ -116,6 +116,18 @@ fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
             );
             let own: Vec3 = root.walk().iter().map(|n| n.own).sum();
             assert!(close(own, why.value), "{at}: each ray's own light adds up");
+            // And each leaf adds what enters it, times its weight: a blocked shadow ray
+            // nothing, one through glass the light its glass lets through.
+            for leaf in root.walk() {
+                if leaf.children.is_empty() && !matches!(leaf.reached, Reached::NotCast(_)) {
+                    let adds = leaf.contribution.expect("a cast ray adds something");
+                    let enters = self::entering(&prepared, leaf);
+                    assert!(
+                        close(adds, enters),
+                        "{at}: a leaf adds {adds}, {enters} enters"
+                    );
+                }
+            }
             explanations.push(why);
         }
     }

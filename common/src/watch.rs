@@ -112,6 +112,9 @@ pub(crate) fn watch_cast(ray: &Ray, hit: &mut Option<Hit>, tir_count: u64) {
             ends,
             seen,
         }) => {
+            // (Its normal faces the ray, as a hit's would; facing away it would change
+            // nothing, since a black surface reflects no light and its shadow rays are never
+            // counted (`NO_OBJECT`): an equivalent mutant.)
             let black_hit = || Hit {
                 t: 1.0,
                 point: ray.at(1.0),
@@ -170,6 +173,14 @@ pub(crate) fn watch_shadow(ray: &Ray, through: Vec3, tir_count: u64) -> Vec3 {
             }
             let index = *seen;
             *seen += 1;
+            // Darkening the shadow rays off the way of the light through `query` (the first
+            // arm) changes no difference that a weight or a contribution is, in exact
+            // arithmetic: such a ray lights both traces of the difference alike. It keeps the
+            // two traces small, so that their difference is exact to its own rounding; so
+            // `false` for that guard is an equivalent mutant but for rounding, and so is `<=`
+            // for either `<` of `passes_light`, which only moves the query next to a subtree
+            // in or out of the way. The second guard is reached by no other shadow ray on the
+            // way (shadow rays are leaves, never ancestors): `false` for it is equivalent.
             match answer {
                 _ if index != *query && !passes_light(index, *query, ends) => Vec3::ZERO,
                 _ if index != *query => through,
