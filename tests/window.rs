@@ -785,6 +785,30 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
             "the turn changes nothing"
         );
         w.shoot_matching("1-left", &turned)?;
+        // A click explains the pixel as the turned camera sees it.
+        let mut turned_scene = common::cli::load_scene(&default_scene::<Mirror>())?;
+        turned_scene.camera = orbit.apply(&turned_scene.camera);
+        let why = common::explain::explain(&Mirror::default(), &turned_scene, SETTINGS, (40, 30))
+            .map_err(|err| anyhow!("{err}"))?
+            .to_string();
+        let mut said = None;
+        for _ in 0..3 {
+            w.click(40, 30)?;
+            said = w.next_line_containing(
+                "why B [reflections on; camera turned -10 deg",
+                Duration::from_secs(3),
+            )?;
+            if said.is_some() {
+                break;
+            }
+        }
+        said.context("no ray tree after a click on the turned view")?;
+        for want in why.lines() {
+            let got = w
+                .next_line_containing("", Duration::from_secs(5))?
+                .context("the tree stops")?;
+            ensure!(got == format!("  {want}"), "expected {want:?}, got {got:?}");
+        }
         orbit.zoom_by(1);
         let line = w.press_for_render("Prior")?;
         ensure!(line.contains("zoom +1"), "{line}");
@@ -796,7 +820,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
     };
     let steps: [Step; 2] = [
         (
-            "orbit: Left turns the camera, PgUp moves it closer, Home brings it back",
+            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back",
             &keys,
         ),
         ("Esc closes it with exit status 0", &|w| {
