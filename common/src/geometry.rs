@@ -187,6 +187,8 @@ impl Sphere {
         let half_b = oc.dot(ray.dir);
         let oc2 = oc.length_squared();
         let c = oc2 - self.radius * self.radius;
+        // (`<=` would also screen the one value at the margin, which the margin covers as
+        // well as any below it: an equivalent mutant.)
         half_b * half_b - a * c < -Self::MISS_MARGIN * (a * oc2)
     }
 
