@@ -507,6 +507,16 @@ mod tests {
             !miss(r * (1.0 + 1e-7)),
             "a graze within rounding is left to the full test"
         );
+        // The margin is relative, so a clear miss is screened at any scale.
+        for scale in [1e-6f32, 1e6] {
+            let small = Sphere {
+                center: sphere.center * scale,
+                radius: scale,
+                material: MaterialId(0),
+            };
+            let ray = Ray::camera(small.center + Vec3::new(2.0, 0.0, 10.0) * scale, -Vec3::Z);
+            assert!(small.certainly_missed(&ray), "at scale {scale}");
+        }
         // Behind the ray, on its line's far side, the line still passes through the sphere.
         let behind = Ray::camera(sphere.center + Vec3::new(0.0, 0.0, -10.0), -Vec3::Z);
         assert!(!sphere.certainly_missed(&behind));
