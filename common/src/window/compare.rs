@@ -199,6 +199,8 @@ pub fn split(a: &RgbImage, b: &RgbImage, divider: u32, a_label: &str, b_label: &
     let mut out = b.clone();
     let mut left = imageops::crop_imm(a, 0, 0, divider, height).to_image();
     crate::chart::label(&mut left, &format!("A: {a_label}"), 6, 4);
+    // (`crop_imm` clips to the image, so `width + divider` would crop the same: an
+    // equivalent mutant.)
     let mut right = imageops::crop_imm(b, divider, 0, width - divider, height).to_image();
     crate::chart::label(&mut right, &format!("B: {b_label}"), 6, 4);
     imageops::replace(&mut out, &left, 0, 0);
@@ -295,6 +297,49 @@ mod tests {
 
     /// Left of the divider A's pixels, right of it B's, outside the line and the labels; each
     /// label stays in its half.
+    #[test]
+    fn a_divider_at_either_edge_shows_one_whole_picture_and_its_line() {
+        let a = RgbImage::from_pixel(300, 50, Rgb([0; 3]));
+        let b = RgbImage::from_pixel(300, 50, Rgb([255; 3]));
+        let all_a = split(&a, &b, 300, "on", "off");
+        let all_b = split(&a, &b, 0, "on", "off");
+        for y in 32..50 {
+            assert_eq!(
+                all_a.get_pixel(299, y).0,
+                DIVIDER_COLOR.0,
+                "the line at the edge"
+            );
+            assert_eq!(all_a.get_pixel(200, y).0, [0; 3], "A to the right edge");
+            assert_eq!(
+                all_b.get_pixel(0, y).0,
+                DIVIDER_COLOR.0,
+                "the line at the edge"
+            );
+            assert_eq!(all_b.get_pixel(100, y).0, [255; 3], "B from the left edge");
+        }
+        assert_eq!(
+            split(&a, &b, 1000, "on", "off"),
+            all_a,
+            "past the edge is the edge"
+        );
+    }
+
+    #[test]
+    fn the_heat_legend_has_its_scale_only_where_it_fits_under_the_words() {
+        for (height, scaled) in [(39, false), (40, true), (60, true)] {
+            let mut image = RgbImage::new(200, height);
+            draw_heat_legend(&mut image, 0.5);
+            let lit = (6..134).any(|x| image.get_pixel(x, 33).0 != [0; 3]);
+            assert_eq!(lit, scaled, "{height} rows high");
+        }
+        let mut narrow = RgbImage::new(12, 60);
+        draw_heat_legend(&mut narrow, 0.5);
+        assert!(
+            (0..12).all(|x| narrow.get_pixel(x, 33).0 == [0; 3]),
+            "no room"
+        );
+    }
+
     #[test]
     fn the_split_shows_a_left_and_b_right_each_labelled() {
         let (a, b) = (grey(300, 0.0), grey(300, 1.0));

@@ -151,6 +151,15 @@ mod tests {
     /// Each line is written in its own row of the strip, light on the dark background; the
     /// strip is twice as large in a wide window.
     #[test]
+    fn each_line_is_drawn_a_pixel_below_the_top_of_its_row() {
+        let lines = ["Hq".to_string(), "Tg".to_string()];
+        let mut expected = RgbImage::from_pixel(300, LINES * LINE_HEIGHT, BACKGROUND);
+        crate::chart::label(&mut expected, &lines[0], 0, 1);
+        crate::chart::label(&mut expected, &lines[1], 0, LINE_HEIGHT + 1);
+        assert!(draw(300, &lines) == expected);
+    }
+
+    #[test]
     fn the_strip_holds_its_lines_at_a_size_for_the_window() {
         let lines = ["first line".to_string(), "second line".to_string()];
         let strip = draw(300, &lines);

@@ -186,6 +186,47 @@ mod tests {
         assert!(presses.take().is_empty(), "taken presses are gone");
     }
 
+    crate::switches! {
+        /// A lesson with one switch and no key.
+        #[derive(clap::Args, Clone, Debug)]
+        struct Plain {
+            /// Deepest ray cast
+            #[arg(long, default_value_t = 1)]
+            depth: u32,
+        }
+    }
+
+    impl Lesson for Plain {
+        const NAME: &'static str = "plain";
+        const TITLE: &'static str = "a plain lesson";
+        type Lab = crate::lesson::NoLab;
+
+        fn trace(
+            &self,
+            _: &crate::scene::Scene,
+            _: &crate::ray::Ray,
+            _: &mut crate::stats::RayStats,
+        ) -> glam::Vec3 {
+            glam::Vec3::ZERO
+        }
+    }
+
+    #[test]
+    fn h_lists_every_key_with_what_it_does_and_the_mouse() {
+        let lines = help_lines::<Plain>();
+        assert_eq!(lines[0], "plain: keys");
+        for binding in COMMON_KEYS {
+            let line = format!("  {:<6} {}", binding.label, binding.action);
+            assert!(lines.contains(&line), "{line:?} missing: {lines:?}");
+        }
+        assert_eq!(lines.last(), Some(&format!("  mouse  {MOUSE_HELP}")));
+        assert_eq!(
+            lines.len(),
+            COMMON_KEYS.len() + 2,
+            "the lesson's keys: none"
+        );
+    }
+
     /// The title lists every common key by its label, and `--help` (from [`COMMON_KEYS`])
     /// says what each does; no two common keys are one key.
     #[test]

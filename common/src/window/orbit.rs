@@ -137,6 +137,30 @@ mod tests {
     }
 
     #[test]
+    fn the_poles_are_those_of_the_target_and_a_full_turn_comes_home() {
+        // Looking down at 45 degrees onto a target off the origin: 40 degrees more rise
+        // reaches the margin above the pole.
+        let above = CameraSpec {
+            position: Vec3::new(0.0, 0.0, 10.0),
+            look_at: Vec3::new(0.0, -10.0, 0.0),
+            up: Vec3::Y,
+            vfov: 40.0,
+        };
+        let mut orbit = Orbit::default();
+        orbit.turn(0.0, 200.0, &above);
+        assert!((orbit.pitch - 40.0).abs() < 1e-3, "{}", orbit.pitch);
+        let mut round = Orbit::default();
+        round.turn(-STEP_DEGREES, 0.0, &above);
+        assert_eq!(round.yaw, -STEP_DEGREES, "a left turn is negative");
+        // Back by one step, then once right round: home, not 360 degrees away.
+        for _ in 0..37 {
+            round.turn(STEP_DEGREES, 0.0, &above);
+        }
+        assert_eq!(round.yaw, 0.0, "turns are kept within one");
+        assert!(round.is_home());
+    }
+
+    #[test]
     fn zooming_moves_along_the_view_within_bounds() {
         let scene = scene_camera();
         let mut orbit = Orbit::default();
