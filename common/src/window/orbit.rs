@@ -158,6 +158,16 @@ mod tests {
         }
         assert_eq!(round.yaw, 0.0, "turns are kept within one");
         assert!(round.is_home());
+        // Half way round, the camera is on the far side of the target, as far from it.
+        let mut half = Orbit::default();
+        half.turn(180.0, 0.0, &above);
+        let moved = half.apply(&above);
+        assert!(
+            near(moved.position, Vec3::new(0.0, 0.0, -10.0)),
+            "{}",
+            moved.position
+        );
+        assert_eq!(moved.look_at, above.look_at);
     }
 
     #[test]
