@@ -118,6 +118,18 @@ mod tests {
             Gesture::Drag(41.0, 30.0)
         );
         assert_eq!(pointer.update(Some((41.0, 30.0)), false), Gesture::None);
+        // Up or down counts as much as sideways.
+        pointer.update(Some((40.0, 30.0)), true);
+        assert_eq!(
+            pointer.update(Some((40.0, 40.0)), true),
+            Gesture::Drag(40.0, 40.0)
+        );
+        pointer.update(Some((40.0, 40.0)), false);
+        // A hand that moves by the slack and no more still clicks.
+        pointer.update(Some((40.0, 30.0)), true);
+        let slack = Some((40.0 + CLICK_SLACK, 30.0 - CLICK_SLACK));
+        assert_eq!(pointer.update(slack, true), Gesture::None);
+        assert_eq!(pointer.update(slack, false), Gesture::Click(40, 30));
         // A press that began outside the window clicks nothing.
         assert_eq!(pointer.update(None, true), Gesture::None);
         assert_eq!(pointer.update(None, false), Gesture::None);
