@@ -136,6 +136,16 @@ mod tests {
     }
 
     #[test]
+    fn a_click_finds_its_pixel_in_every_row() {
+        let mut frame = Frame::row((0..6).map(|i| Vec3::splat(i as f32)).collect());
+        frame.width = 3;
+        frame.height = 2;
+        let ab = Ab::new(3);
+        let report = pixel_report(&ab, &frame, "r on", 1, 1).unwrap();
+        assert!(report.ends_with("linear radiance 4 4 4"), "{report}");
+    }
+
+    #[test]
     fn a_click_tells_the_pixel_of_the_frame_shown_there() {
         let mut b = Frame::row(vec![Vec3::new(0.25, 0.5, 1.5), Vec3::splat(0.1)]);
         b.acne[1] = true;

@@ -159,6 +159,21 @@ mod tests {
     }
 
     #[test]
+    fn an_image_one_block_across_has_no_block_preview() {
+        let slow = 1e9;
+        let at = |size: u32| {
+            let settings = RenderSettings {
+                width: size,
+                height: size,
+                spp: 1,
+            };
+            schedule(settings, slow)
+        };
+        assert_eq!(at(32), vec![Pass::Full], "one block would be one colour");
+        assert_eq!(at(33), vec![Pass::Blocks(32), Pass::Full]);
+    }
+
+    #[test]
     fn a_render_within_a_frame_has_no_preview() {
         assert_eq!(schedule(settings(160, 90, 1), 0.01), [Pass::Full]);
         assert_eq!(
