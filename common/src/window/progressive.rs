@@ -161,16 +161,35 @@ mod tests {
     #[test]
     fn an_image_one_block_across_has_no_block_preview() {
         let slow = 1e9;
-        let at = |size: u32| {
+        let at = |width: u32, height: u32| {
             let settings = RenderSettings {
-                width: size,
-                height: size,
+                width,
+                height,
                 spp: 1,
             };
             schedule(settings, slow)
         };
-        assert_eq!(at(32), vec![Pass::Full], "one block would be one colour");
-        assert_eq!(at(33), vec![Pass::Blocks(32), Pass::Full]);
+        assert_eq!(
+            at(32, 32),
+            vec![Pass::Full],
+            "one block would be one colour"
+        );
+        assert_eq!(at(33, 32), vec![Pass::Full], "one block high: stripes");
+        assert_eq!(at(32, 33), vec![Pass::Full], "one block wide: stripes");
+        assert_eq!(at(33, 33), vec![Pass::Blocks(32), Pass::Full]);
+    }
+
+    #[test]
+    fn past_the_last_block_its_colour_goes_on() {
+        let mut small = Frame::row(vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE]);
+        small.width = 2;
+        small.height = 2;
+        let big = upscale(&small, 3, 8, 7);
+        let at = |x: usize, y: usize| big.pixels[y * 8 + x];
+        assert_eq!(
+            [at(7, 0), at(7, 6), at(0, 6)],
+            [Vec3::Y, Vec3::ONE, Vec3::Z]
+        );
     }
 
     #[test]
