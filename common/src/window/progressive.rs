@@ -180,6 +180,17 @@ mod tests {
     }
 
     #[test]
+    fn a_one_sample_pass_that_just_fits_a_frame_needs_no_blocks() {
+        let settings = RenderSettings {
+            width: 640,
+            height: 360,
+            spp: 2,
+        };
+        let passes = schedule(settings, 2.0 * FRAME_SECONDS);
+        assert_eq!(passes, vec![Pass::OneSample, Pass::Full]);
+    }
+
+    #[test]
     fn past_the_last_block_its_colour_goes_on() {
         let mut small = Frame::row(vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE]);
         small.width = 2;
