@@ -1021,6 +1021,12 @@ fn the_reference_s_own_error_is_measured_and_small() {
     // The chart's progress bar counts its renders right.
     let renders = lesson06_ray_depth::lab::charts::chart_renders(0, 0);
     assert_eq!(renderer.task_renders(), Some(renders));
+    drop(_task);
+    // And each minimum weight adds its own renders.
+    let _task = renderer.task("chart", 0);
+    measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[1e-2]);
+    let renders = lesson06_ray_depth::lab::charts::chart_renders(0, 1);
+    assert_eq!(renderer.task_renders(), Some(renders));
     let uncertainty = measured.reference_uncertainty;
     assert!(uncertainty > 0.0 && uncertainty < 1e-4, "{uncertainty}");
     // Depth 0 sees no mirror and no glass: a large error.
