@@ -85,21 +85,20 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Calls `visit` with every object and its id, spheres first, then planes: the one loop
-    /// over the scene that every query below shares. (A loop per kind of shape inside, so
-    /// that the compiler knows the shape in each: measured 5 % fewer instructions per ray
-    /// than one loop over an iterator of both.)
+    /// Calls `visit` with every object and its id, spheres first, then planes
+    /// ([`Scene::any_object`] to the end).
     #[inline(always)]
     pub fn each_object<'a>(&'a self, mut visit: impl FnMut(ObjectId, Shape<'a>)) {
-        for (i, sphere) in self.spheres.iter().enumerate() {
-            visit(ObjectId::Sphere(i as u32), Shape::Sphere(sphere));
-        }
-        for (i, plane) in self.planes.iter().enumerate() {
-            visit(ObjectId::Plane(i as u32), Shape::Plane(plane));
-        }
+        self.any_object(|object, shape| {
+            visit(object, shape);
+            false
+        });
     }
 
-    /// [`Scene::each_object`] until `stop` says true: whether it did.
+    /// Calls `stop` with each object and its id, spheres first, then planes, until it says
+    /// true: whether it did. The one loop over the scene that every query below shares. (A
+    /// loop per kind of shape inside, so that the compiler knows the shape in each: measured
+    /// 5 % fewer instructions per ray than one loop over an iterator of both.)
     #[inline(always)]
     pub fn any_object<'a>(&'a self, mut stop: impl FnMut(ObjectId, Shape<'a>) -> bool) -> bool {
         for (i, sphere) in self.spheres.iter().enumerate() {
