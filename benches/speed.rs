@@ -106,11 +106,16 @@ const FRAME: RenderSettings = RenderSettings {
     spp: 1,
 };
 
+/// One frame of `lesson`'s default scene.
 fn frame<L: Lesson + Default>(bencher: divan::Bencher) {
     let scene = common::cli::load_scene(&default_scene::<L>()).expect("the scene loads");
+    frame_of(bencher, L::default(), &scene);
+}
+
+/// One frame of `scene` as `lesson` renders it, at [`FRAME`], on every core.
+fn frame_of<L: Lesson>(bencher: divan::Bencher, lesson: L, scene: &Scene) {
     let renderer = Renderer::new(None).expect("a thread pool");
-    let lesson = L::default();
-    bencher.bench_local(|| render_lesson(&lesson, &scene, FRAME, &renderer));
+    bencher.bench_local(|| render_lesson(&lesson, scene, FRAME, &renderer));
 }
 
 /// One frame of each lesson's default scene at 640 × 360, on every core: the render alone
@@ -145,14 +150,10 @@ mod frame_640x360 {
     /// The benchmark scene at depth 4, 640 × 360.
     #[divan::bench]
     fn bench_whitted_depth4(bencher: divan::Bencher) {
-        let scene = super::bench_scene();
-        let renderer = common::render::Renderer::new(None).expect("a thread pool");
         let lesson = lesson06_ray_depth::Switches {
             max_depth: 4,
             ..Default::default()
         };
-        bencher.bench_local(|| {
-            common::lesson::render_lesson(&lesson, &scene, super::FRAME, &renderer)
-        });
+        super::frame_of(bencher, lesson, &super::bench_scene());
     }
 }
