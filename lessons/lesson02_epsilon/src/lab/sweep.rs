@@ -328,6 +328,12 @@ pub fn telephoto_renders(ratios: &[f32]) -> u64 {
     (1 + methods().len() * 2 * ratios.len()) as u64
 }
 
+/// How many renders `--sweep` makes: the sweep over [`SCALES`], then the telephoto sweep over
+/// [`RATIOS`]. The progress bar's length.
+pub fn run_sweep_renders() -> u64 {
+    sweep_renders(&SCALES) + telephoto_renders(&RATIOS)
+}
+
 /// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart to
 /// `--out` (a `.png`) or `out/lesson02_epsilon_sweep.png`.
 pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
@@ -351,8 +357,7 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
     }
     let telephoto_scene = common::cli::load_scene(&scenes_dir().join(TELEPHOTO_SCENE))?;
     let task = format!("{}: --sweep", Switches::NAME);
-    let renders = sweep_renders(&SCALES) + telephoto_renders(&RATIOS);
-    let _progress = context.renderer.task(task, renders);
+    let _progress = context.renderer.task(task, run_sweep_renders());
     let rows = sweep(
         context.scene()?,
         context.settings,
@@ -747,6 +752,24 @@ mod tests {
         assert_close(restored.displacement, 1.0e-5);
         assert_eq!(row("fixed 1e-3", 1.0).offset, Offset::Fixed);
         assert_eq!(row("fixed 1e-3", 1.0).epsilon, 1.0e-3);
+    }
+
+    /// `--sweep`'s bar is as long as the two sweeps it runs, at the scales and ratios it
+    /// runs them at, are many renders (checked at 16×9, where the whole run is cheap).
+    #[test]
+    fn the_sweeps_bar_counts_every_render_the_sweep_makes() {
+        let tiny = RenderSettings {
+            width: 16,
+            height: 9,
+            ..TINY
+        };
+        let telephoto =
+            common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let _task = renderer.task("--sweep", 0);
+        sweep(&scene_of_lesson(), tiny, &renderer, &SCALES);
+        telephoto_sweep(&telephoto, tiny, &renderer, &RATIOS);
+        assert_eq!(renderer.task_renders(), Some(run_sweep_renders()));
     }
 
     /// On the telephoto scene at 100 radii (the reference) and at its own 3000: the scaled
