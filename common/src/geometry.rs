@@ -5,7 +5,7 @@
 
 use std::borrow::Cow;
 
-use glam::Vec3;
+use glam::{Mat4, Vec3, Vec4};
 
 use crate::material::MaterialId;
 use crate::medium::Media;
@@ -190,6 +190,35 @@ impl Sphere {
         // (`<=` would also screen the one value at the margin, which the margin covers as
         // well as any below it: an equivalent mutant.)
         half_b * half_b - a * c < -Self::MISS_MARGIN * (a * oc2)
+    }
+
+    /// [`Sphere::certainly_missed`] for up to four spheres at once, one in each lane of a
+    /// four-wide vector: bit `i` of the answer is set when `ray` certainly misses
+    /// `spheres[i]`. Each lane does the scalar test's operations in its order, so each bit is
+    /// exactly the scalar answer (a property test checks it); bits past `spheres.len()` are
+    /// clear. The spheres are loaded as they lie, centre and radius, and turned into one vector
+    /// of x, one of y, one of z and one of radii by a 4 × 4 transpose. What a frame mostly does
+    /// is turn spheres away, and this does it for four in about the instructions of one.
+    #[inline(always)]
+    pub fn certainly_missed_four(spheres: &[Sphere], ray: &Ray) -> u32 {
+        debug_assert!(spheres.len() <= 4);
+        let lane = |i: usize| {
+            spheres
+                .get(i)
+                .map_or(Vec4::ZERO, |sphere| sphere.center.extend(sphere.radius))
+        };
+        let lanes = Mat4::from_cols(lane(0), lane(1), lane(2), lane(3)).transpose();
+        let (center_x, center_y, center_z, radius) =
+            (lanes.x_axis, lanes.y_axis, lanes.z_axis, lanes.w_axis);
+        let oc_x = Vec4::splat(ray.origin.x) - center_x;
+        let oc_y = Vec4::splat(ray.origin.y) - center_y;
+        let oc_z = Vec4::splat(ray.origin.z) - center_z;
+        let a = Vec4::splat(ray.dir.length_squared());
+        let half_b = oc_x * ray.dir.x + oc_y * ray.dir.y + oc_z * ray.dir.z;
+        let oc2 = oc_x * oc_x + oc_y * oc_y + oc_z * oc_z;
+        let c = oc2 - radius * radius;
+        let missed = (half_b * half_b - a * c).cmplt(-Self::MISS_MARGIN * (a * oc2));
+        missed.bitmask() & ((1 << spheres.len()) - 1)
     }
 
     /// [`Sphere::roots_stable`] without its screen for certain misses.
@@ -488,6 +517,53 @@ mod tests {
                 "{:?} vs {:?}", sphere.roots_stable(&ray), sphere.roots_stable_unscreened(&ray)
             );
         }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(5_000))]
+        /// Four at a time, the screen says of each sphere exactly what it says of it alone,
+        /// for one to four spheres of any size and any distance, and nothing of lanes past
+        /// the last sphere.
+        #[test]
+        fn the_screen_of_four_is_the_screen_of_each(
+            spheres in proptest::collection::vec(
+                (proptest::array::uniform3(-1.0f32..1.0), -6.0f32..6.0), 1..=4),
+            scale in -8.0f32..8.0,
+            from in proptest::array::uniform3(-4.0f32..4.0),
+            aim in proptest::array::uniform3(-1.0f32..1.0),
+        ) {
+            let unit = 10f32.powf(scale);
+            let spheres: Vec<Sphere> = spheres.iter().map(|&(center, size)| Sphere {
+                center: Vec3::from(center) * unit,
+                radius: unit * 10f32.powf(size) * 0.1,
+                material: MaterialId(0),
+            }).collect();
+            let origin = Vec3::from(from) * unit;
+            let dir = Vec3::from(aim) - Vec3::from(from) * 0.01;
+            proptest::prop_assume!(dir.length() > 1e-3);
+            let ray = Ray::camera(origin, dir.normalize());
+            let four = Sphere::certainly_missed_four(&spheres, &ray);
+            for (i, sphere) in spheres.iter().enumerate() {
+                proptest::prop_assert_eq!(four >> i & 1 == 1, sphere.certainly_missed(&ray), "sphere {}", i);
+            }
+            proptest::prop_assert_eq!(four >> spheres.len(), 0);
+        }
+    }
+
+    #[test]
+    fn the_screen_of_four_names_each_missed_sphere_by_its_lane() {
+        let hit = sphere();
+        let missed = Sphere {
+            center: hit.center + Vec3::new(10.0, 0.0, 0.0),
+            ..hit
+        };
+        let ray = Ray::camera(hit.center + Vec3::new(0.0, 0.0, 10.0), -Vec3::Z);
+        let screen = |spheres: &[Sphere]| Sphere::certainly_missed_four(spheres, &ray);
+        assert_eq!(screen(&[hit, missed, missed, hit]), 0b0110);
+        assert_eq!(screen(&[missed, hit, missed]), 0b101);
+        assert_eq!(screen(&[missed]), 0b1);
+        assert_eq!(screen(&[hit]), 0);
+        assert_eq!(screen(&[]), 0);
     }
 
     #[test]

@@ -96,14 +96,52 @@ impl Scene {
     }
 
     /// Calls `stop` with each object and its id, spheres first, then planes, until it says
-    /// true: whether it did. The one loop over the scene that every query below shares. (A
-    /// loop per kind of shape inside, so that the compiler knows the shape in each: measured
-    /// 5 % fewer instructions per ray than one loop over an iterator of both.)
+    /// true: whether it did.
     #[inline(always)]
-    pub fn any_object<'a>(&'a self, mut stop: impl FnMut(ObjectId, Shape<'a>) -> bool) -> bool {
-        for (i, sphere) in self.spheres.iter().enumerate() {
-            if stop(ObjectId::Sphere(i as u32), Shape::Sphere(sphere)) {
-                return true;
+    pub fn any_object<'a>(&'a self, stop: impl FnMut(ObjectId, Shape<'a>) -> bool) -> bool {
+        self.any_object_of(|four| (1 << four.len()) - 1, stop)
+    }
+
+    /// [`Scene::any_object`], leaving out the spheres that `ray` certainly misses. The
+    /// stable intersection screens for certain misses before it divides (see
+    /// [`Sphere::roots_stable`]); here that screen runs on four spheres at a time, and a
+    /// sphere it turns away is not called for at all, so a query's answer is the same bits as
+    /// if it had tested every object. The textbook intersection has no screen: every sphere
+    /// is called for.
+    #[inline(always)]
+    pub fn any_object_along<'a>(
+        &'a self,
+        ray: &Ray,
+        stop: impl FnMut(ObjectId, Shape<'a>) -> bool,
+    ) -> bool {
+        match self.sphere_intersection {
+            SphereIntersection::Stable => self.any_object_of(
+                |four| !Sphere::certainly_missed_four(four, ray) & ((1 << four.len()) - 1),
+                stop,
+            ),
+            SphereIntersection::Textbook => self.any_object(stop),
+        }
+    }
+
+    /// The one loop over the scene that every query shares: for each run of four spheres,
+    /// `candidates` says (bit `i` for the run's sphere `i`) which to call `stop` with; then
+    /// every plane. (A loop per kind of shape, so that the compiler knows the shape in each:
+    /// measured 5 % fewer instructions per ray than one loop over an iterator of both.)
+    #[inline(always)]
+    fn any_object_of<'a>(
+        &'a self,
+        candidates: impl Fn(&[Sphere]) -> u32,
+        mut stop: impl FnMut(ObjectId, Shape<'a>) -> bool,
+    ) -> bool {
+        for (run, four) in self.spheres.chunks(4).enumerate() {
+            let mut left = candidates(four);
+            while left != 0 {
+                let lane = left.trailing_zeros() as usize;
+                left &= left - 1;
+                let object = ObjectId::Sphere((4 * run + lane) as u32);
+                if stop(object, Shape::Sphere(&four[lane])) {
+                    return true;
+                }
             }
         }
         for (i, plane) in self.planes.iter().enumerate() {
@@ -123,13 +161,18 @@ impl Scene {
     fn hit_between(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
         let mut nearest = None;
         let mut t_max = t_max;
-        self.each_object(|object, shape| {
-            let method = self.sphere_intersection;
-            if let Some(t) = shape.nearest_crossing(ray, t_min, t_max, method) {
-                t_max = t;
-                nearest = Some((t, object, shape));
-            }
-        });
+        self.any_object_along(
+            ray,
+            #[inline(always)]
+            |object, shape| {
+                let method = self.sphere_intersection;
+                if let Some(t) = shape.nearest_crossing(ray, t_min, t_max, method) {
+                    t_max = t;
+                    nearest = Some((t, object, shape));
+                }
+                false
+            },
+        );
         let (t, object, shape) = nearest?;
         Some(shape.hit(ray, t, object, self.sphere_intersection))
     }
@@ -188,15 +231,22 @@ impl Scene {
             return false;
         }
         let mut blocked_by_self = false;
-        let blocked_by_other = self.any_object(|object, shape| {
-            match shape.nearest_crossing(ray, 0.0, distance, self.sphere_intersection) {
+        let blocked_by_other = self.any_object_along(
+            ray,
+            #[inline(always)]
+            |object, shape| match shape.nearest_crossing(
+                ray,
+                0.0,
+                distance,
+                self.sphere_intersection,
+            ) {
                 Some(t) if self.is_self_hit(ray, object, t) => {
                     blocked_by_self = true;
                     false
                 }
                 found => found.is_some(),
-            }
-        });
+            },
+        );
         if blocked_by_self && !blocked_by_other {
             stats.self_hits += 1;
         }
@@ -239,15 +289,20 @@ impl Scene {
         let mut blocked_by_self = false;
         // Allocates only for a ray that meets glass.
         let mut crossings: Vec<(f32, ObjectId, Shape<'_>, &Dielectric)> = Vec::new();
-        self.each_object(|object, shape| {
-            for t in shape.crossings(ray, distance, self.sphere_intersection) {
-                match self.material(shape.material()) {
-                    Material::Dielectric(glass) => crossings.push((t, object, shape, glass)),
-                    _ if self.is_self_hit(ray, object, t) => blocked_by_self = true,
-                    _ => blocked_by_other = true,
+        self.any_object_along(
+            ray,
+            #[inline(always)]
+            |object, shape| {
+                for t in shape.crossings(ray, distance, self.sphere_intersection) {
+                    match self.material(shape.material()) {
+                        Material::Dielectric(glass) => crossings.push((t, object, shape, glass)),
+                        _ if self.is_self_hit(ray, object, t) => blocked_by_self = true,
+                        _ => blocked_by_other = true,
+                    }
                 }
-            }
-        });
+                false
+            },
+        );
         if blocked_by_self && !blocked_by_other {
             stats.self_hits += 1;
         }
@@ -403,6 +458,42 @@ pub(crate) mod tests {
     /// A shadow ray from `origin` along `dir`, leaving `from`.
     fn leaving(from: ObjectId, origin: Vec3, dir: Vec3) -> Ray {
         Ray::camera(Vec3::ZERO, Vec3::Z).spawn(RayKind::Shadow, origin, dir.normalize(), from)
+    }
+
+    /// Nine spheres in a row along x (three runs of four, the last of one) and the floor: a
+    /// ray down onto each finds that sphere, a ray between two finds the floor, and a shadow
+    /// ray along the row is blocked by the first sphere past its origin, with both sphere
+    /// intersections. So the screen of four at a time names each sphere by its own index,
+    /// and turns away only the spheres a ray misses.
+    #[test]
+    fn queries_find_each_sphere_of_several_runs_of_four_by_its_own_index() {
+        let mut row = scene();
+        let sphere = row.spheres[0];
+        row.spheres = (0..9)
+            .map(|i| Sphere {
+                center: Vec3::new(3.0 * i as f32, 0.0, 0.0),
+                radius: 0.5 + 0.1 * i as f32,
+                ..sphere
+            })
+            .collect();
+        for method in [SphereIntersection::Stable, SphereIntersection::Textbook] {
+            row.sphere_intersection = method;
+            for i in 0..9 {
+                let x = 3.0 * i as f32;
+                let down = Ray::camera(Vec3::new(x, 10.0, 0.0), -Vec3::Y);
+                let hit = row.hit(&down, f32::INFINITY).unwrap();
+                assert_eq!(hit.object, ObjectId::Sphere(i), "{method}");
+                assert!((hit.t - (10.0 - row.spheres[i as usize].radius)).abs() < 1e-5);
+                let between = Ray::camera(Vec3::new(x + 1.5, 10.0, 0.0), -Vec3::Y);
+                assert_eq!(row.hit(&between, f32::INFINITY).unwrap().object, FLOOR);
+                let mut stats = RayStats::default();
+                let along = leaving(FLOOR, Vec3::new(x - 1.5, 0.0, 0.0), Vec3::X);
+                assert!(!row.occluded(&along, 0.1, &mut stats), "{method} {i}");
+                assert!(row.occluded(&along, 3.0, &mut stats), "{method} {i}");
+                let past = leaving(FLOOR, Vec3::new(x - 1.5, 0.0, 0.0), -Vec3::X);
+                assert_eq!(row.occluded(&past, 3.0, &mut stats), i > 0, "{method} {i}");
+            }
+        }
     }
 
     #[test]
