@@ -174,11 +174,48 @@ static SRGB_STEPS: LazyLock<[f32; 255]> = LazyLock::new(|| {
     steps
 });
 
-/// [`srgb_encode`] by table: a binary search among the 255 steps (8 comparisons) instead of
-/// a `powf`, the same 8-bit value for every `f32` (negative and NaN give 0, above 1 gives
-/// 255, as the formula's clamp does).
+/// How many equal bins [`srgb_encode_by_table`] splits [0, 1] into: 4096, each narrower than
+/// the narrowest gap between two steps (`1 / (12.92 · 255) ≈ 3.0e-4`, at the dark end, where
+/// the curve is steepest), so that a bin holds at most one step (a test checks every bin). A
+/// power of two, so that `x · 4096` is exact and its integer part is exactly the bin of `x`.
+const SRGB_BINS: usize = 4096;
+
+/// What [`srgb_encode_by_table`] looks up.
+struct SrgbTable {
+    /// [`SRGB_STEPS`], then +∞, so that the step after 255 is never reached.
+    steps: [f32; 256],
+    /// `bin_start[b]` is the 8-bit value of `b / 4096`, where bin `b` starts.
+    bin_start: [u8; SRGB_BINS],
+}
+
+static SRGB_TABLE: LazyLock<SrgbTable> = LazyLock::new(|| {
+    let mut steps = [f32::INFINITY; 256];
+    steps[..255].copy_from_slice(&*SRGB_STEPS);
+    let mut bin_start = [0; SRGB_BINS];
+    for (bin, level) in bin_start.iter_mut().enumerate() {
+        let at = bin as f32 / SRGB_BINS as f32;
+        *level = SRGB_STEPS.partition_point(|&step| step <= at) as u8;
+    }
+    SrgbTable { steps, bin_start }
+});
+
+/// [`srgb_encode`] by table, the same 8-bit value for every `f32` (negative and NaN give 0,
+/// 1 and above give 255, as the formula's clamp does), without a `powf`: the value where the
+/// bin of `linear` starts, plus one if the bin's step (it has at most one) is at or below
+/// `linear`. (A binary search of the steps, 8 comparisons, took four times the instructions.)
+#[inline]
 pub fn srgb_encode_by_table(linear: f32) -> u8 {
-    SRGB_STEPS.partition_point(|&step| step <= linear) as u8
+    if linear.is_nan() || linear < 0.0 {
+        return 0;
+    }
+    if linear >= 1.0 {
+        return 255;
+    }
+    let table = &*SRGB_TABLE;
+    // In [0, 4096): the mask changes nothing but spares a bounds check.
+    let bin = (linear * SRGB_BINS as f32) as i32 as usize & (SRGB_BINS - 1);
+    let level = table.bin_start[bin];
+    level + u8::from(table.steps[usize::from(level)] <= linear)
 }
 
 /// The sRGB colour a person sees for linear radiance `radiance`.
@@ -500,6 +537,15 @@ mod tests {
             }
         }
         assert!(checked > 255 * 2000);
+        // Each bin of the lookup holds at most one step: the one after its start's value.
+        for bin in 0..SRGB_BINS {
+            let (start, end) = (bin as f32 / 4096.0, (bin + 1) as f32 / 4096.0);
+            let inside = steps
+                .iter()
+                .filter(|&&step| start < step && step < end)
+                .count();
+            assert!(inside <= 1, "bin {bin} holds {inside} steps");
+        }
         // Each step is where the 8-bit value goes up by exactly one.
         for (k, &step) in steps.iter().enumerate() {
             let below = f32::from_bits(step.to_bits() - 1);
