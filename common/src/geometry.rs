@@ -311,8 +311,8 @@ impl Shape<'_> {
     ///
     /// Inlined, with the sphere and plane tests it calls (all `#[inline(always)]`), into the
     /// loop of each scene query, so that the method's `match` and the per-ray values leave
-    /// the loop: 17 % fewer instructions and 1.16 times as fast on the benchmark scene
-    /// (BENCHMARKS.md), pixels unchanged.
+    /// the loop: 17 % fewer instructions on the benchmark scene, no slower, pixels unchanged
+    /// (BENCHMARKS.md).
     #[inline(always)]
     pub fn nearest_crossing(
         self,
