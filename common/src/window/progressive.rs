@@ -87,22 +87,37 @@ pub fn schedule(settings: RenderSettings, seconds: f64) -> Vec<Pass> {
 /// `frame`, rendered one pixel per `n` × `n` block, blown up to `width` × `height`: each pixel
 /// takes its block's colour and acne (nearest neighbour). Its ray counts and time stay the
 /// small render's.
+///
+/// Row by row: a row of blocks is spread out once, then copied for each further row of the
+/// same blocks. (Pixel by pixel, through a list of indices, this took 16 ms at 960 × 540:
+/// half the time to the window's first picture.)
 pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
     let n = n.max(1);
-    let source = |x: u32, y: u32| {
-        let (sx, sy) = ((x / n).min(frame.width - 1), (y / n).min(frame.height - 1));
-        (sy * frame.width + sx) as usize
-    };
-    let indices: Vec<usize> = (0..height)
-        .flat_map(|y| (0..width).map(move |x| (x, y)))
-        .map(|(x, y)| source(x, y))
+    let columns: Vec<usize> = (0..width)
+        .map(|x| (x / n).min(frame.width - 1) as usize)
         .collect();
+    let (row, size) = (width as usize, width as usize * height as usize);
+    let (mut pixels, mut acne) = (Vec::with_capacity(size), Vec::with_capacity(size));
+    let mut last_source_row = None;
+    for y in 0..height {
+        let source_row = (y / n).min(frame.height - 1) as usize;
+        if last_source_row == Some(source_row) {
+            let previous = pixels.len() - row..pixels.len();
+            pixels.extend_from_within(previous.clone());
+            acne.extend_from_within(previous);
+            continue;
+        }
+        let first = source_row * frame.width as usize;
+        pixels.extend(columns.iter().map(|&x| frame.pixels[first + x]));
+        acne.extend(columns.iter().map(|&x| frame.acne[first + x]));
+        last_source_row = Some(source_row);
+    }
     Frame {
         width,
         height,
         spp: frame.spp,
-        pixels: indices.iter().map(|&i| frame.pixels[i]).collect(),
-        acne: indices.iter().map(|&i| frame.acne[i]).collect(),
+        pixels,
+        acne,
         stats: frame.stats,
         seconds: frame.seconds,
     }
@@ -257,6 +272,38 @@ mod tests {
             Pass::Blocks(16).describe().as_deref(),
             Some("preview 16x16 blocks")
         );
+    }
+
+    /// Every pixel of the blown-up frame is its block's, at block sizes 1 to 4 and window
+    /// sizes that cut the last blocks off, or run past them.
+    #[test]
+    fn every_pixel_takes_its_blocks_colour_and_acne() {
+        for (n, small_w, small_h, width, height) in [
+            (1, 3, 2, 3, 2),
+            (2, 3, 2, 6, 4),
+            (3, 4, 3, 10, 8),
+            (4, 2, 3, 9, 13),
+        ] {
+            let count = (small_w * small_h) as usize;
+            let mut small = Frame::row((0..count).map(|i| Vec3::splat(i as f32)).collect());
+            small.width = small_w;
+            small.height = small_h;
+            small.acne = (0..count).map(|i| i % 3 == 1).collect();
+            let big = upscale(&small, n, width, height);
+            assert_eq!(
+                (big.pixels.len(), big.acne.len()),
+                ((width * height) as usize, (width * height) as usize)
+            );
+            for y in 0..height {
+                for x in 0..width {
+                    let source =
+                        ((y / n).min(small_h - 1) * small_w + (x / n).min(small_w - 1)) as usize;
+                    let i = (y * width + x) as usize;
+                    assert_eq!(big.pixels[i], small.pixels[source], "{n}: ({x}, {y})");
+                    assert_eq!(big.acne[i], small.acne[source], "{n}: ({x}, {y})");
+                }
+            }
+        }
     }
 
     #[test]
