@@ -100,6 +100,19 @@ fn lesson02_scenario(report: &mut Report, display: &str, dir: &Path) {
     let args = [&SIZE_ARGS[..], &["--scale", "1e4"]].concat();
     let opens = |w: &mut LessonWindow| {
         let line = w.first_render()?;
+        // Said once, before the frame's own line (its number is for BENCHMARKS.md).
+        let first: Vec<&String> = w
+            .log
+            .iter()
+            .filter(|l| l.contains("first picture"))
+            .collect();
+        ensure!(
+            first.len() == 1
+                && first[0].starts_with("lesson02_epsilon: first picture on screen ")
+                && first[0].ends_with(" ms after the window was asked for"),
+            "expected one first-picture line before the frame's, got {:?}",
+            w.log
+        );
         // The O step below relies on acne being visible at this scale with epsilon 1e-3.
         ensure!(
             !line.ends_with(", 0 acne pixels"),
@@ -129,7 +142,10 @@ fn lesson02_scenario(report: &mut Report, display: &str, dir: &Path) {
         Ok(())
     };
     let steps: [Step; 3] = [
-        ("opens and matches the headless render", &opens),
+        (
+            "opens, says when its first picture appeared, and matches the headless render",
+            &opens,
+        ),
         (
             "O switches to the scaled offset: no acne, matches the headless render",
             &offset_key,

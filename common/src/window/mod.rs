@@ -9,18 +9,16 @@
 
 mod compare;
 pub mod hud;
+mod job;
 mod keys;
 mod mouse;
 pub mod orbit;
 mod pointer;
 mod progressive;
 
-use std::borrow::Cow;
 use std::path::Path;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver};
-use std::thread::ScopedJoinHandle;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 use anyhow::{Result, anyhow};
 use image::RgbImage;
@@ -34,6 +32,7 @@ use crate::scene::Scene;
 use crate::switch::Key;
 use compare::Ab;
 use hud::Hud;
+use job::Job;
 use keys::{CAMERA_KEYS, KeyPresses, TITLE_KEYS};
 pub use keys::{COMMON_KEYS, MAX_STOPS, help_lines};
 use orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
@@ -65,50 +64,55 @@ pub fn run<L: Lesson>(
         crate::note!("{}: no display, so no window; rendering to a file", L::NAME);
         return Ok(None);
     }
-    // The heads-up strip is under the picture, so the picture keeps every pixel of the frame.
-    let (width, height) = (settings.width as usize, settings.height as usize);
-    let window_height = height + hud::strip_height(settings.width) as usize;
-    let window = match Window::new(L::NAME, width, window_height, WindowOptions::default()) {
-        Ok(window) => window,
-        Err(err) => {
-            crate::note!(
-                "{}: cannot open a window ({err}); rendering to a file",
-                L::NAME
-            );
-            return Ok(None);
-        }
-    };
-    let mut class = Class {
-        window,
-        presses: KeyPresses::default(),
-        lesson,
-        settings,
-        show_acne,
-        exposure: 0,
-        ab: Ab::new(settings.width),
-        pointer: Pointer::default(),
-        full: None,
-        preview: None,
-        orbit: Orbit::default(),
-        scene_camera: scene.camera,
-        last_drag: None,
-        refused: None,
-        a_setup: None,
-        save_path,
-    };
-    class.window.set_target_fps(60);
-    class
-        .window
-        .set_input_callback(Box::new(class.presses.clone()));
-    std::thread::scope(|scope| class.run(scope, scene, renderer, max_rays))
-}
-
-/// A render running on its worker thread.
-struct Job<'scope, L> {
-    setup: Setup<L>,
-    cancel: Arc<AtomicBool>,
-    updates: Receiver<Update>,
-    thread: ScopedJoinHandle<'scope, ()>,
+    let asked = Instant::now();
+    std::thread::scope(|scope| {
+        // The first render starts before the window opens, which can take tens of
+        // milliseconds: its first pass is then ready about when the window is.
+        let first = Setup {
+            switches: lesson.clone(),
+            orbit: Orbit::default(),
+        };
+        let job = Job::start(scope, first, scene, settings, renderer, max_rays);
+        // The heads-up strip is under the picture, so the picture keeps every pixel of the
+        // frame.
+        let (width, height) = (settings.width as usize, settings.height as usize);
+        let window_height = height + hud::strip_height(settings.width) as usize;
+        let window = match Window::new(L::NAME, width, window_height, WindowOptions::default()) {
+            Ok(window) => window,
+            Err(err) => {
+                crate::note!(
+                    "{}: cannot open a window ({err}); rendering to a file",
+                    L::NAME
+                );
+                job.give_up()?;
+                return Ok(None);
+            }
+        };
+        let mut class = Class {
+            window,
+            presses: KeyPresses::default(),
+            lesson,
+            settings,
+            show_acne,
+            exposure: 0,
+            ab: Ab::new(settings.width),
+            pointer: Pointer::default(),
+            full: None,
+            preview: None,
+            orbit: Orbit::default(),
+            scene_camera: scene.camera,
+            last_drag: None,
+            refused: None,
+            a_setup: None,
+            save_path,
+            waiting_since: Some(asked),
+        };
+        class.window.set_target_fps(60);
+        class
+            .window
+            .set_input_callback(Box::new(class.presses.clone()));
+        class.run(scope, job, scene, renderer, max_rays)
+    })
 }
 
 /// A window and everything it shows.
@@ -138,49 +142,22 @@ struct Class<'a, L> {
     /// What the frozen A was rendered with, for a click on A to explain.
     a_setup: Option<Setup<L>>,
     save_path: &'a Path,
+    /// When the window was asked for, until its first picture is on screen.
+    waiting_since: Option<Instant>,
 }
 
 impl<'a, L: Lesson> Class<'a, L> {
     fn run<'scope>(
         &mut self,
         scope: &'scope std::thread::Scope<'scope, '_>,
+        first: Job<'scope, L>,
         scene: &'scope Scene,
         renderer: &'scope Renderer,
         max_rays: f64,
     ) -> Result<Option<(Frame, L)>> {
         let settings = self.settings;
-        let start = |setup: Setup<L>| {
-            let cancel = Arc::new(AtomicBool::new(false));
-            let (send, updates) = mpsc::channel();
-            let (flag, worker) = (cancel.clone(), setup.clone());
-            let thread = scope.spawn(move || {
-                // A moved camera renders a copy of the scene (the environment map is shared).
-                let scene = match worker.orbit.is_home() {
-                    true => Cow::Borrowed(scene),
-                    false => Cow::Owned(Scene {
-                        camera: worker.orbit.apply(&scene.camera),
-                        ..scene.clone()
-                    }),
-                };
-                progressive::render(
-                    &worker.switches,
-                    &scene,
-                    settings,
-                    renderer,
-                    max_rays,
-                    &flag,
-                    // The window may have closed: the frame is then for no one.
-                    |update| drop(send.send(update)),
-                );
-            });
-            Job {
-                setup,
-                cancel,
-                updates,
-                thread,
-            }
-        };
-        let mut job = Some(start(self.setup()));
+        let start = |setup| Job::start(scope, setup, scene, settings, renderer, max_rays);
+        let mut job = Some(first);
         // The switches changed since the running job started.
         let mut stale = false;
         let mut buffer = Vec::new();
@@ -237,6 +214,9 @@ impl<'a, L: Lesson> Class<'a, L> {
             self.window
                 .update_with_buffer(&buffer, self.settings.width as usize, window_height)
                 .map_err(|err| anyhow!("cannot draw in the window: {err}"))?;
+            if self.full.is_some() || self.preview.is_some() {
+                self.log_first_picture();
+            }
             if full_arrived && let Some((frame, setup)) = &self.full {
                 // Said once the frame is on screen, so a reader of the log can rely on it.
                 log_frame::<L>(&setup.label(Pass::Full), frame);
@@ -251,10 +231,7 @@ impl<'a, L: Lesson> Class<'a, L> {
             {
                 self.take(update, &job.setup);
             }
-            job.cancel.store(true, Ordering::Relaxed);
-            job.thread
-                .join()
-                .map_err(|_| anyhow!("the render thread failed"))?;
+            job.give_up()?;
         }
         let last = self
             .full
@@ -264,6 +241,18 @@ impl<'a, L: Lesson> Class<'a, L> {
     }
 
     /// The switches and camera as they are now: the next render's.
+    /// Says, once, how long the first picture (a preview or the frame) took to appear after
+    /// the window was asked for: what a student waits for after the scene has loaded.
+    fn log_first_picture(&mut self) {
+        if let Some(asked) = self.waiting_since.take() {
+            crate::note!(
+                "{}: first picture on screen {:.0} ms after the window was asked for",
+                L::NAME,
+                asked.elapsed().as_secs_f64() * 1e3
+            );
+        }
+    }
+
     fn setup(&self) -> Setup<L> {
         Setup {
             switches: self.lesson.clone(),

@@ -1,0 +1,73 @@
+//! A render running on a worker thread while the window keeps answering.
+
+use std::borrow::Cow;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver};
+use std::thread::{Scope, ScopedJoinHandle};
+
+use anyhow::{Result, anyhow};
+
+use super::Setup;
+use super::progressive::{self, Update};
+use crate::lesson::Lesson;
+use crate::render::{RenderSettings, Renderer};
+use crate::scene::Scene;
+
+/// A render running on its worker thread.
+pub(super) struct Job<'scope, L> {
+    pub(super) setup: Setup<L>,
+    pub(super) cancel: Arc<AtomicBool>,
+    pub(super) updates: Receiver<Update>,
+    pub(super) thread: ScopedJoinHandle<'scope, ()>,
+}
+
+impl<'scope, L: Lesson> Job<'scope, L> {
+    /// Starts rendering `setup` pass by pass ([`progressive::render`]) on a thread of `scope`.
+    pub(super) fn start(
+        scope: &'scope Scope<'scope, '_>,
+        setup: Setup<L>,
+        scene: &'scope Scene,
+        settings: RenderSettings,
+        renderer: &'scope Renderer,
+        max_rays: f64,
+    ) -> Self {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let (send, updates) = mpsc::channel();
+        let (flag, worker) = (cancel.clone(), setup.clone());
+        let thread = scope.spawn(move || {
+            // A moved camera renders a copy of the scene (the environment map is shared).
+            let scene = match worker.orbit.is_home() {
+                true => Cow::Borrowed(scene),
+                false => Cow::Owned(Scene {
+                    camera: worker.orbit.apply(&scene.camera),
+                    ..scene.clone()
+                }),
+            };
+            progressive::render(
+                &worker.switches,
+                &scene,
+                settings,
+                renderer,
+                max_rays,
+                &flag,
+                // The window may have closed: the frame is then for no one.
+                |update| drop(send.send(update)),
+            );
+        });
+        Job {
+            setup,
+            cancel,
+            updates,
+            thread,
+        }
+    }
+
+    /// Gives the render up (within a row) and waits for its thread.
+    pub(super) fn give_up(self) -> Result<()> {
+        self.cancel.store(true, Ordering::Relaxed);
+        self.thread
+            .join()
+            .map_err(|_| anyhow!("the render thread failed"))
+    }
+}
