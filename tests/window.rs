@@ -77,6 +77,10 @@ fn main() -> ExitCode {
             orbit_scenario(&mut report, &xvfb.display, &dir);
             let check = "window: lesson01_mirror --out opens no window, even with a display";
             report.record(check, out_opens_no_window(&xvfb.display, &dir));
+            let check = "window: lesson06_ray_depth with a display that cannot be opened \
+                         says so and writes its file (its first render, already started, is \
+                         given up)";
+            report.record(check, unopenable_display_renders_to_a_file(&dir));
         }
         Err(err) => report.record("window: Xvfb starts", Err(format!("{err:#}"))),
     }
@@ -966,6 +970,38 @@ fn out_opens_no_window(display: &str, dir: &Path) -> Result<(), String> {
             return Err("still running after 20 s: a window opened".into());
         }
         std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// `DISPLAY` names a display no server answers: the lesson says it cannot open a window,
+/// renders to `out/lesson06_ray_depth.png` in its working folder, and exits 0. The window's
+/// first render starts before the window is asked for, so this is also the path where that
+/// render is given up.
+fn unopenable_display_renders_to_a_file(dir: &Path) -> Result<(), String> {
+    let cwd = dir.join("unopenable");
+    std::fs::create_dir_all(&cwd).map_err(|e| e.to_string())?;
+    let output = Command::new(std::env::current_exe().map_err(|e| e.to_string())?)
+        .args(SIZE_ARGS)
+        .args(["--spp", "64"])
+        .current_dir(&cwd)
+        .env(CHILD_VAR, "lesson06_ray_depth")
+        .env("DISPLAY", ":4095")
+        .env_remove("WAYLAND_DISPLAY")
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|e| e.to_string())?;
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if !output.status.success() {
+        return Err(format!("ended with {}: {stderr}", output.status));
+    }
+    if !stderr.contains("lesson06_ray_depth: cannot open a window (") {
+        return Err(format!("did not say it cannot open a window: {stderr}"));
+    }
+    let out = cwd.join("out/lesson06_ray_depth.png");
+    match image::open(&out) {
+        Ok(image) if image.width() == 160 => Ok(()),
+        Ok(image) => Err(format!("wrote {}x{}", image.width(), image.height())),
+        Err(err) => Err(format!("no image at {}: {err}", out.display())),
     }
 }
 

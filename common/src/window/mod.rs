@@ -84,6 +84,8 @@ pub fn run<L: Lesson>(
                     "{}: cannot open a window ({err}); rendering to a file",
                     L::NAME
                 );
+                // Without this the scope would wait for the whole render: the same result,
+                // only later (so a mutant deleting it is caught by no test of results).
                 job.give_up()?;
                 return Ok(None);
             }
