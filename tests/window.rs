@@ -836,11 +836,27 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
         w.shoot_matching("3-home", &headless(&Mirror::default())?)?;
+        // Outside the split view a drag orbits: leftwards turns the camera the other way
+        // from the Left key. Each step of the drag renders anew; the last one is logged.
+        w.drag(120, 45, 80, 45)?;
+        let mut line = w
+            .next_line_containing("camera turned ", Duration::from_secs(20))?
+            .context("no render with the camera turned after a drag")?;
+        // Each step of the drag may log its own render: the last one says where it ended.
+        while let Some(later) = w.next_line_containing("camera turned ", Duration::from_secs(1))? {
+            line = later;
+        }
+        ensure!(
+            line.contains("] rendered") && !line.contains("camera turned -"),
+            "a leftward drag turns the camera by a positive angle: {line}"
+        );
+        let line = w.press_for_render("Home")?;
+        ensure!(line.contains("[reflections on] rendered"), "{line}");
         Ok(())
     };
     let steps: [Step; 2] = [
         (
-            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back",
+            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back, a drag turns it too",
             &keys,
         ),
         ("Esc closes it with exit status 0", &|w| {
