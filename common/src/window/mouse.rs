@@ -34,6 +34,9 @@ impl<L: Lesson> Class<'_, L> {
             }
             Gesture::Drag(x, y) => {
                 self.last_drag = Some((x, y));
+                // Only a move turns the camera. (With the guard always true, a drag held still
+                // would start the same view's render again every frame: wasted work, the same
+                // pictures, which no test of results can see.)
                 match last_drag {
                     Some((x0, y0)) if (x, y) != (x0, y0) => {
                         let (yaw, pitch) = ((x0 - x) * DRAG_DEGREES, (y - y0) * DRAG_DEGREES);
