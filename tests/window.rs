@@ -846,9 +846,20 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         while let Some(later) = w.next_line_containing("camera turned ", Duration::from_secs(1))? {
             line = later;
         }
+        // 40 pixels at a quarter of a degree each, less the few before the drag was told
+        // from a click: a positive turn of at most 10 degrees, and no tilt.
+        let degrees: f32 = line
+            .split("camera turned ")
+            .nth(1)
+            .and_then(|rest| rest.split(" deg").next())
+            .and_then(|n| n.parse().ok())
+            .context("no angle in the line")?;
         ensure!(
-            line.contains("] rendered") && !line.contains("camera turned -"),
-            "a leftward drag turns the camera by a positive angle: {line}"
+            line.contains("] rendered")
+                && line.contains("raised 0 deg")
+                && degrees > 0.0
+                && degrees <= 40.0 * common::window::orbit::DRAG_DEGREES,
+            "a leftward drag of 40 pixels turns the camera by up to 10 degrees: {line}"
         );
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
