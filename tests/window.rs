@@ -846,8 +846,8 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         while let Some(later) = w.next_line_containing("camera turned ", Duration::from_secs(1))? {
             line = later;
         }
-        // 40 pixels at a quarter of a degree each, less the few before the drag was told
-        // from a click: a positive turn of at most 10 degrees, and no tilt.
+        // 40 pixels at a quarter of a degree each, less the first step of 10, before which the
+        // drag is not yet told from a click: 7.5 degrees (the log rounds it), and no tilt.
         let degrees: f32 = line
             .split("camera turned ")
             .nth(1)
@@ -857,9 +857,9 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         ensure!(
             line.contains("] rendered")
                 && line.contains("raised 0 deg")
-                && degrees > 0.0
+                && degrees >= 20.0 * common::window::orbit::DRAG_DEGREES
                 && degrees <= 40.0 * common::window::orbit::DRAG_DEGREES,
-            "a leftward drag of 40 pixels turns the camera by up to 10 degrees: {line}"
+            "a leftward drag of 40 pixels turns the camera by 5 to 10 degrees: {line}"
         );
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");

@@ -564,6 +564,14 @@ mod tests {
         assert_eq!(screen(&[missed]), 0b1);
         assert_eq!(screen(&[hit]), 0);
         assert_eq!(screen(&[]), 0);
+        // A graze within rounding is left to the full test, four at a time as alone.
+        let r = hit.radius;
+        let graze = Ray::camera(
+            hit.center + Vec3::new(r * (1.0 + 1e-7), 0.0, 10.0),
+            -Vec3::Z,
+        );
+        assert!(!hit.certainly_missed(&graze));
+        assert_eq!(Sphere::certainly_missed_four(&[hit, missed], &graze), 0b10);
     }
 
     #[test]

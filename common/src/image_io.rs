@@ -205,6 +205,7 @@ static SRGB_TABLE: LazyLock<SrgbTable> = LazyLock::new(|| {
 /// `linear`. (A binary search of the steps, 8 comparisons, took four times the instructions.)
 #[inline]
 pub fn srgb_encode_by_table(linear: f32) -> u8 {
+    // (`<=` would send 0 here too, where the table also gives 0: an equivalent mutant.)
     if linear.is_nan() || linear < 0.0 {
         return 0;
     }
@@ -568,6 +569,9 @@ mod tests {
         for x in [
             -0.0,
             -1.0,
+            -0.5,
+            -0.3,
+            -1e-3,
             f32::NEG_INFINITY,
             f32::NAN,
             1.0 + f32::EPSILON,
