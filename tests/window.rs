@@ -781,7 +781,7 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
 /// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
 /// there; Page Up moves it closer; Home brings back the scene's own camera.
 fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
-    use common::window::orbit::{Orbit, STEP_DEGREES};
+    use common::window::orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
     let moved = |orbit: Orbit| -> Result<RgbImage> {
         let mut scene = common::cli::load_scene(&default_scene::<Mirror>())?;
         scene.camera = orbit.apply(&scene.camera);
@@ -857,8 +857,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         ensure!(
             line.contains("] rendered")
                 && line.contains("raised 0 deg")
-                && degrees >= 20.0 * common::window::orbit::DRAG_DEGREES
-                && degrees <= 40.0 * common::window::orbit::DRAG_DEGREES,
+                && (20.0 * DRAG_DEGREES..=40.0 * DRAG_DEGREES).contains(&degrees),
             "a leftward drag of 40 pixels turns the camera by 5 to 10 degrees: {line}"
         );
         let line = w.press_for_render("Home")?;
