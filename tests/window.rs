@@ -862,11 +862,22 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         );
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
+        // The wheel zooms: up closer, down away (X's buttons 4 and 5). Under Xvfb one notch
+        // is sometimes seen in two frames, and zooms two steps, so only the way is checked.
+        for (button, way) in [(4, "zoom +"), (5, "zoom -")] {
+            let line = w.wheel_for_render(button)?;
+            ensure!(
+                line.contains(way) && line.contains("] rendered"),
+                "wheel {button}: {line}"
+            );
+            let line = w.press_for_render("Home")?;
+            ensure!(line.contains("[reflections on] rendered"), "{line}");
+        }
         Ok(())
     };
     let steps: [Step; 2] = [
         (
-            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back, a drag turns it too",
+            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back, a drag turns it too, the wheel zooms",
             &keys,
         ),
         ("Esc closes it with exit status 0", &|w| {
@@ -1331,6 +1342,23 @@ impl LessonWindow {
         args.extend(["mouseup", "1", "sleep", "0.2"].map(String::from));
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         tool(&self.display, "xdotool", &args).map(drop)
+    }
+
+    /// Turns the mouse wheel a notch over the picture (`button` 4 up, 5 down) and returns the
+    /// render it causes; one retry, as a notch can fall between the window's polls. A second
+    /// notch would zoom twice, so a retry only follows when no render came at all.
+    fn wheel_for_render(&mut self, button: u32) -> Result<String> {
+        let id = self.window.clone().context("window not found yet")?;
+        for _ in 0..2 {
+            let button = button.to_string();
+            let args = ["mousemove", "--window", &id, "80", "45", "click", &button];
+            tool(&self.display, "xdotool", &args)?;
+            if let Some(line) = self.next_render(Duration::from_secs(5))? {
+                return Ok(line);
+            }
+            eprintln!("window: {}: wheel {button} seems missed, again", self.name);
+        }
+        bail!("no render after turning the wheel twice")
     }
 
     /// Clicks the left button on pixel `(x, y)` of the window, held longer than a frame.

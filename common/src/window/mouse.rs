@@ -51,6 +51,7 @@ impl<L: Lesson> Class<'_, L> {
         if let Some((_, wheel)) = self.window.get_scroll_wheel()
             && wheel != 0.0
         {
+            // (`>=` for `>` would be the same: the wheel is not 0 here.)
             self.orbit.zoom_by(if wheel > 0.0 { 1 } else { -1 });
             pressed = Pressed::Switch;
         }

@@ -96,6 +96,8 @@ pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
     let columns: Vec<usize> = (0..width)
         .map(|x| (x / n).min(frame.width - 1) as usize)
         .collect();
+    // `size` is only the vectors' capacity: a wrong one would cost a reallocation, not a
+    // pixel (so its mutants are equivalent).
     let (row, size) = (width as usize, width as usize * height as usize);
     let (mut pixels, mut acne) = (Vec::with_capacity(size), Vec::with_capacity(size));
     let mut last_source_row = None;
