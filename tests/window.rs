@@ -836,9 +836,10 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
         w.shoot_matching("3-home", &headless(&Mirror::default())?)?;
-        // Outside the split view a drag orbits: leftwards turns the camera the other way
-        // from the Left key. Each step of the drag renders anew; the last one is logged.
-        w.drag(120, 45, 80, 45)?;
+        // Outside the split view a drag orbits, a quarter of a degree a pixel: 40 pixels left
+        // and 20 down, less the first step (10 and 5), before which the drag is not yet told
+        // from a click, turn the camera 7.5 degrees and raise it 3.75 (the log rounds them).
+        w.drag(120, 40, 80, 60)?;
         let mut line = w
             .next_line_containing("camera turned ", Duration::from_secs(20))?
             .context("no render with the camera turned after a drag")?;
@@ -846,19 +847,20 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         while let Some(later) = w.next_line_containing("camera turned ", Duration::from_secs(1))? {
             line = later;
         }
-        // 40 pixels at a quarter of a degree each, less the first step of 10, before which the
-        // drag is not yet told from a click: 7.5 degrees (the log rounds it), and no tilt.
-        let degrees: f32 = line
-            .split("camera turned ")
-            .nth(1)
-            .and_then(|rest| rest.split(" deg").next())
-            .and_then(|n| n.parse().ok())
-            .context("no angle in the line")?;
+        let angle = |after: &str| -> Result<f32> {
+            line.split(after)
+                .nth(1)
+                .and_then(|rest| rest.split(" deg").next())
+                .and_then(|n| n.parse().ok())
+                .with_context(|| format!("no angle after {after:?} in {line}"))
+        };
+        let (turned, raised) = (angle("camera turned ")?, angle("raised ")?);
         ensure!(
             line.contains("] rendered")
-                && line.contains("raised 0 deg")
-                && (20.0 * DRAG_DEGREES..=40.0 * DRAG_DEGREES).contains(&degrees),
-            "a leftward drag of 40 pixels turns the camera by 5 to 10 degrees: {line}"
+                && (20.0 * DRAG_DEGREES..=40.0 * DRAG_DEGREES).contains(&turned)
+                && (10.0 * DRAG_DEGREES..=20.0 * DRAG_DEGREES).contains(&raised),
+            "a drag of 40 pixels left and 20 down turns the camera by 5 to 10 degrees and \
+             raises it by 2.5 to 5: {line}"
         );
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
