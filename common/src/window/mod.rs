@@ -242,7 +242,6 @@ impl<'a, L: Lesson> Class<'a, L> {
         Ok(last.map(|(frame, setup)| (frame, setup.switches)))
     }
 
-    /// The switches and camera as they are now: the next render's.
     /// Says, once, how long the first picture (a preview or the frame) took to appear after
     /// the window was asked for: what a student waits for after the scene has loaded.
     fn log_first_picture(&mut self) {
@@ -255,6 +254,7 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 
+    /// The switches and camera as they are now: the next render's.
     fn setup(&self) -> Setup<L> {
         Setup {
             switches: self.lesson.clone(),
