@@ -546,6 +546,11 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.first_render()?;
         w.find_window()?;
         w.shoot_matching("1-opens", &headless(&on)?)?;
+        // Before anything is frozen, an A/B key says what it needs.
+        w.press_for_line(
+            "Tab",
+            "no A to compare with yet: Space freezes the frame shown",
+        )?;
         let title = w.press_until_title("space", |t| t.contains("A frozen"))?;
         ensure!(
             title.contains("A/B: showing B [reflections on] | A frozen [reflections on]"),
@@ -577,6 +582,8 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             "after the drag: {title}"
         );
         w.shoot_split("7-split-dragged", &a, &b, 40)?;
+        // And the other key back a step: left, as the drag went.
+        w.press_until_title("comma", |t| t.contains("split A|B at x 35"))?;
         Ok(())
     };
     let heat_map = |w: &mut LessonWindow| {
@@ -687,11 +694,31 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
                 .with_context(|| format!("the tree stops after {said:?}"))?;
             ensure!(got == format!("  {want}"), "expected {want:?}, got {got:?}");
         }
+        // The tree is of the frame clicked: on the heat-map A's and then B's, with A shown A's.
+        let click_for_why = |w: &mut LessonWindow| -> Result<String> {
+            for _ in 0..3 {
+                w.click(40, 30)?;
+                if let Some(line) = w.next_line_containing("why ", Duration::from_secs(3))? {
+                    return Ok(line);
+                }
+            }
+            bail!("no ray tree in three clicks")
+        };
+        w.press_until_title("m", |t| t.contains("|A-B| max"))?;
+        let first = click_for_why(w)?;
+        ensure!(first.contains("why A [reflections on] has it:"), "{first}");
+        w.next_line_containing("why B [reflections off] has it:", Duration::from_secs(5))?
+            .context("on the heat-map, no tree of B after A's")?;
+        w.press_until_title("m", |t| t.contains("A/B: showing B"))?;
+        w.press_until_title("Tab", |t| t.contains("A/B: showing A"))?;
+        let first = click_for_why(w)?;
+        ensure!(first.contains("why A [reflections on] has it:"), "{first}");
+        w.press_until_title("Tab", |t| t.contains("A/B: showing B"))?;
         Ok(())
     };
     let steps: [Step; 8] = [
         (
-            "flip: Space freezes A (reflections on), R renders B (off)",
+            "flip: Tab before Space says there is no A; Space freezes A (reflections on), R renders B (off)",
             &freeze,
         ),
         ("flip: Tab shows A, Tab again B, each as rendered", &flip),
@@ -712,7 +739,7 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             &heads_up,
         ),
         (
-            "click: a click says the pixel's exact linear radiance, and its ray tree (explain)",
+            "click: a click says the pixel's exact linear radiance, and its ray tree (explain): on the heat-map A's and B's, with A shown A's",
             &click,
         ),
         ("Esc closes it with exit status 0", &|w| {
@@ -779,7 +806,8 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
 }
 
 /// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
-/// there; Page Up moves it closer; Home brings back the scene's own camera.
+/// there; Page Up moves it closer; Home brings back the scene's own camera; Down and Page Down
+/// go the other way.
 fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
     use common::window::orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
     let moved = |orbit: Orbit| -> Result<RgbImage> {
@@ -836,6 +864,16 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         let line = w.press_for_render("Home")?;
         ensure!(line.contains("[reflections on] rendered"), "{line}");
         w.shoot_matching("3-home", &headless(&Mirror::default())?)?;
+        // The other way of each: Down lowers the camera, Page Down moves it away.
+        let line = w.press_for_render("Down")?;
+        ensure!(
+            line.contains("turned 0 deg, raised -10 deg, zoom +0]"),
+            "{line}"
+        );
+        let line = w.press_for_render("Next")?;
+        ensure!(line.contains("raised -10 deg, zoom -1]"), "{line}");
+        let line = w.press_for_render("Home")?;
+        ensure!(line.contains("[reflections on] rendered"), "{line}");
         // Outside the split view a drag orbits, a quarter of a degree a pixel: 40 pixels left
         // and 20 down, less the first step (10 and 5), before which the drag is not yet told
         // from a click, turn the camera 7.5 degrees and raise it 3.75 (the log rounds them).
@@ -879,7 +917,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
     };
     let steps: [Step; 2] = [
         (
-            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back, a drag turns it too, the wheel zooms",
+            "orbit: Left turns the camera (a click explains the turned view), PgUp moves it closer, Home brings it back, Down and PgDn the other way, a drag turns it too, the wheel zooms",
             &keys,
         ),
         ("Esc closes it with exit status 0", &|w| {

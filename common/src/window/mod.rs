@@ -25,7 +25,7 @@ use image::RgbImage;
 use minifb::{Window, WindowOptions};
 
 use crate::camera::CameraSpec;
-use crate::image_io::{OutputFormat, write_frame, write_png};
+use crate::image_io::write_png;
 use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
@@ -396,22 +396,19 @@ impl<'a, L: Lesson> Class<'a, L> {
             .collect()
     }
 
-    /// `P`: writes the picture as shown (exposure, acne and A/B view included) to a PNG; an
-    /// EXR keeps the linear frame itself. A failure is reported and the class goes on.
+    /// `P`: writes the picture as shown (exposure, acne and A/B view included) to a PNG, the
+    /// `--out` default (a window opens only without `--out`). A failure is reported and the
+    /// class goes on.
     fn save(&self) {
         let path = self.save_path;
-        let (Some(picture), Some((frame, _, _))) = (self.picture(), self.shown()) else {
+        let Some((picture, _)) = self.picture() else {
             crate::note!(
                 "{}: nothing to save yet, the first frame is still rendering",
                 L::NAME
             );
             return;
         };
-        let written = match OutputFormat::from_path(path) {
-            Ok(OutputFormat::Exr) => write_frame(frame, path, self.show_acne),
-            _ => write_png(&picture.0, path),
-        };
-        match written {
+        match write_png(&picture, path) {
             Ok(()) => crate::note!("{}: wrote {}", L::NAME, display_path(path)),
             Err(err) => crate::note!("{}: error: {err:#}", L::NAME),
         }
