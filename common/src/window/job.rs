@@ -1,6 +1,5 @@
 //! A render running on a worker thread while the window keeps answering.
 
-use std::borrow::Cow;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver};
@@ -36,14 +35,7 @@ impl<'scope, L: Lesson> Job<'scope, L> {
         let (send, updates) = mpsc::channel();
         let (flag, worker) = (cancel.clone(), setup.clone());
         let thread = scope.spawn(move || {
-            // A moved camera renders a copy of the scene (the environment map is shared).
-            let scene = match worker.orbit.is_home() {
-                true => Cow::Borrowed(scene),
-                false => Cow::Owned(Scene {
-                    camera: worker.orbit.apply(&scene.camera),
-                    ..scene.clone()
-                }),
-            };
+            let scene = worker.scene(scene);
             progressive::render(
                 &worker.switches,
                 &scene,

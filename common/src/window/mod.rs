@@ -16,6 +16,7 @@ pub mod orbit;
 mod pointer;
 mod progressive;
 
+use std::borrow::Cow;
 use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -433,6 +434,18 @@ struct Setup<L> {
 }
 
 impl<L: Lesson> Setup<L> {
+    /// `scene` as this setup renders it: a copy with the camera moved when the orbit has
+    /// moved it (the environment map is shared), otherwise `scene` itself.
+    fn scene<'s>(&self, scene: &'s Scene) -> Cow<'s, Scene> {
+        match self.orbit.is_home() {
+            true => Cow::Borrowed(scene),
+            false => Cow::Owned(Scene {
+                camera: self.orbit.apply(&scene.camera),
+                ..scene.clone()
+            }),
+        }
+    }
+
     /// The switches (and a moved camera) as a frame's A/B label, click reports and log line
     /// say them, a preview marked so.
     fn label(&self, pass: Pass) -> String {

@@ -2,8 +2,6 @@
 //! ray tree), a drag moves the split view's divider or orbits the camera, the wheel zooms.
 //! [`super::pointer`] tells a click from a drag.
 
-use std::borrow::Cow;
-
 use minifb::{MouseButton, MouseMode};
 
 use super::compare::{Source, View};
@@ -84,13 +82,7 @@ impl<L: Lesson> Class<'_, L> {
     /// measure within a frame or so is left to `--explain`, so that a click never freezes the
     /// window.
     fn explain(&self, name: &str, setup: &Setup<L>, scene: &Scene, x: u32, y: u32) {
-        let scene = match setup.orbit.is_home() {
-            true => Cow::Borrowed(scene),
-            false => Cow::Owned(Scene {
-                camera: setup.orbit.apply(&scene.camera),
-                ..scene.clone()
-            }),
-        };
+        let scene = setup.scene(scene);
         let label = setup.label(Pass::Full);
         let pixel = (x, y);
         match crate::explain::explain_within(
