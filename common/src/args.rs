@@ -63,6 +63,11 @@ pub struct CommonArgs {
     /// No progress: no bar on the terminal, no progress lines for long renders
     #[arg(long)]
     pub quiet: bool,
+    /// The size of the window's words, as a multiple of the size that reads from the back
+    /// of a room (capital letters 2.5 % of the window's height)
+    #[arg(long, value_name = "FACTOR", default_value_t = 1.0,
+          value_parser = number_in(0.5f32, 4.0))]
+    pub ui_scale: f32,
 }
 
 /// A pixel as `X,Y`: two whole numbers from 0, a comma between them.

@@ -208,21 +208,62 @@ fn hidden_under(chart: &Chart, i: usize) -> Option<&str> {
 /// Writes `text` on `image` with its top left corner at `(x, y)`: white, 16 pixels high, on a
 /// half-transparent black box, so that it reads over any picture (the labels of `--compare`).
 pub fn label(image: &mut RgbImage, text: &str, x: u32, y: u32) {
+    label_sized(image, text, x, y, 16);
+}
+
+/// [`label`] in letters of `px` pixels (the font's size); returns the box's width and height
+/// (nothing drawn for empty text: 0, 0).
+pub fn label_sized(image: &mut RgbImage, text: &str, x: u32, y: u32, px: u32) -> (u32, u32) {
+    if text.is_empty() {
+        return (0, 0);
+    }
+    register_font();
+    let (width, height) = image.dimensions();
+    let area = BitMapBackend::with_buffer(image, (width, height)).into_drawing_area();
+    let font = ("sans-serif", px as f64).into_font();
+    let style = font.color(&WHITE);
+    // A label that cannot be drawn is left out: the picture is still right without it.
+    let (w, h) = area.estimate_text_size(text, &style).unwrap_or((0, 0));
+    let pad = label_padding(px);
+    let (x, y) = (x as i32, y as i32);
+    let corner = (x + (w + 2 * pad) as i32, y + (h + 2 * pad) as i32);
+    let _ = area.draw(&Rectangle::new([(x, y), corner], BLACK.mix(0.55).filled()));
+    let _ = area.draw(&Text::new(
+        text.to_string(),
+        (x + pad as i32, y + pad as i32 + 1),
+        style,
+    ));
+    let _ = area.present();
+    (w + 2 * pad, h + 2 * pad)
+}
+
+/// `text` in white letters of `px` pixels with its top left corner at `(x, y)`, no box (the
+/// window's strip and panels, which are dark already).
+pub fn plain_text(image: &mut RgbImage, text: &str, x: u32, y: u32, px: u32) {
     if text.is_empty() {
         return;
     }
     register_font();
     let (width, height) = image.dimensions();
     let area = BitMapBackend::with_buffer(image, (width, height)).into_drawing_area();
-    let font = ("sans-serif", 16).into_font();
-    let style = font.color(&WHITE);
-    // A label that cannot be drawn is left out: the picture is still right without it.
-    let (w, h) = area.estimate_text_size(text, &style).unwrap_or((0, 0));
-    let (x, y) = (x as i32, y as i32);
-    let corner = (x + w as i32 + 8, y + h as i32 + 8);
-    let _ = area.draw(&Rectangle::new([(x, y), corner], BLACK.mix(0.55).filled()));
-    let _ = area.draw(&Text::new(text.to_string(), (x + 4, y + 5), style));
+    let style = ("sans-serif", px as f64).into_font().color(&WHITE);
+    let _ = area.draw(&Text::new(text.to_string(), (x as i32, y as i32), style));
     let _ = area.present();
+}
+
+/// The margin round a label's text, inside its box: 4 pixels at 16, in proportion above.
+fn label_padding(px: u32) -> u32 {
+    (px / 4).max(4)
+}
+
+/// The width and height of `text` in letters of `px` pixels, as [`label_sized`] draws it
+/// (without the box's margin).
+pub fn text_size(text: &str, px: u32) -> (u32, u32) {
+    register_font();
+    ("sans-serif", px as f64)
+        .into_font()
+        .box_size(text)
+        .unwrap_or((0, 0))
 }
 
 fn register_font() {

@@ -344,9 +344,12 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
             scene,
             settings,
             &renderer,
-            common.show_acne,
-            common.max_rays,
-            &out,
+            window::Options {
+                show_acne: common.show_acne,
+                max_rays: common.max_rays,
+                save_path: &out,
+                ui_scale: common.ui_scale,
+            },
         )?;
         if let Some((frame, lesson)) = shown {
             if common.stats {

@@ -3,7 +3,7 @@
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicU64};
 use std::sync::{Mutex, OnceLock};
 
 use anyhow::{Context, Result};
@@ -27,6 +27,9 @@ pub trait Lesson:
     const NAME: &'static str;
     /// One line saying what the lesson shows.
     const TITLE: &'static str;
+    /// The switches of the lesson's own concept: the window names them first wherever it
+    /// labels a frame, so that the room reads them before anything else.
+    const CONCEPT: &'static [Self::Field] = &[];
 
     /// The scene as this lesson renders it (lesson 02 scales it); by default, unchanged.
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {
@@ -214,21 +217,24 @@ pub fn estimate_within<L: Lesson>(
     Ok(estimate)
 }
 
-/// [`render_lesson`], given up as soon as `cancel` is set ([`Renderer::render_unless`]):
-/// `None` then, else exactly the frame `render_lesson` gives.
+/// [`render_lesson`], given up as soon as `cancel` is set ([`Renderer::render_counting`]):
+/// `None` then, else exactly the frame `render_lesson` gives. Finished pixels are added to
+/// `pixels_done` as they come.
 pub fn render_lesson_unless<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
     cancel: &AtomicBool,
+    pixels_done: &AtomicU64,
 ) -> Option<Frame> {
     let scene = lesson.prepare_scene(scene);
-    renderer.render_unless(
+    renderer.render_counting(
         &scene,
         settings,
         |scene, ray, stats| lesson.trace(scene, ray, stats),
         cancel,
+        pixels_done,
     )
 }
 

@@ -290,7 +290,13 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        self.render_rows(scene, settings, trace, &AtomicBool::new(false))
+        self.render_rows(
+            scene,
+            settings,
+            trace,
+            &AtomicBool::new(false),
+            &AtomicU64::new(0),
+        )
     }
 
     /// [`Renderer::render`], given up as soon as `cancel` is set: `None` then. The window sets
@@ -307,7 +313,23 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        let frame = self.render_rows(scene, settings, trace, cancel);
+        self.render_counting(scene, settings, trace, cancel, &AtomicU64::new(0))
+    }
+
+    /// [`Renderer::render_unless`], adding to `pixels_done` as pixels finish (in batches of a
+    /// few dozen), so that whoever shows the render can say how far it has come.
+    pub fn render_counting<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        cancel: &AtomicBool,
+        pixels_done: &AtomicU64,
+    ) -> Option<Frame>
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
+    {
+        let frame = self.render_rows(scene, settings, trace, cancel, pixels_done);
         // Rows skipped after the flag was set are black: such a frame is never handed out.
         (!cancel.load(Ordering::Relaxed)).then_some(frame)
     }
@@ -319,6 +341,7 @@ impl Renderer {
         settings: RenderSettings,
         trace: F,
         cancel: &AtomicBool,
+        pixels_done: &AtomicU64,
     ) -> Frame
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
@@ -330,11 +353,10 @@ impl Renderer {
         let start = Instant::now();
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
-        let pixels_done = AtomicU64::new(0);
         let (finished, reporter) = mpsc::channel::<()>();
         let stats = std::thread::scope(|scope| {
             if let Some(name) = self.progress {
-                let (done, all) = (&pixels_done, width as u64 * height as u64);
+                let (done, all) = (pixels_done, width as u64 * height as u64);
                 if progress::enabled() {
                     // On a terminal, a bar; a task's bar stands for its renders'.
                     if !self.in_task() {

@@ -61,13 +61,20 @@ pub trait SwitchSet {
     /// Reacts to a key press; returns true when a switch changed and the image must be redrawn.
     fn press(&mut self, key: Key, shift: bool) -> bool;
 
-    /// The keyed switches' current values, for the window title and the log:
+    /// The keyed switches' current values, for the log and `--explain`:
     /// "epsilon 1e-3, offset fixed".
-    fn describe(&self) -> String;
+    fn describe(&self) -> String {
+        let settings: Vec<String> = self.settings().into_iter().map(|(_, s)| s).collect();
+        settings.join(", ")
+    }
+
+    /// Each keyed switch with its value as [`SwitchSet::describe`] says it ("offset fixed"),
+    /// in the order they are declared: what the window's labels pick from.
+    fn settings(&self) -> Vec<(Self::Field, String)>;
 
     /// The switches by name, as the compiler checks them: the enum `Field` that
     /// [`switches!`] declares beside the struct, one value per field (`Field::min_weight`).
-    type Field: Copy + std::fmt::Debug + 'static;
+    type Field: Copy + PartialEq + std::fmt::Debug + 'static;
 
     /// The name of `field`'s flag as the command line parser knows it: the field's name.
     fn field_id(field: Self::Field) -> &'static str;
@@ -83,6 +90,16 @@ pub trait Press<T> {
 
     /// The value as the description line shows it.
     fn show(&self, value: &T) -> String;
+
+    /// Acts on `key` when it is this switch's: `own` is the key the switch is declared with.
+    /// True when the value was changed. Most switches answer their own key alone.
+    fn press_key(&self, value: &mut T, key: Key, own: Key, shift: bool) -> bool {
+        if key != own {
+            return false;
+        }
+        self.press(value, shift);
+        true
+    }
 }
 
 /// A switch that is on or off, written `on` / `off` on the command line.
@@ -328,6 +345,56 @@ impl Press<Option<u32>> for Steps {
     }
 }
 
+/// A depth: its key adds one up to `max` (Shift: takes one off), as [`Steps`] does, and the
+/// number keys 0 to 9 set it at once, so that a class goes from the default to any shallow
+/// depth in one press.
+pub struct Depth {
+    pub max: u32,
+}
+
+/// The number keys, 0 to 9, in order.
+pub const DIGIT_KEYS: [Key; 10] = [
+    Key::Key0,
+    Key::Key1,
+    Key::Key2,
+    Key::Key3,
+    Key::Key4,
+    Key::Key5,
+    Key::Key6,
+    Key::Key7,
+    Key::Key8,
+    Key::Key9,
+];
+
+impl Press<u32> for Depth {
+    fn press(&self, value: &mut u32, shift: bool) {
+        Steps { max: self.max }.press(value, shift);
+    }
+
+    fn press_key(&self, value: &mut u32, key: Key, own: Key, shift: bool) -> bool {
+        if let Some(digit) = DIGIT_KEYS.iter().position(|&k| k == key) {
+            *value = (digit as u32).min(self.max);
+            return true;
+        }
+        if key != own {
+            return false;
+        }
+        self.press(value, shift);
+        true
+    }
+
+    fn action(&self, name: &str, key: &str) -> String {
+        format!(
+            "{name} +1, up to {} (Shift+{key}: -1); 0 to 9 set it at once",
+            self.max
+        )
+    }
+
+    fn show(&self, value: &u32) -> String {
+        value.to_string()
+    }
+}
+
 /// The name of an enum value as the command line writes it.
 pub fn value_name<T: clap::ValueEnum>(value: &T) -> String {
     value
@@ -449,8 +516,13 @@ macro_rules! switches {
 
             fn press(&mut self, key: $crate::switch::Key, shift: bool) -> bool {
                 $( $(
-                    if key == $crate::switch::Key::$key {
-                        $crate::switch::Press::<$ty>::press(&$press, &mut self.$field, shift);
+                    if $crate::switch::Press::<$ty>::press_key(
+                        &$press,
+                        &mut self.$field,
+                        key,
+                        $crate::switch::Key::$key,
+                        shift,
+                    ) {
                         return true;
                     }
                 )? )*
@@ -466,18 +538,21 @@ macro_rules! switches {
                 }
             }
 
-            fn describe(&self) -> ::std::string::String {
+            fn settings(&self) -> ::std::vec::Vec<(Field, ::std::string::String)> {
                 // Not pushed to when no switch has a key.
                 #[allow(unused_mut)]
-                let mut parts: ::std::vec::Vec<::std::string::String> = ::std::vec::Vec::new();
+                let mut parts = ::std::vec::Vec::new();
                 $( $(
-                    parts.push(format!(
-                        "{} {}",
-                        $crate::switch::flag_name(stringify!($field)),
-                        $crate::switch::Press::<$ty>::show(&$press, &self.$field),
+                    parts.push((
+                        Field::$field,
+                        format!(
+                            "{} {}",
+                            $crate::switch::flag_name(stringify!($field)),
+                            $crate::switch::Press::<$ty>::show(&$press, &self.$field),
+                        ),
                     ));
                 )? )*
-                parts.join(", ")
+                parts
             }
         }
     };

@@ -1,11 +1,14 @@
 //! A/B in the window: one frame frozen as A, the renders after it B, shown one or the other,
 //! split at a divider, or as the heat-map of their difference.
 //!
-//! The heat-map and its measure are `--compare`'s own ([`crate::compare`]), and the labels
-//! are its labels ([`crate::chart::label`]), so a slide and the class see the same picture.
+//! The heat-map and its measure are `--compare`'s own ([`crate::compare`]), so a slide and the
+//! class see the same picture. Each side is labelled with what differs between A and B
+//! ([`super::labels`]), in letters sized for the window ([`super::text`]).
 
 use image::{Rgb, RgbImage, imageops};
 
+use super::progressive::Pass;
+use crate::chart::label_sized;
 use crate::compare::{Shown, difference, heat_map, heat_scale};
 use crate::image_io::to_rgb8_exposed;
 use crate::render::Frame;
@@ -23,18 +26,18 @@ pub enum View {
     Heat,
 }
 
-/// A frame frozen as A, with the switches it was rendered with.
+/// A frame frozen as A, and which pass of its render it is.
 pub struct Frozen {
     pub frame: Frame,
-    /// The lesson's description of its switches ([`crate::switch::SwitchSet::describe`]).
-    pub label: String,
+    /// A preview until its render's full frame arrives and takes its place.
+    pub pass: Pass,
 }
 
 /// The A/B state of a window: the frozen frame, what is shown, where the divider stands.
 pub struct Ab {
     pub a: Option<Frozen>,
     pub view: View,
-    /// The first column of the split view's right half (B).
+    /// The first column of the split view's right half (B), in the picture's pixels.
     pub divider: u32,
 }
 
@@ -47,11 +50,26 @@ pub enum Source {
     Both,
 }
 
-/// The picture the window shows, and what the heads-up line says of it.
+/// The picture the window shows, at the frames' size and without words ([`draw_words`] adds
+/// them once the picture is scaled to the window), and what it is.
 pub struct Composed {
     pub image: RgbImage,
-    /// "A/B: showing B [..] | A frozen [..]", "split A|B", "|A-B| max 0.31".
-    pub status: String,
+    /// The view actually shown: B when there is no A, or an A of another size.
+    pub view: View,
+    /// Why the view asked for is not shown, when it is not.
+    pub note: Option<String>,
+    /// On the heat-map: the largest difference, when both frames are final (a preview's
+    /// difference is the preview's, not the settings').
+    pub heat_max: Option<HeatMax>,
+}
+
+/// The heat-map's largest difference, in the unit its colours show and in linear radiance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatMax {
+    /// Largest difference of any channel between the two PNGs, in 8-bit sRGB levels.
+    pub levels: u8,
+    /// Largest |A - B| of any channel, in linear radiance (`--compare`'s `max_abs`).
+    pub linear: f64,
 }
 
 /// The divider's line, drawn over the two columns either side of it.
@@ -67,14 +85,14 @@ impl Ab {
         }
     }
 
-    /// Space: freezes `frame` as A, or, when A is frozen already, lets it go.
-    pub fn freeze_or_release(&mut self, frame: Option<&Frame>, label: &str) {
+    /// Space: freezes `frame` (of pass `pass`) as A, or, when A is frozen already, lets it go.
+    pub fn freeze_or_release(&mut self, frame: Option<(&Frame, Pass)>) {
         if self.a.take().is_none()
-            && let Some(frame) = frame
+            && let Some((frame, pass)) = frame
         {
             self.a = Some(Frozen {
                 frame: frame.clone(),
-                label: label.to_string(),
+                pass,
             });
         }
         self.view = View::B;
@@ -126,7 +144,7 @@ impl Ab {
     }
 
     /// The view actually shown with `b`: B alone while there is no A, or an A of another size.
-    fn effective_view(&self, b: &Frame) -> View {
+    pub fn effective_view(&self, b: &Frame) -> View {
         match &self.a {
             Some(a) if (a.frame.width, a.frame.height) == (b.width, b.height) => self.view,
             _ => View::B,
@@ -144,67 +162,69 @@ impl Ab {
         }
     }
 
-    /// The picture to show with `b` the latest render (`b_label` its switches), at `stops` of
-    /// exposure, acne in magenta or not. The heat-map compares the frames as their PNGs show
-    /// them (no exposure, no acne), as `--compare` does, so its colours keep their meaning.
-    pub fn compose(&self, b: &Frame, b_label: &str, stops: i32, show_acne: bool) -> Composed {
+    /// The picture to show with `b` the latest render (`b_final`: its full frame, not a
+    /// preview), at `stops` of exposure, acne in magenta or not. The heat-map compares the
+    /// frames as their PNGs show them (no exposure, no acne), as `--compare` does, so its
+    /// colours keep their meaning.
+    pub fn compose(&self, b: &Frame, b_final: bool, stops: i32, show_acne: bool) -> Composed {
         let shown = |frame: &Frame| to_rgb8_exposed(frame, show_acne, stops);
-        let Some(a) = &self.a else {
-            return Composed {
-                image: shown(b),
-                status: "A/B: Space freezes this frame as A".to_string(),
-            };
+        let plain = |image, note| Composed {
+            image,
+            view: View::B,
+            note,
+            heat_max: None,
         };
-        if self.effective_view(b) != self.view {
-            return Composed {
-                image: shown(b),
-                status: format!(
-                    "A/B: A is {}x{}, this frame {}x{}: showing B",
-                    a.frame.width, a.frame.height, b.width, b.height
-                ),
-            };
+        let Some(a) = &self.a else {
+            return plain(shown(b), None);
+        };
+        let view = self.effective_view(b);
+        if view != self.view {
+            let note = format!(
+                "A is {}x{}, this frame {}x{}: showing B",
+                a.frame.width, a.frame.height, b.width, b.height
+            );
+            return plain(shown(b), Some(note));
         }
-        match self.view {
-            View::B => Composed {
-                image: shown(b),
-                status: format!("A/B: showing B [{b_label}] | A frozen [{}]", a.label),
-            },
-            View::A => Composed {
-                image: shown(&a.frame),
-                status: format!("A/B: showing A [{}] | B [{b_label}]", a.label),
-            },
-            View::Split => Composed {
-                image: split(&shown(&a.frame), &shown(b), self.divider, &a.label, b_label),
-                status: format!("A/B: split A|B at x {}", self.divider),
-            },
+        let (image, heat_max) = match view {
+            View::B => (shown(b), None),
+            View::A => (shown(&a.frame), None),
+            View::Split => (split(&shown(&a.frame), &shown(b), self.divider), None),
             View::Heat => {
                 let (a_shown, b_shown) = (Shown::new(&a.frame), Shown::new(b));
-                let max = difference(&a_shown, &b_shown, &a.label, b_label).max_abs;
-                let mut image = heat_map(&a_shown, &b_shown);
-                draw_heat_legend(&mut image, max);
-                Composed {
-                    image,
-                    status: format!("A/B: |A-B| max {max:.3}"),
-                }
+                let both_final = b_final && a.pass == Pass::Full;
+                let max = both_final.then(|| HeatMax {
+                    levels: max_levels(&a_shown.srgb, &b_shown.srgb),
+                    linear: difference(&a_shown, &b_shown, "", "").max_abs,
+                });
+                (heat_map(&a_shown, &b_shown), max)
             }
+        };
+        Composed {
+            image,
+            view,
+            note: None,
+            heat_max,
         }
     }
 }
 
-/// A left of column `divider`, B from it on, each half labelled in its own top left corner
-/// (a label never runs into the other half), and a white line either side of the divider.
-pub fn split(a: &RgbImage, b: &RgbImage, divider: u32, a_label: &str, b_label: &str) -> RgbImage {
+/// The largest difference of any channel between two pictures of one size, in levels.
+fn max_levels(a: &RgbImage, b: &RgbImage) -> u8 {
+    a.as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(p, q)| p.abs_diff(*q))
+        .max()
+        .unwrap_or(0)
+}
+
+/// A left of column `divider`, B from it on, and a white line either side of the divider.
+pub fn split(a: &RgbImage, b: &RgbImage, divider: u32) -> RgbImage {
     let (width, height) = a.dimensions();
     let divider = divider.min(width);
     let mut out = b.clone();
-    let mut left = imageops::crop_imm(a, 0, 0, divider, height).to_image();
-    crate::chart::label(&mut left, &format!("A: {a_label}"), 6, 4);
-    // (`crop_imm` clips to the image, so `width + divider` would crop the same: an
-    // equivalent mutant.)
-    let mut right = imageops::crop_imm(b, divider, 0, width - divider, height).to_image();
-    crate::chart::label(&mut right, &format!("B: {b_label}"), 6, 4);
+    let left = imageops::crop_imm(a, 0, 0, divider, height).to_image();
     imageops::replace(&mut out, &left, 0, 0);
-    imageops::replace(&mut out, &right, divider as i64, 0);
     for x in [divider.wrapping_sub(1), divider] {
         if x < width {
             for y in 0..height {
@@ -215,17 +235,75 @@ pub fn split(a: &RgbImage, b: &RgbImage, divider: u32, a_label: &str, b_label: &
     out
 }
 
-/// The heat-map's label (its largest difference, in linear radiance; what its colours
-/// measure) and, under it, its colour scale from 0 to 255 levels, in the top left corner.
-fn draw_heat_legend(image: &mut RgbImage, max_abs: f64) {
-    let words = format!("|A-B| max {max_abs:.3}; colours: 0 to 255 sRGB levels");
-    crate::chart::label(image, &words, 6, 4);
-    let width = image.width().saturating_sub(12).min(128);
-    if width == 0 || image.height() < 40 {
+/// What the words on the picture say: each side's label ("A: tir on"), and on the heat-map
+/// its largest difference.
+pub struct Words<'a> {
+    pub a: &'a str,
+    pub b: &'a str,
+    pub heat_max: Option<HeatMax>,
+}
+
+/// The margin of the words from the picture's edges, in letters of `px`.
+fn margin(px: u32) -> u32 {
+    (px / 3).max(4)
+}
+
+/// Writes on `image` (the picture as scaled to the window, `divider` its column) the words
+/// of `view` in letters of `px`: each side's label in its own top left corner (the split's
+/// never runs into the other half), or the heat-map's legend.
+pub fn draw_words(image: &mut RgbImage, view: View, divider: u32, words: &Words, px: u32) {
+    let m = margin(px);
+    match view {
+        View::B | View::A => {
+            let label = if view == View::A { words.a } else { words.b };
+            label_sized(image, label, m, m, px);
+        }
+        View::Split => {
+            let (width, height) = image.dimensions();
+            let divider = divider.min(width);
+            let mut left = imageops::crop_imm(image, 0, 0, divider, height).to_image();
+            label_sized(&mut left, words.a, m, m, px);
+            // (`crop_imm` clips to the image, so `width + divider` would crop the same: an
+            // equivalent mutant.)
+            let right = imageops::crop_imm(image, divider, 0, width - divider, height);
+            let mut right = right.to_image();
+            label_sized(&mut right, words.b, m, m, px);
+            imageops::replace(image, &left, 0, 0);
+            imageops::replace(image, &right, divider as i64, 0);
+        }
+        View::Heat => draw_heat_legend(image, words, px),
+    }
+}
+
+/// The words of the heat-map: what it compares, its largest difference in the unit its
+/// colours show (8-bit sRGB levels; in linear radiance beside it), and under them its colour
+/// scale from 0 to 255 levels, in the top left corner.
+fn draw_heat_legend(image: &mut RgbImage, words: &Words, px: u32) {
+    let m = margin(px);
+    let max = match words.heat_max {
+        Some(max) => format!(
+            "largest {} of 255 levels ({:.3} linear)",
+            max.levels, max.linear
+        ),
+        None => "no largest difference: a preview is not the final frame".to_string(),
+    };
+    let lines = [
+        format!("|A-B| of {} and {}", words.a, words.b),
+        max,
+        "colours: 0 to 255 sRGB levels apart".to_string(),
+    ];
+    let mut y = m;
+    for line in &lines {
+        let (_, h) = label_sized(image, line, m, y, px);
+        y += h;
+    }
+    let width = image.width().saturating_sub(2 * m).min(8 * px);
+    let bar = (px / 2).max(6);
+    if width == 0 || image.height() < y + m + bar {
         return;
     }
-    let scale = heat_scale(width, 6);
-    imageops::replace(image, &scale, 6, 30);
+    let scale = heat_scale(width, bar);
+    imageops::replace(image, &scale, m as i64, (y + m / 2) as i64);
 }
 
 #[cfg(test)]
@@ -242,14 +320,18 @@ mod tests {
         }
     }
 
+    fn frozen(ab: &mut Ab, frame: &Frame) {
+        ab.freeze_or_release(Some((frame, Pass::Full)));
+    }
+
     #[test]
     fn without_a_only_b_is_shown_and_the_views_refuse() {
         let mut ab = Ab::new(200);
         assert!(!ab.flip() && !ab.toggle_split() && !ab.toggle_heat());
         let b = grey(200, 0.5);
-        let composed = ab.compose(&b, "b", 0, false);
+        let composed = ab.compose(&b, true, 0, false);
         assert_eq!(composed.image, to_rgb8_exposed(&b, false, 0));
-        assert!(composed.status.contains("Space"), "{}", composed.status);
+        assert_eq!((composed.view, composed.note), (View::B, None));
         assert_eq!(ab.source_at(&b, 0), Source::B);
     }
 
@@ -257,25 +339,18 @@ mod tests {
     fn flip_shows_a_then_b_again() {
         let (a, b) = (grey(200, 0.2), grey(200, 0.6));
         let mut ab = Ab::new(200);
-        ab.freeze_or_release(Some(&a), "reflections on");
-        let shows = |ab: &Ab| ab.compose(&b, "reflections off", 0, false);
+        frozen(&mut ab, &a);
+        let shows = |ab: &Ab| ab.compose(&b, true, 0, false);
         assert_eq!(shows(&ab).image, to_rgb8_exposed(&b, false, 0), "B first");
-        assert_eq!(
-            shows(&ab).status,
-            "A/B: showing B [reflections off] | A frozen [reflections on]"
-        );
+        assert_eq!(shows(&ab).view, View::B);
         assert!(ab.flip());
         assert_eq!(shows(&ab).image, to_rgb8_exposed(&a, false, 0));
-        assert!(
-            shows(&ab)
-                .status
-                .starts_with("A/B: showing A [reflections on]")
-        );
+        assert_eq!(shows(&ab).view, View::A);
         assert_eq!(ab.source_at(&b, 10), Source::A);
         assert!(ab.flip());
         assert_eq!(shows(&ab).image, to_rgb8_exposed(&b, false, 0));
         // Space again lets A go: B alone.
-        ab.freeze_or_release(None, "");
+        ab.freeze_or_release(None);
         assert!(ab.a.is_none() && ab.view == View::B);
     }
 
@@ -283,88 +358,101 @@ mod tests {
     fn exposure_applies_to_a_and_b_alike() {
         let (a, b) = (grey(200, 0.1), grey(200, 0.3));
         let mut ab = Ab::new(200);
-        ab.freeze_or_release(Some(&a), "a");
+        frozen(&mut ab, &a);
         ab.flip();
         assert_eq!(
-            ab.compose(&b, "b", 1, false).image,
+            ab.compose(&b, true, 1, false).image,
             to_rgb8_exposed(&a, false, 1)
         );
         assert_eq!(
-            ab.compose(&b, "b", 1, false).image.get_pixel(0, 0).0,
+            ab.compose(&b, true, 1, false).image.get_pixel(0, 0).0,
             crate::image_io::display_color(Vec3::splat(0.2))
         );
     }
 
-    /// Left of the divider A's pixels, right of it B's, outside the line and the labels; each
-    /// label stays in its half.
+    /// Left of the divider A's pixels, right of it B's, outside the line.
     #[test]
     fn a_divider_at_either_edge_shows_one_whole_picture_and_its_line() {
         let a = RgbImage::from_pixel(300, 50, Rgb([0; 3]));
         let b = RgbImage::from_pixel(300, 50, Rgb([255; 3]));
-        let all_a = split(&a, &b, 300, "on", "off");
-        let all_b = split(&a, &b, 0, "on", "off");
-        for y in 32..50 {
-            assert_eq!(
-                all_a.get_pixel(299, y).0,
-                DIVIDER_COLOR.0,
-                "the line at the edge"
-            );
+        let all_a = split(&a, &b, 300);
+        let all_b = split(&a, &b, 0);
+        for y in 0..50 {
+            assert_eq!(all_a.get_pixel(299, y).0, DIVIDER_COLOR.0, "the line");
             assert_eq!(all_a.get_pixel(200, y).0, [0; 3], "A to the right edge");
-            assert_eq!(
-                all_b.get_pixel(0, y).0,
-                DIVIDER_COLOR.0,
-                "the line at the edge"
-            );
+            assert_eq!(all_b.get_pixel(0, y).0, DIVIDER_COLOR.0, "the line");
             assert_eq!(all_b.get_pixel(100, y).0, [255; 3], "B from the left edge");
         }
-        assert_eq!(
-            split(&a, &b, 1000, "on", "off"),
-            all_a,
-            "past the edge is the edge"
-        );
+        assert_eq!(split(&a, &b, 1000), all_a, "past the edge is the edge");
     }
 
     #[test]
     fn the_heat_legend_has_its_scale_only_where_it_fits_under_the_words() {
-        for (height, scaled) in [(39, false), (40, true), (60, true)] {
-            let mut image = RgbImage::new(200, height);
-            draw_heat_legend(&mut image, 0.5);
-            let lit = (6..134).any(|x| image.get_pixel(x, 33).0 != [0; 3]);
-            assert_eq!(lit, scaled, "{height} rows high");
-        }
-        let mut narrow = RgbImage::new(12, 60);
-        draw_heat_legend(&mut narrow, 0.5);
-        assert!(
-            (0..12).all(|x| narrow.get_pixel(x, 33).0 == [0; 3]),
-            "no room"
+        let words = Words {
+            a: "A: on",
+            b: "B: off",
+            heat_max: None,
+        };
+        let (px, m) = (16, margin(16));
+        let width = 8 * px;
+        let scale = heat_scale(width, 1);
+        // The rows that hold the colour scale, pixel for pixel.
+        let scale_rows = |image: &RgbImage| {
+            (0..image.height())
+                .filter(|&y| (0..width).all(|x| image.get_pixel(m + x, y) == scale.get_pixel(x, 0)))
+                .count() as u32
+        };
+        let mut tall = RgbImage::new(300, 200);
+        draw_words(&mut tall, View::Heat, 0, &words, px);
+        assert_eq!(scale_rows(&tall), (px / 2).max(6));
+        let mut short = RgbImage::new(300, 60);
+        draw_words(&mut short, View::Heat, 0, &words, px);
+        assert_eq!(
+            scale_rows(&short),
+            0,
+            "no room for the scale under the words"
         );
+        // Too narrow for any scale: the words alone, and nothing drawn past the picture.
+        let mut narrow = RgbImage::new(2 * m, 200);
+        draw_words(&mut narrow, View::Heat, 0, &words, px);
+        assert!((100..200).all(|y| narrow.get_pixel(m, y).0 == [0; 3]));
     }
 
     #[test]
     fn the_split_shows_a_left_and_b_right_each_labelled() {
         let (a, b) = (grey(300, 0.0), grey(300, 1.0));
         let mut ab = Ab::new(300);
-        ab.freeze_or_release(Some(&a), "on");
+        frozen(&mut ab, &a);
         assert!(ab.toggle_split());
         ab.move_divider(-50, 300);
         assert_eq!(ab.divider, 100);
-        let image = ab.compose(&b, "off", 0, false).image;
+        let composed = ab.compose(&b, true, 0, false);
+        assert_eq!(composed.view, View::Split);
+        let mut image = composed.image;
         let (black, white) = ([0u8; 3], [255u8; 3]);
-        for y in 32..50 {
+        for y in 0..50 {
             assert!((0..98).all(|x| image.get_pixel(x, y).0 == black), "row {y}");
             assert!(
                 (102..300).all(|x| image.get_pixel(x, y).0 == white),
                 "row {y}"
             );
-        }
-        for y in 0..50 {
             assert_eq!(image.get_pixel(99, y).0, white, "the line, row {y}");
             assert_eq!(image.get_pixel(100, y).0, white, "the line, row {y}");
         }
+        let words = Words {
+            a: "A: on",
+            b: "B: off",
+            heat_max: None,
+        };
+        draw_words(&mut image, View::Split, 100, &words, 16);
         // A's label (light on black) is in the left half; B's (dark box on white) in the right.
         let light = (6..98).any(|x| image.get_pixel(x, 12).0[0] > 128);
         let dark = (106..200).any(|x| image.get_pixel(x, 12).0[0] < 128);
         assert!(light && dark);
+        assert!(
+            (0..98).all(|x| image.get_pixel(x, 45).0 == black),
+            "under the label"
+        );
         assert_eq!(ab.source_at(&b, 99), Source::A);
         assert_eq!(ab.source_at(&b, 100), Source::B);
         ab.move_divider(1000, 300);
@@ -377,43 +465,64 @@ mod tests {
         assert_eq!(ab.view, View::B);
     }
 
-    /// The heat-map is `--compare`'s, below its legend; its status gives the largest
-    /// difference in linear radiance.
+    /// The heat-map is `--compare`'s; its largest difference is given only when both frames
+    /// are final, in levels and in linear radiance.
     #[test]
-    fn the_heat_map_is_the_compare_heat_map_with_its_scale() {
+    fn the_heat_map_is_the_compare_heat_map_with_its_maximum_only_for_final_frames() {
         let a = grey(200, 0.2);
         let mut b = grey(200, 0.2);
         b.pixels[45 * 200 + 150] = Vec3::new(0.2, 0.5, 0.2);
         let mut ab = Ab::new(200);
-        ab.freeze_or_release(Some(&a), "a");
+        frozen(&mut ab, &a);
         assert!(ab.toggle_heat());
-        let composed = ab.compose(&b, "b", 3, true);
-        assert_eq!(composed.status, "A/B: |A-B| max 0.300");
+        let composed = ab.compose(&b, true, 3, true);
         let expected = heat_map(&Shown::new(&a), &Shown::new(&b));
-        for y in 40..50 {
-            for x in 0..200 {
-                assert_eq!(composed.image.get_pixel(x, y), expected.get_pixel(x, y));
-            }
-        }
+        assert_eq!(composed.image, expected);
+        let max = composed.heat_max.expect("both final");
+        assert!((max.linear - 0.3).abs() < 1e-6, "{max:?}");
+        let levels = crate::image_io::display_color(Vec3::splat(0.5))[0]
+            - crate::image_io::display_color(Vec3::splat(0.2))[0];
+        assert_eq!(max.levels, levels);
         assert_ne!(composed.image.get_pixel(150, 45).0, [0, 0, 0], "hot");
-        // The scale's hottest end is drawn.
-        let hottest = heat_scale(128, 1);
-        assert_eq!(
-            composed.image.get_pixel(6 + 127, 32),
-            hottest.get_pixel(127, 0)
-        );
         assert_eq!(ab.source_at(&b, 3), Source::Both);
+        assert_eq!(
+            ab.compose(&b, false, 0, false).heat_max,
+            None,
+            "B a preview"
+        );
+        ab.a.as_mut().unwrap().pass = Pass::OneSample;
+        assert_eq!(ab.compose(&b, true, 0, false).heat_max, None, "A a preview");
     }
 
     #[test]
     fn an_a_of_another_size_is_kept_but_not_compared() {
         let mut ab = Ab::new(200);
-        ab.freeze_or_release(Some(&grey(100, 0.2)), "a");
+        frozen(&mut ab, &grey(100, 0.2));
         ab.toggle_heat();
         let b = grey(200, 0.5);
-        let composed = ab.compose(&b, "b", 0, false);
+        let composed = ab.compose(&b, true, 0, false);
         assert_eq!(composed.image, to_rgb8_exposed(&b, false, 0));
-        assert!(composed.status.contains("100x50"), "{}", composed.status);
+        let note = composed.note.unwrap_or_default();
+        assert!(note.contains("100x50"), "{note}");
         assert_eq!(ab.source_at(&b, 3), Source::B);
+    }
+
+    /// A flip labels the picture with the side shown, in its top left corner.
+    #[test]
+    fn a_flip_labels_the_side_shown() {
+        let words = Words {
+            a: "A: tir on",
+            b: "B: tir off",
+            heat_max: None,
+        };
+        for view in [View::A, View::B] {
+            let mut image = RgbImage::from_pixel(300, 60, Rgb([255; 3]));
+            draw_words(&mut image, view, 0, &words, 16);
+            assert!(
+                (6..100).any(|x| image.get_pixel(x, 14).0[0] < 128),
+                "{view:?}"
+            );
+            assert_eq!(image.get_pixel(290, 55).0, [255; 3]);
+        }
     }
 }

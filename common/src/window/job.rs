@@ -1,14 +1,14 @@
 //! A render running on a worker thread while the window keeps answering.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::Ordering;
 use std::sync::mpsc::{self, Receiver};
 use std::thread::{Scope, ScopedJoinHandle};
 
 use anyhow::{Result, anyhow};
 
 use super::Setup;
-use super::progressive::{self, Update};
+use super::progressive::{self, Update, Watch};
 use crate::lesson::Lesson;
 use crate::render::{RenderSettings, Renderer};
 use crate::scene::Scene;
@@ -16,7 +16,7 @@ use crate::scene::Scene;
 /// A render running on its worker thread.
 pub(super) struct Job<'scope, L> {
     pub(super) setup: Setup<L>,
-    pub(super) cancel: Arc<AtomicBool>,
+    pub(super) watch: Arc<Watch>,
     pub(super) updates: Receiver<Update>,
     pub(super) thread: ScopedJoinHandle<'scope, ()>,
 }
@@ -31,9 +31,9 @@ impl<'scope, L: Lesson> Job<'scope, L> {
         renderer: &'scope Renderer,
         max_rays: f64,
     ) -> Self {
-        let cancel = Arc::new(AtomicBool::new(false));
+        let watch = Arc::new(Watch::default());
         let (send, updates) = mpsc::channel();
-        let (flag, worker) = (cancel.clone(), setup.clone());
+        let (shared, worker) = (watch.clone(), setup.clone());
         let thread = scope.spawn(move || {
             let scene = worker.scene(scene);
             progressive::render(
@@ -42,14 +42,14 @@ impl<'scope, L: Lesson> Job<'scope, L> {
                 settings,
                 renderer,
                 max_rays,
-                &flag,
+                &shared,
                 // The window may have closed: the frame is then for no one.
                 |update| drop(send.send(update)),
             );
         });
         Job {
             setup,
-            cancel,
+            watch,
             updates,
             thread,
         }
@@ -57,7 +57,7 @@ impl<'scope, L: Lesson> Job<'scope, L> {
 
     /// Gives the render up (within a row) and waits for its thread.
     pub(super) fn give_up(self) -> Result<()> {
-        self.cancel.store(true, Ordering::Relaxed);
+        self.watch.cancel.store(true, Ordering::Relaxed);
         self.thread
             .join()
             .map_err(|_| anyhow!("the render thread failed"))

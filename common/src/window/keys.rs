@@ -29,7 +29,8 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     common(
         Key::P,
         "P",
-        "save the image shown, as shown (to out/, named after the lesson)",
+        "save the picture shown, as shown, to out/: <lesson>.png, or once an A is frozen \
+         <lesson>-A.png, -B, -split or -heat-map, after the view",
     ),
     common(
         Key::Space,
@@ -40,7 +41,7 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     common(
         Key::V,
         "V",
-        "split view: A left of the divider, B right, each labelled with its switches",
+        "split view: A left of the divider, B right, each labelled with what differs",
     ),
     common(
         Key::M,
@@ -82,22 +83,45 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
         "move the camera away from its target",
     ),
     common(Key::Home, "Home", "the scene's own camera again"),
-    common(Key::H, "H", "list the keys on stderr"),
+    common(
+        Key::Z,
+        "Z",
+        "magnifier: the pixels round the cursor, blown up, with the pixel's linear value",
+    ),
+    common(
+        Key::H,
+        "H",
+        "the keys over the picture (and on stderr); again: hide them",
+    ),
     common(Key::Escape, "Esc", "close the window"),
 ];
 
-/// The common keys as the title lists them, after the lesson's.
-pub(super) const TITLE_KEYS: &str = "A acne | P save | Space freeze A | Tab flip A/B | V split | \
-                          , . divider | M |A-B| | - = exposure | Left Right Up Down orbit | \
-                          PgUp PgDn zoom | Home camera | H help | Esc quit";
+/// The common keys in short, as the help over the picture lists them after the lesson's.
+const SHORT_KEYS: &[&str] = &[
+    "A  acne",
+    "P  save",
+    "Space  freeze A / let go",
+    "Tab  flip A and B",
+    "V  split",
+    ", .  divider",
+    "M  heat-map |A-B|",
+    "- =  exposure",
+    "arrows  orbit",
+    "PgUp PgDn  zoom",
+    "Home  scene camera",
+    "Z  magnifier",
+    "H  hide this",
+    "Esc  quit",
+    "click  value and tree",
+];
 
 /// The most stops the exposure keys go either way: 2^16, past any radiance worth seeing.
 pub const MAX_STOPS: i32 = 16;
 
 /// What the mouse does, for [`help_lines`]: it has no key of its own.
-const MOUSE_HELP: &str = "left click: the pixel's linear radiance on stderr; \
-                          drag: move the split view's divider, else orbit the camera; \
-                          scroll: zoom";
+const MOUSE_HELP: &str = "left click: the pixel's linear radiance and its ray tree, on \
+                          screen and on stderr; drag: move the split view's divider, else \
+                          orbit the camera; scroll: zoom";
 
 /// The keys of lesson `L`'s window and what each does, one a line: what H prints.
 pub fn help_lines<L: Lesson>() -> Vec<String> {
@@ -106,6 +130,21 @@ pub fn help_lines<L: Lesson>() -> Vec<String> {
         lines.push(format!("  {:<6} {}", binding.label, binding.action));
     }
     lines.push(format!("  mouse  {MOUSE_HELP}"));
+    lines
+}
+
+/// The keys of lesson `L`'s window in short, one a line: the help drawn over the picture.
+/// A lesson's key is its label and what it does, without the Shift part (`--help` and H's
+/// lines on stderr have it whole).
+pub fn help_panel_lines<L: Lesson>() -> Vec<String> {
+    let mut lines: Vec<String> = L::keys()
+        .iter()
+        .map(|binding| {
+            let action = binding.action.split(" (").next().unwrap_or_default();
+            format!("{}  {action}", binding.label)
+        })
+        .collect();
+    lines.extend(SHORT_KEYS.iter().map(|s| s.to_string()));
     lines
 }
 
@@ -227,14 +266,22 @@ mod tests {
         );
     }
 
-    /// The title lists every common key by its label, and `--help` (from [`COMMON_KEYS`])
-    /// says what each does; no two common keys are one key.
+    /// The help over the picture lists every common key by its label, and `--help` (from
+    /// [`COMMON_KEYS`]) says what each does; no two common keys are one key.
     #[test]
-    fn every_common_key_is_in_the_title_and_distinct() {
+    fn every_common_key_is_in_the_help_panel_and_distinct() {
+        let panel = help_panel_lines::<Plain>();
         for (i, binding) in COMMON_KEYS.iter().enumerate() {
+            let named = |line: &String| {
+                line.split("  ")
+                    .next()
+                    .is_some_and(|keys| keys.split(' ').any(|k| k == binding.label))
+                    || (binding.label.starts_with(['L', 'R', 'U', 'D'])
+                        && line.starts_with("arrows"))
+            };
             assert!(
-                TITLE_KEYS.contains(&format!("{} ", binding.label)),
-                "{} missing from the title",
+                panel.iter().any(named),
+                "{} missing from the help panel",
                 binding.label
             );
             assert!(
@@ -244,6 +291,46 @@ mod tests {
                 "{} twice",
                 binding.label
             );
+        }
+    }
+
+    #[test]
+    fn the_help_panel_gives_a_lessons_keys_without_their_shift_part() {
+        let lines = help_panel_lines::<Plain>();
+        assert_eq!(lines.len(), SHORT_KEYS.len(), "Plain has no key");
+        assert_eq!(
+            help_panel_lines::<keyed::Keyed>()[0],
+            "D  depth +1, up to 3"
+        );
+    }
+}
+
+#[cfg(test)]
+mod keyed {
+    use crate::lesson::Lesson;
+
+    crate::switches! {
+        /// A lesson with one keyed switch.
+        #[derive(clap::Args, Clone, Debug)]
+        pub(super) struct Keyed {
+            /// Deepest ray cast
+            #[arg(long, default_value_t = 1)]
+            depth: u32 => key(D, crate::switch::Steps { max: 3 }),
+        }
+    }
+
+    impl Lesson for Keyed {
+        const NAME: &'static str = "keyed";
+        const TITLE: &'static str = "a lesson with a key";
+        type Lab = crate::lesson::NoLab;
+
+        fn trace(
+            &self,
+            _: &crate::scene::Scene,
+            _: &crate::ray::Ray,
+            _: &mut crate::stats::RayStats,
+        ) -> glam::Vec3 {
+            glam::Vec3::ZERO
         }
     }
 }

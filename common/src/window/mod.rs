@@ -1,29 +1,34 @@
 //! The lesson window: shows the render, redraws when a switch's key is pressed.
 //!
 //! Beyond the lesson's own keys, every window has the [`COMMON_KEYS`]: the acne highlight,
-//! saving, A/B comparison ([`compare`]), exposure, and help; a heads-up strip under the
-//! picture and the title say what is shown ([`hud`]). A render that takes longer than a
-//! frame is previewed coarse first and refined, and a key pressed meanwhile drops it for the
-//! new one ([`progressive`]). A click on the picture tells the pixel's linear radiance
-//! ([`pointer`]).
+//! saving, A/B comparison ([`compare`]), exposure, the magnifier, and help; a heads-up strip
+//! under the picture and the title say what the picture shows ([`hud`]), with an A frozen
+//! only what tells A from B ([`labels`]). Every word is sized for the back of a room and
+//! grows with the window, which can be resized: the picture scales to fit ([`text`]). A render
+//! that takes longer than a frame is previewed coarse first and refined, and a key pressed
+//! meanwhile drops it for the new one ([`progressive`]). A click on the picture tells the
+//! pixel's linear radiance and its ray tree, on screen and on stderr ([`pointer`]).
 
 mod compare;
 pub mod hud;
 mod job;
 mod keys;
+pub mod labels;
+mod magnifier;
 mod mouse;
 pub mod orbit;
 mod pointer;
 mod progressive;
+mod screen;
+pub mod text;
 
 use std::borrow::Cow;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::{Result, anyhow};
-use image::RgbImage;
-use minifb::{Window, WindowOptions};
+use minifb::{ScaleMode, Window, WindowOptions};
 
 use crate::camera::CameraSpec;
 use crate::image_io::write_png;
@@ -31,14 +36,28 @@ use crate::lesson::{Lesson, display_path};
 use crate::render::{Frame, RenderSettings, Renderer};
 use crate::scene::Scene;
 use crate::switch::Key;
-use compare::Ab;
-use hud::Hud;
+use compare::{Ab, View};
 use job::Job;
-use keys::{CAMERA_KEYS, KeyPresses, TITLE_KEYS};
+use keys::{CAMERA_KEYS, KeyPresses};
 pub use keys::{COMMON_KEYS, MAX_STOPS, help_lines};
 use orbit::{DRAG_DEGREES, Orbit, STEP_DEGREES};
 use pointer::{Pointer, pixel_report};
 use progressive::{Pass, Update};
+use text::Layout;
+
+/// How the window is to be run, beside the lesson and its scene.
+#[derive(Clone, Copy, Debug)]
+pub struct Options<'a> {
+    /// Acne in magenta from the start (`--show-acne`).
+    pub show_acne: bool,
+    /// A render estimated past this many rays is not started (`--max-rays`).
+    pub max_rays: f64,
+    /// Where P saves the picture shown with no A frozen (the `--out` default); with an A,
+    /// beside it, named after the view ([`save_path_for`]).
+    pub save_path: &'a Path,
+    /// Every word's size as a multiple of the rule's ([`text::text_px`], `--ui-scale`).
+    pub ui_scale: f32,
+}
 
 /// Shows `lesson` in a window until it is closed, and returns the last frame and the switches
 /// it was rendered with. Returns `Ok(None)` when there is no display to open a window on.
@@ -46,7 +65,7 @@ use progressive::{Pass, Update};
 /// Frames render on a worker thread while the window keeps answering. A render longer than
 /// a frame shows previews first ([`progressive`]); a switch's key pressed during a render
 /// gives that render up and starts the new one. A render estimated past `max_rays` is not
-/// started: the window keeps the frame it shows, and its title and stderr say why (a key
+/// started: the window keeps the frame it shows, and its strip and stderr say why (a key
 /// that steps back renders again). The frame returned is the last full render, or when the
 /// window closed before one finished, the last preview shown.
 pub fn run<L: Lesson>(
@@ -54,9 +73,7 @@ pub fn run<L: Lesson>(
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
-    show_acne: bool,
-    max_rays: f64,
-    save_path: &Path,
+    options: Options<'_>,
 ) -> Result<Option<(Frame, L)>> {
     let has_display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
@@ -66,6 +83,7 @@ pub fn run<L: Lesson>(
         return Ok(None);
     }
     let asked = Instant::now();
+    let max_rays = options.max_rays;
     std::thread::scope(|scope| {
         // The first render starts before the window opens, which can take tens of
         // milliseconds: its first pass is then ready about when the window is.
@@ -75,10 +93,15 @@ pub fn run<L: Lesson>(
         };
         let job = Job::start(scope, first, scene, settings, renderer, max_rays);
         // The heads-up strip is under the picture, so the picture keeps every pixel of the
-        // frame.
-        let (width, height) = (settings.width as usize, settings.height as usize);
-        let window_height = height + hud::strip_height(settings.width) as usize;
-        let window = match Window::new(L::NAME, width, window_height, WindowOptions::default()) {
+        // frame; the window can be resized, and the picture then scales to fit.
+        let layout = Layout::opening((settings.width, settings.height), options.ui_scale);
+        let window_options = WindowOptions {
+            resize: true,
+            scale_mode: ScaleMode::UpperLeft,
+            ..WindowOptions::default()
+        };
+        let (width, height) = (layout.window.0 as usize, layout.window.1 as usize);
+        let window = match Window::new(L::NAME, width, height, window_options) {
             Ok(window) => window,
             Err(err) => {
                 crate::note!(
@@ -96,7 +119,7 @@ pub fn run<L: Lesson>(
             presses: KeyPresses::default(),
             lesson,
             settings,
-            show_acne,
+            show_acne: options.show_acne,
             exposure: 0,
             ab: Ab::new(settings.width),
             pointer: Pointer::default(),
@@ -107,8 +130,11 @@ pub fn run<L: Lesson>(
             last_drag: None,
             refused: None,
             a_setup: None,
-            save_path,
+            save_path: options.save_path,
             waiting_since: Some(asked),
+            ui_scale: options.ui_scale,
+            layout,
+            screen: screen::Screen::default(),
         };
         class.window.set_target_fps(60);
         class
@@ -142,12 +168,20 @@ struct Class<'a, L> {
     last_drag: Option<(f32, f32)>,
     /// Why the last render was not started, while its switches are still the latest.
     refused: Option<String>,
-    /// What the frozen A was rendered with, for a click on A to explain.
+    /// What the frozen A was rendered with, for its label and a click on A to explain.
     a_setup: Option<Setup<L>>,
     save_path: &'a Path,
     /// When the window was asked for, until its first picture is on screen.
     waiting_since: Option<Instant>,
+    ui_scale: f32,
+    /// Where the picture and the strip are in the window as it is now.
+    layout: Layout,
+    /// What is drawn over the picture, and the picture as last drawn.
+    screen: screen::Screen,
 }
+
+/// How often the strip is redrawn while a render runs, to say how far it has come.
+const PROGRESS_REDRAW: Duration = Duration::from_millis(250);
 
 impl<'a, L: Lesson> Class<'a, L> {
     fn run<'scope>(
@@ -165,6 +199,7 @@ impl<'a, L: Lesson> Class<'a, L> {
         let mut stale = false;
         let mut buffer = Vec::new();
         let mut redraw = true;
+        let mut last_drawn = Instant::now();
         loop {
             // Closed by the window manager; Esc arrives as a press, below.
             let mut quit = !self.window.is_open();
@@ -172,9 +207,13 @@ impl<'a, L: Lesson> Class<'a, L> {
                 match self.press(key, shift) {
                     Pressed::Quit => quit = true,
                     Pressed::Switch => stale = true,
-                    Pressed::Redraw => redraw = true,
-                    Pressed::Nothing => {}
+                    Pressed::Redraw | Pressed::Nothing => {}
                 }
+                // Whatever a key does, the words a click put on screen may no longer hold:
+                // they go, and everything is drawn again.
+                self.screen.inspected = None;
+                self.screen.picture = None;
+                redraw = true;
             }
             match self.mouse(scene) {
                 Pressed::Switch => stale = true,
@@ -184,15 +223,22 @@ impl<'a, L: Lesson> Class<'a, L> {
             if quit {
                 break;
             }
+            let size = self.window.get_size();
+            let size = (size.0 as u32, size.1 as u32);
+            if size != self.layout.window && size.0 > 0 && size.1 > 0 {
+                self.layout = Layout::new(size, (settings.width, settings.height), self.ui_scale);
+                self.screen.picture = None;
+                redraw = true;
+            }
             let mut full_arrived = false;
             if let Some(running) = &job {
                 if stale {
                     // Pointless now: given up within a row, and the new render starts.
-                    running.cancel.store(true, Ordering::Relaxed);
+                    running.watch.cancel.store(true, Ordering::Relaxed);
                 }
                 for update in running.updates.try_iter() {
                     // A given-up render's last pass may still come: it is for no one.
-                    if !running.cancel.load(Ordering::Relaxed) {
+                    if !running.watch.cancel.load(Ordering::Relaxed) {
                         full_arrived |= self.take(update, &running.setup);
                         redraw = true;
                     }
@@ -209,13 +255,17 @@ impl<'a, L: Lesson> Class<'a, L> {
                 stale = false;
                 redraw = true;
             }
-            if redraw {
-                buffer = self.draw(job.is_some());
-                redraw = false;
+            if job.is_some() && last_drawn.elapsed() >= PROGRESS_REDRAW {
+                redraw = true;
             }
-            let window_height = buffer.len() / self.settings.width as usize;
+            if redraw {
+                buffer = self.draw(job.as_ref());
+                redraw = false;
+                last_drawn = Instant::now();
+            }
+            let (width, height) = self.layout.window;
             self.window
-                .update_with_buffer(&buffer, self.settings.width as usize, window_height)
+                .update_with_buffer(&buffer, width as usize, height as usize)
                 .map_err(|err| anyhow!("cannot draw in the window: {err}"))?;
             if self.full.is_some() || self.preview.is_some() {
                 self.log_first_picture();
@@ -263,13 +313,26 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 
-    /// Takes a pass of the render of `setup`; true when it is the full render.
+    /// Takes a pass of the render of `setup`; true when it is the full render. A preview
+    /// frozen as A is replaced by its own render's full frame when that arrives.
     fn take(&mut self, update: Update, setup: &Setup<L>) -> bool {
+        self.screen.picture = None;
+        self.screen.inspected = None;
         match update {
             Update::Frame {
                 frame,
                 pass: Pass::Full,
             } => {
+                let same_as_a = self
+                    .a_setup
+                    .as_ref()
+                    .is_some_and(|a| a.label(Pass::Full) == setup.label(Pass::Full));
+                if let Some(a) = self.ab.a.as_mut().filter(|a| a.pass != Pass::Full)
+                    && same_as_a
+                {
+                    a.frame = (*frame).clone();
+                    a.pass = Pass::Full;
+                }
                 self.full = Some((*frame, setup.clone()));
                 self.preview = None;
                 self.refused = None;
@@ -297,12 +360,15 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::A => self.show_acne = !self.show_acne,
             Key::P => self.save(),
             Key::Space => {
-                let label = self.shown().map(|(_, setup, pass)| setup.label(pass));
-                let frame = self.shown().map(|(frame, _, _)| frame.clone());
-                let setup = self.shown().map(|(_, setup, _)| setup.clone());
+                let shown = self
+                    .shown()
+                    .map(|(frame, setup, pass)| (frame.clone(), setup.clone(), pass));
                 self.ab
-                    .freeze_or_release(frame.as_ref(), label.as_deref().unwrap_or(""));
-                self.a_setup = setup.filter(|_| self.ab.a.is_some());
+                    .freeze_or_release(shown.as_ref().map(|(frame, _, pass)| (frame, *pass)));
+                self.a_setup = shown
+                    .map(|(_, setup, _)| setup)
+                    .filter(|_| self.ab.a.is_some());
+                self.screen.note = None;
             }
             Key::Tab => self.needs_a(|ab| ab.flip()),
             Key::V => self.needs_a(|ab| ab.toggle_split()),
@@ -318,11 +384,14 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::PageUp => self.orbit.zoom_by(1),
             Key::PageDown => self.orbit.zoom_by(-1),
             Key::Home => self.orbit = Orbit::default(),
+            Key::Z => self.screen.magnifier = !self.screen.magnifier,
             Key::H => {
-                for line in help_lines::<L>() {
-                    crate::note!("{line}");
+                self.screen.help = !self.screen.help;
+                if self.screen.help {
+                    for line in help_lines::<L>() {
+                        crate::note!("{line}");
+                    }
                 }
-                return Pressed::Nothing;
             }
             key => {
                 return if self.lesson.press(key, shift) {
@@ -333,18 +402,30 @@ impl<'a, L: Lesson> Class<'a, L> {
             }
         }
         if CAMERA_KEYS.contains(&key) {
+            self.camera_moved();
             return Pressed::Switch;
         }
         Pressed::Redraw
     }
 
+    /// The camera moved: an A frozen from the old view is let go (A and B would otherwise be
+    /// two viewpoints, and their difference everywhere), and the screen says so.
+    fn camera_moved(&mut self) {
+        if self.ab.a.is_some() {
+            self.ab.freeze_or_release(None);
+            self.a_setup = None;
+            let why = "A let go: the camera moved (Space freezes a new A)";
+            crate::note!("{}: {why}", L::NAME);
+            self.screen.note = Some(why.to_string());
+        }
+    }
+
     /// An A/B view key: says so when there is no A to compare with.
     fn needs_a(&mut self, change: impl FnOnce(&mut Ab) -> bool) {
         if !change(&mut self.ab) {
-            crate::note!(
-                "{}: no A to compare with yet: Space freezes the frame shown",
-                L::NAME
-            );
+            let why = "no A to compare with yet: Space freezes the frame shown";
+            crate::note!("{}: {why}", L::NAME);
+            self.screen.note = Some(why.to_string());
         }
     }
 
@@ -357,63 +438,48 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 
-    /// The picture as shown now, without the heads-up strip, and what the A/B view shows.
-    fn picture(&self) -> Option<(RgbImage, String)> {
-        let (frame, setup, pass) = self.shown()?;
-        let composed = self
-            .ab
-            .compose(frame, &setup.label(pass), self.exposure, self.show_acne);
-        Some((composed.image, composed.status))
-    }
-
-    /// The window's pixels (picture and heads-up strip, as minifb's 0RGB); sets the title.
-    fn draw(&mut self, rendering: bool) -> Vec<u32> {
-        let (width, height) = (self.settings.width, self.settings.height);
-        let (picture, status) = self
-            .picture()
-            .unwrap_or_else(|| (RgbImage::new(width, height), "A/B: no frame yet".into()));
-        let shown = self.shown();
-        let hud = Hud {
-            switches: self.lesson.describe(),
-            show_acne: self.show_acne,
-            rendering,
-            cost: shown.map(|(frame, _, _)| (frame.seconds, frame.mrays_per_second())),
-            preview: shown.and_then(|(_, _, pass)| pass.describe()),
-            camera: self.orbit.describe(),
-            exposure: self.exposure,
-            ab: status,
-        };
-        let lines = hud.lines();
-        let strip = hud::draw(width, &lines);
-        let mut text = title::<L>(&lines);
-        if let Some(why) = self.refused.as_ref().filter(|_| !rendering) {
-            text = format!("{} | {why}", L::NAME);
-        }
-        self.window.set_title(&text);
-        picture
-            .pixels()
-            .chain(strip.pixels())
-            .map(|p| u32::from_be_bytes([0, p.0[0], p.0[1], p.0[2]]))
-            .collect()
-    }
-
-    /// `P`: writes the picture as shown (exposure, acne and A/B view included) to a PNG, the
-    /// `--out` default (a window opens only without `--out`). A failure is reported and the
-    /// class goes on.
-    fn save(&self) {
-        let path = self.save_path;
-        let Some((picture, _)) = self.picture() else {
+    /// `P`: writes the picture as shown (exposure, acne, the A/B view and its words) to a
+    /// PNG at the frames' own size: the `--out` default with no A, else beside it named after
+    /// the view ([`save_path_for`]). A failure is reported and the class goes on.
+    fn save(&mut self) {
+        let view = self
+            .shown()
+            .map(|(frame, _, _)| self.ab.effective_view(frame));
+        let path = save_path_for(self.save_path, self.ab.a.is_some(), view.unwrap_or(View::B));
+        let Some(picture) = self.picture_at_own_size() else {
             crate::note!(
                 "{}: nothing to save yet, the first frame is still rendering",
                 L::NAME
             );
             return;
         };
-        match write_png(&picture, path) {
-            Ok(()) => crate::note!("{}: wrote {}", L::NAME, display_path(path)),
-            Err(err) => crate::note!("{}: error: {err:#}", L::NAME),
-        }
+        let said = match write_png(&picture, &path) {
+            Ok(()) => format!("wrote {}", display_path(&path)),
+            Err(err) => format!("error: {err:#}"),
+        };
+        crate::note!("{}: {said}", L::NAME);
+        self.screen.note = Some(said);
     }
+}
+
+/// Where P saves: `base` (the `--out` default, `out/<lesson>.png`) while there is no A, and
+/// beside it with the view's name once there is: `<lesson>-A.png`, `-B`, `-split`,
+/// `-heat-map`, so that one press does not overwrite another view's picture.
+pub fn save_path_for(base: &Path, has_a: bool, view: View) -> PathBuf {
+    if !has_a {
+        return base.to_path_buf();
+    }
+    let name = match view {
+        View::A => "A",
+        View::B => "B",
+        View::Split => "split",
+        View::Heat => "heat-map",
+    };
+    let stem = base
+        .file_stem()
+        .map(|s| s.to_string_lossy())
+        .unwrap_or_default();
+    base.with_file_name(format!("{stem}-{name}.png"))
 }
 
 /// What a key press asks of the loop.
@@ -446,8 +512,8 @@ impl<L: Lesson> Setup<L> {
         }
     }
 
-    /// The switches (and a moved camera) as a frame's A/B label, click reports and log line
-    /// say them, a preview marked so.
+    /// The switches (and a moved camera) as the log and a click's report say them, a preview
+    /// marked so.
     fn label(&self, pass: Pass) -> String {
         let mut label = self.switches.describe();
         if let Some(camera) = self.orbit.describe() {
@@ -457,6 +523,20 @@ impl<L: Lesson> Setup<L> {
             Some(preview) => format!("{label} ({preview})"),
             None => label,
         }
+    }
+
+    /// What tells this setup from `other`, concept first ([`labels::differing`]), with the
+    /// camera when it differs: "max-depth 2", or "same switches".
+    fn words_against(&self, other: &Setup<L>) -> String {
+        let mut words = labels::differing(&self.switches, &other.switches);
+        if self.orbit != other.orbit {
+            words.push(
+                self.orbit
+                    .describe()
+                    .unwrap_or_else(|| "the scene's camera".to_string()),
+            );
+        }
+        labels::side_words(&words)
     }
 }
 
@@ -475,17 +555,21 @@ fn log_frame<L: Lesson>(label: &str, frame: &Frame) {
     );
 }
 
-/// The title: the lesson, the heads-up lines, and the keys.
-fn title<L: Lesson>(lines: &[String; 2]) -> String {
-    let keys: Vec<String> = L::keys()
-        .iter()
-        .map(|binding| format!("{} {}", binding.label, binding.action))
-        .collect();
-    format!(
-        "{} {} | {} | keys: {} | {TITLE_KEYS}",
-        L::NAME,
-        lines[0],
-        lines[1],
-        keys.join(" | ")
-    )
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p_saves_each_view_under_its_own_name_once_there_is_an_a() {
+        let base = Path::new("out/lesson04_tir.png");
+        assert_eq!(save_path_for(base, false, View::Heat), base);
+        let named = |view| save_path_for(base, true, view);
+        assert_eq!(named(View::A), Path::new("out/lesson04_tir-A.png"));
+        assert_eq!(named(View::B), Path::new("out/lesson04_tir-B.png"));
+        assert_eq!(named(View::Split), Path::new("out/lesson04_tir-split.png"));
+        assert_eq!(
+            named(View::Heat),
+            Path::new("out/lesson04_tir-heat-map.png")
+        );
+    }
 }

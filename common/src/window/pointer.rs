@@ -60,7 +60,14 @@ impl Pointer {
 /// What a click on pixel `(x, y)` of the picture tells: the exact linear radiance there, in
 /// the frame that column shows (A or B, both on the heat-map), before exposure and sRGB.
 /// `None` off the picture (the heads-up strip).
-pub fn pixel_report(ab: &Ab, b: &Frame, b_label: &str, x: u32, y: u32) -> Option<String> {
+pub fn pixel_report(
+    ab: &Ab,
+    a_label: &str,
+    b: &Frame,
+    b_label: &str,
+    x: u32,
+    y: u32,
+) -> Option<String> {
     if x >= b.width || y >= b.height {
         return None;
     }
@@ -71,16 +78,49 @@ pub fn pixel_report(ab: &Ab, b: &Frame, b_label: &str, x: u32, y: u32) -> Option
     };
     let a = ab.a.as_ref();
     let said = match (ab.source_at(b, x), a) {
-        (Source::A, Some(a)) => format!("A [{}]: {}", a.label, at(&a.frame)),
-        (Source::Both, Some(a)) => format!(
-            "A [{}]: {}; B [{b_label}]: {}",
-            a.label,
-            at(&a.frame),
-            at(b)
-        ),
+        (Source::A, Some(a)) => format!("A [{a_label}]: {}", at(&a.frame)),
+        (Source::Both, Some(a)) => {
+            format!("A [{a_label}]: {}; B [{b_label}]: {}", at(&a.frame), at(b))
+        }
         _ => format!("B [{b_label}]: {}", at(b)),
     };
     Some(format!("pixel ({x}, {y}) of {said}"))
+}
+
+/// The pixel under the cursor as the strip says it, as tev does: its place and the linear
+/// radiance of the frame shown there, to four significant digits ("(40, 30) B 0.25 0.5 1.5";
+/// one number where the channels agree). `None` off the picture.
+pub fn cursor_words(ab: &Ab, b: &Frame, x: u32, y: u32) -> Option<String> {
+    if x >= b.width || y >= b.height {
+        return None;
+    }
+    let at = |frame: &Frame| short_radiance(frame.pixels[(y * frame.width + x) as usize]);
+    let said = match (ab.source_at(b, x), &ab.a) {
+        (Source::A, Some(a)) => format!("A {}", at(&a.frame)),
+        (Source::Both, Some(a)) => format!("A {}, B {}", at(&a.frame), at(b)),
+        (_, Some(_)) => format!("B {}", at(b)),
+        (_, None) => at(b),
+    };
+    Some(format!("({x}, {y}) {said}"))
+}
+
+/// A radiance to four significant digits, once where the three channels agree.
+pub fn short_radiance(value: Vec3) -> String {
+    let one = |v: f32| {
+        let text = format!("{:.4}", v);
+        match v.abs() {
+            m if m >= 1000.0 || (m > 0.0 && m < 1e-3) => format!("{v:.3e}"),
+            m if m >= 100.0 => format!("{v:.1}"),
+            m if m >= 10.0 => format!("{v:.2}"),
+            m if m >= 1.0 => format!("{v:.3}"),
+            _ => text,
+        }
+    };
+    if value.x == value.y && value.y == value.z {
+        one(value.x)
+    } else {
+        format!("{} {} {}", one(value.x), one(value.y), one(value.z))
+    }
 }
 
 /// A radiance as three numbers, each as short as reads back to the same `f32`.
@@ -136,12 +176,48 @@ mod tests {
     }
 
     #[test]
+    fn the_cursor_tells_the_pixel_shown_in_four_digits() {
+        let b = Frame::row(vec![Vec3::new(0.25, 0.5, 1.5), Vec3::splat(0.123456)]);
+        let mut ab = Ab::new(2);
+        assert_eq!(
+            cursor_words(&ab, &b, 0, 0).as_deref(),
+            Some("(0, 0) 0.2500 0.5000 1.500")
+        );
+        assert_eq!(
+            cursor_words(&ab, &b, 1, 0).as_deref(),
+            Some("(1, 0) 0.1235")
+        );
+        assert_eq!(cursor_words(&ab, &b, 2, 0), None);
+        assert_eq!(cursor_words(&ab, &b, 0, 1), None);
+        let a = Frame::row(vec![Vec3::ZERO, Vec3::splat(12.5)]);
+        ab.freeze_or_release(Some((&a, crate::window::progressive::Pass::Full)));
+        assert_eq!(
+            cursor_words(&ab, &b, 1, 0).as_deref(),
+            Some("(1, 0) B 0.1235")
+        );
+        ab.flip();
+        assert_eq!(
+            cursor_words(&ab, &b, 1, 0).as_deref(),
+            Some("(1, 0) A 12.50")
+        );
+        ab.toggle_heat();
+        assert_eq!(
+            cursor_words(&ab, &b, 1, 0).as_deref(),
+            Some("(1, 0) A 12.50, B 0.1235")
+        );
+        assert_eq!(short_radiance(Vec3::splat(1234.5)), "1.234e3");
+        assert_eq!(short_radiance(Vec3::splat(0.0)), "0.0000");
+        assert_eq!(short_radiance(Vec3::splat(2e-5)), "2.000e-5");
+        assert_eq!(short_radiance(Vec3::splat(150.25)), "150.2");
+    }
+
+    #[test]
     fn a_click_finds_its_pixel_in_every_row() {
         let mut frame = Frame::row((0..6).map(|i| Vec3::splat(i as f32)).collect());
         frame.width = 3;
         frame.height = 2;
         let ab = Ab::new(3);
-        let report = pixel_report(&ab, &frame, "r on", 1, 1).unwrap();
+        let report = pixel_report(&ab, "", &frame, "r on", 1, 1).unwrap();
         assert!(report.ends_with("linear radiance 4 4 4"), "{report}");
     }
 
@@ -151,26 +227,30 @@ mod tests {
         b.acne[1] = true;
         let mut ab = Ab::new(2);
         assert_eq!(
-            pixel_report(&ab, &b, "r on", 0, 0).as_deref(),
+            pixel_report(&ab, "r off", &b, "r on", 0, 0).as_deref(),
             Some("pixel (0, 0) of B [r on]: linear radiance 0.25 0.5 1.5")
         );
-        assert_eq!(pixel_report(&ab, &b, "r on", 0, 1), None, "the strip");
-        assert_eq!(pixel_report(&ab, &b, "r on", 2, 0), None);
+        assert_eq!(
+            pixel_report(&ab, "r off", &b, "r on", 0, 1),
+            None,
+            "the strip"
+        );
+        assert_eq!(pixel_report(&ab, "r off", &b, "r on", 2, 0), None);
         let a = Frame::row(vec![Vec3::ZERO, Vec3::ONE]);
-        ab.freeze_or_release(Some(&a), "r off");
+        ab.freeze_or_release(Some((&a, crate::window::progressive::Pass::Full)));
         ab.toggle_split();
         ab.divider = 1;
         assert_eq!(
-            pixel_report(&ab, &b, "r on", 0, 0).as_deref(),
+            pixel_report(&ab, "r off", &b, "r on", 0, 0).as_deref(),
             Some("pixel (0, 0) of A [r off]: linear radiance 0 0 0")
         );
         assert_eq!(
-            pixel_report(&ab, &b, "r on", 1, 0).as_deref(),
+            pixel_report(&ab, "r off", &b, "r on", 1, 0).as_deref(),
             Some("pixel (1, 0) of B [r on]: linear radiance 0.1 0.1 0.1, acne")
         );
         ab.toggle_heat();
         assert_eq!(
-            pixel_report(&ab, &b, "r on", 1, 0).as_deref(),
+            pixel_report(&ab, "r off", &b, "r on", 1, 0).as_deref(),
             Some(
                 "pixel (1, 0) of A [r off]: linear radiance 1 1 1; \
                  B [r on]: linear radiance 0.1 0.1 0.1, acne"

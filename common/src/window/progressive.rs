@@ -7,7 +7,7 @@
 //! render asks for more; then the render asked for, which is exactly the headless render of
 //! the same switches ([`crate::lesson::render_lesson`]). Only that last one is logged.
 
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::lesson::{Lesson, estimate_within, render_lesson_unless};
 use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
@@ -125,6 +125,24 @@ pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
     }
 }
 
+/// What the window and a render job share: the flag that gives the render up, and how many
+/// pixels of its full pass are done.
+#[derive(Debug, Default)]
+pub struct Watch {
+    pub cancel: AtomicBool,
+    pub full_pixels_done: AtomicU64,
+}
+
+impl Watch {
+    /// The share of the full frame of `settings` done so far, in percent (whole, below 100
+    /// until it is done).
+    pub fn percent_done(&self, settings: RenderSettings) -> u32 {
+        let all = (settings.width as u64 * settings.height as u64).max(1);
+        let done = self.full_pixels_done.load(Ordering::Relaxed).min(all);
+        ((done * 100) / all) as u32
+    }
+}
+
 /// What a render job hands the window, pass by pass.
 pub enum Update {
     /// A pass is done: its frame, at the window's size.
@@ -142,17 +160,30 @@ pub fn render<L: Lesson>(
     settings: RenderSettings,
     renderer: &Renderer,
     max_rays: f64,
-    cancel: &AtomicBool,
+    watch: &Watch,
     mut show: impl FnMut(Update),
 ) {
+    let cancel = &watch.cancel;
     let estimate = match estimate_within(lesson, scene, settings, renderer, max_rays) {
         Ok(estimate) => estimate,
         Err(too_costly) => return show(Update::Refused(too_costly)),
     };
     for pass in schedule(settings, estimate.seconds) {
-        let Some(frame) =
-            render_lesson_unless(lesson, scene, pass.settings(settings), renderer, cancel)
-        else {
+        // Only the full render's pixels are counted: a preview is quick, the full frame is
+        // what the strip says the progress of.
+        let uncounted = AtomicU64::new(0);
+        let done = match pass {
+            Pass::Full => &watch.full_pixels_done,
+            _ => &uncounted,
+        };
+        let Some(frame) = render_lesson_unless(
+            lesson,
+            scene,
+            pass.settings(settings),
+            renderer,
+            cancel,
+            done,
+        ) else {
             return;
         };
         let frame = match pass {

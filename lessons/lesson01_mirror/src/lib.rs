@@ -39,6 +39,7 @@ common::switches! {
 impl Lesson for Switches {
     const NAME: &'static str = "lesson01_mirror";
     const TITLE: &'static str = "Lesson 01: perfect specular reflection, r = d - 2(d.n)n";
+    const CONCEPT: &'static [Field] = &[Field::reflections];
     type Lab = lab::Lab;
 
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {

@@ -79,6 +79,12 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson02_epsilon";
     const TITLE: &'static str =
         "Lesson 02: self-intersection acne, and moving the new ray's origin off the surface";
+    const CONCEPT: &'static [Field] = &[
+        Field::offset,
+        Field::epsilon,
+        Field::scale,
+        Field::intersection,
+    ];
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

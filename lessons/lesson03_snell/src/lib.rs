@@ -110,6 +110,12 @@ common::switches! {
 impl Lesson for Switches {
     const NAME: &'static str = "lesson03_snell";
     const TITLE: &'static str = "Lesson 03: refraction by Snell's law, n1 sin t1 = n2 sin t2";
+    const CONCEPT: &'static [Field] = &[
+        Field::ior,
+        Field::thin_walled,
+        Field::refraction_offset,
+        Field::n_squared,
+    ];
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -104,6 +104,7 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson04_tir";
     const TITLE: &'static str =
         "Lesson 04: total internal reflection, when (n1/n2) sin ti > 1 no refracted ray exists";
+    const CONCEPT: &'static [Field] = &[Field::tir];
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -146,6 +146,7 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson05_fresnel";
     const TITLE: &'static str =
         "Lesson 05: Fresnel, glass reflects R and transmits T = 1 - R, R growing to 1 at grazing";
+    const CONCEPT: &'static [Field] = &[Field::fresnel, Field::glass_shadows];
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -38,7 +38,7 @@ use common::optics::{
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
 use common::stats::{DEPTHS, NotCast, RayStats};
-use common::switch::{Cycle, Decades, Flip, Indices, Steps, Toggle, number_in};
+use common::switch::{Cycle, Decades, Depth, Flip, Indices, Steps, Toggle, number_in};
 
 /// The deepest any depth switch goes: the deepest depth `--stats` tells apart.
 pub const DEEPEST: u32 = DEPTHS as u32 - 1;
@@ -205,7 +205,7 @@ common::switches! {
         /// Bounces a path may take from the camera: rays are traced up to this depth
         #[arg(long, value_name = "N", default_value_t = 8,
               value_parser = clap::value_parser!(u32).range(0..=DEEPEST as i64))]
-        pub max_depth: u32 => key(D, Steps { max: DEEPEST }),
+        pub max_depth: u32 => key(D, Depth { max: DEEPEST }),
         /// Reflective bounces a path may take (mirrors, reflections off glass, and total
         /// internal reflection unless --tir-counts-as refraction) [default: no limit but
         /// --max-depth]
@@ -235,6 +235,8 @@ impl Lesson for Switches {
     const NAME: &'static str = "lesson06_ray_depth";
     const TITLE: &'static str =
         "Lesson 06: ray depth, a bounded number of bounces, reflective and refractive";
+    const CONCEPT: &'static [Field] =
+        &[Field::max_depth, Field::reflect_depth, Field::refract_depth];
     type Lab = lab::Lab;
 
     fn prepare_scene<'a>(&self, scene: &'a Scene) -> Cow<'a, Scene> {

@@ -1,0 +1,109 @@
+//! What tells two frames apart, in the words the room reads: only the settings that differ,
+//! the lesson's own concept first ([`Lesson::CONCEPT`]), as `--compare`'s picture labels them.
+
+use crate::lesson::Lesson;
+
+/// Every keyed setting of `lesson`, its concept's first, the rest in the order declared.
+pub fn concept_first<L: Lesson>(lesson: &L) -> Vec<String> {
+    let mut settings = lesson.settings();
+    // A stable sort: within each group the declared order stays.
+    settings.sort_by_key(|(field, _)| {
+        L::CONCEPT
+            .iter()
+            .position(|c| c == field)
+            .unwrap_or(L::CONCEPT.len())
+    });
+    settings.into_iter().map(|(_, words)| words).collect()
+}
+
+/// The settings of `this` that `other` does not share, concept first: "max-depth 2".
+pub fn differing<L: Lesson>(this: &L, other: &L) -> Vec<String> {
+    let theirs = other.settings();
+    let mut mine = this.settings();
+    mine.retain(|setting| !theirs.contains(setting));
+    let order = |field: &L::Field| {
+        L::CONCEPT
+            .iter()
+            .position(|c| c == field)
+            .unwrap_or(L::CONCEPT.len())
+    };
+    mine.sort_by_key(|(field, _)| order(field));
+    mine.into_iter().map(|(_, words)| words).collect()
+}
+
+/// What one side of a comparison is called: its differing settings, or, when there are none,
+/// "same switches".
+pub fn side_words(differing: &[String]) -> String {
+    if differing.is_empty() {
+        "same switches".to_string()
+    } else {
+        differing.join(", ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::switch::{Cycle, Flip, Steps, Toggle};
+
+    #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+    enum Model {
+        Exact,
+        Rough,
+    }
+
+    crate::switches! {
+        /// A lesson whose concept is declared last, as a lesson's newest switch is.
+        #[derive(clap::Args, Clone, Debug)]
+        struct Late {
+            /// On or off
+            #[arg(long, value_enum, default_value_t = Toggle::On)]
+            reflections: Toggle => key(R, Flip),
+            /// A model
+            #[arg(long, value_enum, default_value_t = Model::Exact)]
+            model: Model => key(F, Cycle),
+            /// A depth
+            #[arg(long, default_value_t = 8)]
+            max_depth: u32 => key(D, Steps { max: 15 }),
+        }
+    }
+
+    impl Lesson for Late {
+        const NAME: &'static str = "late";
+        const TITLE: &'static str = "a lesson whose concept comes last";
+        const CONCEPT: &'static [Field] = &[Field::max_depth];
+        type Lab = crate::lesson::NoLab;
+
+        fn trace(
+            &self,
+            _: &crate::scene::Scene,
+            _: &crate::ray::Ray,
+            _: &mut crate::stats::RayStats,
+        ) -> glam::Vec3 {
+            glam::Vec3::ZERO
+        }
+    }
+
+    #[test]
+    fn the_concept_comes_first_and_the_rest_keep_their_order() {
+        assert_eq!(
+            concept_first(&Late::default()),
+            ["max-depth 8", "reflections on", "model exact"]
+        );
+    }
+
+    #[test]
+    fn each_side_names_only_what_differs_concept_first() {
+        let a = Late::default();
+        let b = Late {
+            max_depth: 2,
+            model: Model::Rough,
+            ..Late::default()
+        };
+        assert_eq!(differing(&a, &b), ["max-depth 8", "model exact"]);
+        assert_eq!(differing(&b, &a), ["max-depth 2", "model rough"]);
+        assert!(differing(&a, &a.clone()).is_empty());
+        assert_eq!(side_words(&differing(&a, &a.clone())), "same switches");
+        assert_eq!(side_words(&differing(&b, &a)), "max-depth 2, model rough");
+    }
+}

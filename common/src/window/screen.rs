@@ -1,0 +1,337 @@
+//! What the window draws: the picture scaled to the window with its words, what lies over it
+//! (a click's tree, the magnifier, the help), the strip under it, and the title, each
+//! describing the frame on screen and nothing else.
+
+use image::{RgbImage, imageops};
+
+use super::compare::{Composed, View, Words, draw_words};
+use super::hud::{self, Hud, exposure_words};
+use super::job::Job;
+use super::keys::help_panel_lines;
+use super::labels::concept_first;
+use super::pointer::cursor_words;
+use super::progressive::Pass;
+use super::text::{Layout, line_height, panel};
+use super::{Class, Setup};
+use crate::lesson::Lesson;
+use crate::render::Frame;
+
+/// What the window draws over the picture, and the picture as last drawn.
+#[derive(Default)]
+pub(super) struct Screen {
+    /// The picture scaled to the window with its words, until something it shows changes.
+    pub(super) picture: Option<RgbImage>,
+    /// The same picture at the frames' size, without words (what the magnifier blows up).
+    source: Option<RgbImage>,
+    /// A click's value and ray tree, until a key or a new frame makes it stale.
+    pub(super) inspected: Option<Vec<String>>,
+    /// The magnifier follows the cursor (Z).
+    pub(super) magnifier: bool,
+    /// The keys over the picture (H).
+    pub(super) help: bool,
+    /// A word for the room about the last thing done ("wrote out/...", "A let go: ...").
+    pub(super) note: Option<String>,
+    /// The picture's pixel under the cursor.
+    pub(super) cursor: Option<(u32, u32)>,
+    /// The title last set, so that it is set only when it changes.
+    title: String,
+}
+
+/// Each side's label on the picture and in the strip, and what the strip's first line is.
+struct Sides {
+    /// "A: tir on", "B: tir off (preview 1 spp, full frame 37 %)"; without an A, `b` is every
+    /// setting, concept first.
+    a: String,
+    b: String,
+}
+
+impl<L: Lesson> Class<'_, L> {
+    /// The window's pixels (picture and strip, as minifb's 0RGB); sets the title.
+    pub(super) fn draw(&mut self, job: Option<&Job<'_, L>>) -> Vec<u32> {
+        let layout = self.layout;
+        let (width, height) = layout.window;
+        let mut canvas = RgbImage::from_pixel(width, height, hud::BACKGROUND);
+        if self.screen.picture.is_none() {
+            let (source, picture) = self.scaled_picture(job).unzip();
+            self.screen.source = source;
+            self.screen.picture = picture;
+        }
+        if let Some(picture) = &self.screen.picture {
+            let mut picture = picture.clone();
+            self.draw_overlays(&mut picture);
+            let (left, top, _, _) = layout.picture;
+            imageops::replace(&mut canvas, &picture, left as i64, top as i64);
+        }
+        let hud = self.hud(job);
+        let lines = hud.lines(width, layout.px);
+        let strip = hud::draw(width, layout.px, &lines);
+        imageops::replace(&mut canvas, &strip, 0, layout.strip_top() as i64);
+        let title = self.title(&hud);
+        if title != self.screen.title {
+            self.window.set_title(&title);
+            self.screen.title = title;
+        }
+        canvas
+            .pixels()
+            .map(|p| u32::from_be_bytes([0, p.0[0], p.0[1], p.0[2]]))
+            .collect()
+    }
+
+    /// The picture as composed at the frames' size: `None` before the first frame.
+    fn composed(&self) -> Option<Composed> {
+        let (frame, _, pass) = self.shown()?;
+        Some(
+            self.ab
+                .compose(frame, pass == Pass::Full, self.exposure, self.show_acne),
+        )
+    }
+
+    /// The picture at the frames' size, and scaled into the window with the words of its
+    /// view.
+    fn scaled_picture(&self, job: Option<&Job<'_, L>>) -> Option<(RgbImage, RgbImage)> {
+        let composed = self.composed()?;
+        let mut picture = self.layout.scale(&composed.image);
+        let (_, _, w, _) = self.layout.picture;
+        let divider = (self.ab.divider as u64 * w as u64 / self.settings.width as u64) as u32;
+        self.write_words(&mut picture, &composed, divider, self.layout.px, job);
+        Some((composed.image, picture))
+    }
+
+    /// The picture shown, at the frames' size and without words, as last drawn.
+    pub(super) fn composed_image(&self) -> Option<&RgbImage> {
+        self.screen.source.as_ref()
+    }
+
+    /// The picture as P saves it: at the frames' own size, with the words of its view in
+    /// letters for that size.
+    pub(super) fn picture_at_own_size(&self) -> Option<RgbImage> {
+        let mut composed = self.composed()?;
+        let opening = Layout::opening((self.settings.width, self.settings.height), self.ui_scale);
+        let mut image = std::mem::take(&mut composed.image);
+        self.write_words(&mut image, &composed, self.ab.divider, opening.px, None);
+        Some(image)
+    }
+
+    /// The labels of the view on `picture`: nothing with no A, each side's with one.
+    fn write_words(
+        &self,
+        picture: &mut RgbImage,
+        composed: &Composed,
+        divider: u32,
+        px: u32,
+        job: Option<&Job<'_, L>>,
+    ) {
+        if self.ab.a.is_none() || composed.note.is_some() {
+            return;
+        }
+        let sides = self.sides(job);
+        let words = Words {
+            a: &sides.a,
+            b: &sides.b,
+            heat_max: composed.heat_max,
+        };
+        draw_words(picture, composed.view, divider, &words, px);
+    }
+
+    /// Each side's words: with an A, what tells it from the other side (and a preview's
+    /// state); without one, B is every setting of the frame shown, concept first.
+    fn sides(&self, job: Option<&Job<'_, L>>) -> Sides {
+        let Some((_, b_setup, b_pass)) = self.shown() else {
+            return Sides {
+                a: String::new(),
+                b: String::new(),
+            };
+        };
+        let b_state = self.pass_words(b_pass, b_setup, job);
+        match (&self.ab.a, &self.a_setup) {
+            (Some(a), Some(a_setup)) => {
+                let a_state = match a.pass {
+                    Pass::Full => String::new(),
+                    _ => " (preview)".to_string(),
+                };
+                Sides {
+                    a: format!("A: {}{a_state}", a_setup.words_against(b_setup)),
+                    b: format!("B: {}{b_state}", b_setup.words_against(a_setup)),
+                }
+            }
+            _ => Sides {
+                a: String::new(),
+                b: concept_first(&b_setup.switches).join(", "),
+            },
+        }
+    }
+
+    /// " (preview 1 spp, full frame 37 %)" for a preview of the render running, "" for a
+    /// full frame.
+    fn pass_words(&self, pass: Pass, setup: &Setup<L>, job: Option<&Job<'_, L>>) -> String {
+        let Some(preview) = pass.describe() else {
+            return String::new();
+        };
+        let running = job.filter(|job| job.setup.label(Pass::Full) == setup.label(Pass::Full));
+        match running {
+            Some(job) => format!(
+                " ({preview}, full frame {} %)",
+                job.watch.percent_done(self.settings)
+            ),
+            None => format!(" ({preview})"),
+        }
+    }
+
+    /// The strip's words for what is on screen now.
+    fn hud(&self, job: Option<&Job<'_, L>>) -> Hud {
+        let Some((frame, b_setup, _)) = self.shown() else {
+            return Hud {
+                shown: vec!["no frame yet".to_string()],
+                separator: " | ",
+                ..Hud::default()
+            };
+        };
+        let sides = self.sides(job);
+        let view = self.ab.effective_view(frame);
+        let (shown, separator) = match (&self.ab.a, view) {
+            (None, _) => {
+                let mut settings = concept_first(&b_setup.switches);
+                let state = self.pass_words(self.shown().map_or(Pass::Full, |s| s.2), b_setup, job);
+                if let (Some(first), false) = (settings.first_mut(), state.is_empty()) {
+                    first.push_str(&state);
+                }
+                (settings, ", ")
+            }
+            (Some(_), View::B) => (vec![format!("showing {}", sides.b), sides.a], " | "),
+            (Some(_), View::A) => (vec![format!("showing {}", sides.a), sides.b], " | "),
+            (Some(_), View::Split) => (
+                vec![format!("left {}", sides.a), format!("right {}", sides.b)],
+                " | ",
+            ),
+            (Some(_), View::Heat) => (vec![format!("|A-B| of {}", sides.a), sides.b], " | "),
+        };
+        let mut details = Vec::new();
+        details.extend(self.screen.note.clone());
+        if let Some(why) = self.refused.as_ref().filter(|_| job.is_none()) {
+            details.push(why.clone());
+        }
+        let cost_of = |frame: &Frame| {
+            format!(
+                "{:.0} ms, {:.1} Mrays/s",
+                frame.seconds * 1e3,
+                frame.mrays_per_second()
+            )
+        };
+        match (view, &self.ab.a) {
+            (View::A, Some(a)) => details.push(format!("A {}", cost_of(&a.frame))),
+            (View::B, None) => details.push(cost_of(frame)),
+            _ => details.push(format!("B {}", cost_of(frame))),
+        }
+        if let Some(composed) = self.composed() {
+            details.extend(composed.note);
+            if view == View::Heat {
+                details.push(match composed.heat_max {
+                    Some(max) => format!(
+                        "|A-B| largest {} of 255 levels ({:.3} linear)",
+                        max.levels, max.linear
+                    ),
+                    None => "|A-B| largest: once both frames are final".to_string(),
+                });
+            }
+        }
+        if view == View::Split {
+            details.push(format!("divider at x {}", self.ab.divider));
+        }
+        details.extend(b_setup.orbit.describe());
+        details.push(exposure_words(self.exposure));
+        if self.show_acne {
+            details.push("acne shown".to_string());
+        }
+        if let Some(job) = job {
+            let next = job.setup.words_against(b_setup);
+            if job.setup.label(Pass::Full) != b_setup.label(Pass::Full) {
+                details.push(format!("rendering {next}..."));
+            }
+        }
+        details.push("H: keys".to_string());
+        let cursor = self
+            .screen
+            .cursor
+            .and_then(|(x, y)| cursor_words(&self.ab, frame, x, y));
+        Hud {
+            shown,
+            separator,
+            cursor,
+            details,
+        }
+    }
+
+    /// The title: the lesson, what the picture shows in short, and the strip's details
+    /// (without the cursor, which moves too often for a title).
+    fn title(&self, hud: &Hud) -> String {
+        let shown = match (&self.ab.a, self.shown()) {
+            // Without an A, the concept's settings say what is shown; the strip has them all.
+            (None, Some((_, setup, _))) => {
+                let all = concept_first(&setup.switches);
+                let concept = L::CONCEPT.len().max(1).min(all.len());
+                all[..concept].join(", ")
+            }
+            _ => hud.shown.join(hud.separator),
+        };
+        let details: Vec<&str> = hud
+            .details
+            .iter()
+            .map(String::as_str)
+            .filter(|d| *d != "H: keys")
+            .collect();
+        format!("{} | {shown} | {}", L::NAME, details.join(" | "))
+    }
+
+    /// What lies over the picture: a click's words, the magnifier, the help.
+    fn draw_overlays(&self, picture: &mut RgbImage) {
+        let px = self.layout.px;
+        if let Some(lines) = &self.screen.inspected {
+            let max_lines = (picture.height() / line_height(px)).saturating_sub(1) as usize;
+            let room = picture.width().saturating_sub(2 * px);
+            let lines: Vec<String> = lines
+                .iter()
+                .take(max_lines.max(1))
+                .map(|line| super::text::cut(line, room, px))
+                .collect();
+            // Under the corner label, which stays readable.
+            panel(picture, &lines, px / 2, 2 * px, px);
+        }
+        if self.screen.magnifier
+            && let (Some((x, y)), Some((frame, _, _))) = (self.screen.cursor, self.shown())
+        {
+            super::magnifier::draw(self, picture, frame, (x, y));
+        }
+        if self.screen.help {
+            help_overlay(picture, &help_panel_lines::<L>(), px);
+        }
+    }
+}
+
+/// The keys over the picture, in as many columns as they need to fit its height, in letters
+/// of `px` or smaller where the picture cannot hold them at that size (never below the floor,
+/// [`super::text::MIN_PX`]).
+fn help_overlay(picture: &mut RgbImage, lines: &[String], px: u32) {
+    let (width, height) = picture.dimensions();
+    for size in (super::text::MIN_PX..=px).rev() {
+        let rows = (height.saturating_sub(size) / line_height(size)).max(1) as usize;
+        let widths: Vec<u32> = lines
+            .chunks(rows)
+            .map(|column| {
+                column
+                    .iter()
+                    .map(|l| super::text::width_of(l, size))
+                    .max()
+                    .unwrap_or(0)
+                    + size
+            })
+            .collect();
+        if widths.iter().sum::<u32>() <= width || size == super::text::MIN_PX {
+            let mut x = 0;
+            for (column, w) in lines.chunks(rows).zip(widths) {
+                panel(picture, column, x, 0, size);
+                x += w;
+            }
+            return;
+        }
+    }
+}
