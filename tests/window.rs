@@ -18,6 +18,8 @@ use common::compare::Shown;
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::render::{Frame, RenderSettings, Renderer};
 use common::snapshot::DEFAULT_TOLERANCE;
+use common::switch::Key;
+use common::window::text::{Layout, line_height, strip_height};
 use image::RgbImage;
 use lesson01_mirror::Switches as Mirror;
 use lesson02_epsilon::{Offset, Switches as Epsilon};
@@ -29,6 +31,9 @@ use lesson06_ray_depth::Switches as Depth;
 const CHILD_VAR: &str = "WORKBOOK_WINDOW_CHILD";
 const SIZE_ARGS: [&str; 4] = ["--width", "160", "--height", "90"];
 const SETTINGS: RenderSettings = testkit::settings(160, 90);
+/// The rows a side's label covers at the top of a 160 x 90 picture: its box in letters of
+/// the smallest size ([`common::window::text::MIN_PX`]) and its margin.
+const LABEL_ROWS: u32 = 36;
 /// Where P saves, relative to the lesson's working folder (the `--out` default).
 const SAVED_PATH: &str = "out/lesson01_mirror.png";
 
@@ -75,6 +80,15 @@ fn main() -> ExitCode {
             classroom_scenario(&mut report, &xvfb.display, &dir);
             cancel_scenario(&mut report, &xvfb.display, &dir);
             orbit_scenario(&mut report, &xvfb.display, &dir);
+            orbit_after_freeze_scenario(&mut report, &xvfb.display, &dir);
+            preview_heat_map_scenario(&mut report, &xvfb.display, &dir);
+            zoom_and_overlay_scenario(&mut report, &xvfb.display, &dir);
+            labels_scenario::<Mirror>(&mut report, &xvfb.display, &dir, "r", Key::R);
+            labels_scenario::<Epsilon>(&mut report, &xvfb.display, &dir, "o", Key::O);
+            labels_scenario::<Snell>(&mut report, &xvfb.display, &dir, "t", Key::T);
+            labels_scenario::<Tir>(&mut report, &xvfb.display, &dir, "i", Key::I);
+            labels_scenario::<Fresnel>(&mut report, &xvfb.display, &dir, "f", Key::F);
+            labels_scenario::<Depth>(&mut report, &xvfb.display, &dir, "2", Key::Key2);
             let check = "window: lesson01_mirror --out opens no window, even with a display";
             report.record(check, out_opens_no_window(&xvfb.display, &dir));
             let check = "window: lesson06_ray_depth with a display that cannot be opened \
@@ -187,8 +201,11 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
             "the headless render has only {} acne pixels",
             frame.acne_pixels()
         );
-        let title = w.press_until_title("a", |t| t.contains(", acne shown]"))?;
-        ensure!(title.contains("[reflections on, acne shown]"), "{title}");
+        let title = w.press_until_title("a", |t| t.ends_with(" | acne shown"))?;
+        ensure!(
+            title.starts_with("lesson01_mirror | reflections on | "),
+            "{title}"
+        );
         let shot = w.shoot_matching("2-acne-shown", &common::image_io::to_rgb8(&frame, true))?;
         let magenta = magenta_pixels(&shot);
         ensure!(
@@ -253,7 +270,10 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
     };
     let acne_off = |w: &mut LessonWindow| {
         let title = w.press_until_title("a", |t| !t.contains("acne shown"))?;
-        ensure!(title.contains("[reflections on]"), "{title}");
+        ensure!(
+            title.starts_with("lesson01_mirror | reflections on | "),
+            "{title}"
+        );
         let shot = w.shoot_matching("3-acne-hidden", &headless(&Mirror::default())?)?;
         ensure!(
             magenta_pixels(&shot) == 0,
@@ -462,7 +482,22 @@ fn lesson06_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.shoot_matching("3-black", &headless(&black)?)?;
         Ok(())
     };
-    let steps: [Step; 4] = [
+    let digits = |w: &mut LessonWindow| {
+        for (key, depth) in [("2", 2), ("0", 0), ("9", 9)] {
+            let line = w.press_for_render(key)?;
+            ensure!(
+                line.contains(&format!("max-depth {depth},")),
+                "{key} should set max-depth {depth}: {line}"
+            );
+            let set = Depth {
+                max_depth: depth,
+                ..black.clone()
+            };
+            w.shoot_matching(&format!("4-depth-{depth}"), &headless(&set)?)?;
+        }
+        Ok(())
+    };
+    let steps: [Step; 5] = [
         ("opens in magenta and matches the headless render", &opens),
         (
             "Shift+D takes one bounce off: matches the headless render",
@@ -471,6 +506,10 @@ fn lesson06_scenario(report: &mut Report, display: &str, dir: &Path) {
         (
             "X goes round to black: matches the headless render",
             &exhausted_key,
+        ),
+        (
+            "depth keys: 2, 0 and 9 set max-depth in one press each: each matches the headless render",
+            &digits,
         ),
         ("Esc closes it with exit status 0", &|w| {
             w.close_with_escape()
@@ -551,64 +590,89 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             "Tab",
             "no A to compare with yet: Space freezes the frame shown",
         )?;
-        let title = w.press_until_title("space", |t| t.contains("A frozen"))?;
+        // Frozen from the frame shown, A and B have the same switches, and say so.
+        let title = w.press_until_title("space", |t| t.contains("showing B: "))?;
         ensure!(
-            title.contains("A/B: showing B [reflections on] | A frozen [reflections on]"),
+            title.contains("| showing B: same switches | A: same switches |"),
             "{title}"
         );
         let line = w.press_for_render("r")?;
         ensure!(line.contains("[reflections off]"), "{line}");
-        w.shoot_matching("2-b", &headless(&off)?)?;
+        let title = w.title()?;
+        ensure!(
+            title.contains("| showing B: reflections off | A: reflections on |"),
+            "{title}"
+        );
+        // With an A frozen the picture is labelled with the side it shows.
+        w.shoot_below_label("2-b", &headless(&off)?)?;
         Ok(())
     };
     let flip = |w: &mut LessonWindow| {
-        w.press_until_title("Tab", |t| t.contains("A/B: showing A [reflections on]"))?;
-        w.shoot_matching("3-flip-a", &headless(&on)?)?;
-        w.press_until_title("Tab", |t| t.contains("A/B: showing B [reflections off]"))?;
-        w.shoot_matching("4-flip-b", &headless(&off)?)?;
+        w.press_until_title("Tab", |t| {
+            t.contains("| showing A: reflections on | B: reflections off |")
+        })?;
+        w.shoot_below_label("3-flip-a", &headless(&on)?)?;
+        w.press_until_title("Tab", |t| {
+            t.contains("| showing B: reflections off | A: reflections on |")
+        })?;
+        w.shoot_below_label("4-flip-b", &headless(&off)?)?;
         Ok(())
     };
     let split = |w: &mut LessonWindow| {
         let (a, b) = (headless(&on)?, headless(&off)?);
-        w.press_until_title("v", |t| t.contains("A/B: split A|B at x 80"))?;
+        let title = w.press_until_title("v", |t| t.contains("divider at x 80"))?;
+        ensure!(
+            title.contains("| left A: reflections on | right B: reflections off |"),
+            "{title}"
+        );
         w.shoot_split("5-split", &a, &b, 80)?;
         // One step of the keys is a 32nd of the width.
-        w.press_until_title("period", |t| t.contains("split A|B at x 85"))?;
+        w.press_until_title("period", |t| t.contains("divider at x 85"))?;
         w.shoot_split("6-split-key", &a, &b, 85)?;
         w.drag(85, 60, 40, 60)?;
         let title = w.title()?;
-        ensure!(
-            title.contains("split A|B at x 40"),
-            "after the drag: {title}"
-        );
+        ensure!(title.contains("divider at x 40"), "after the drag: {title}");
         w.shoot_split("7-split-dragged", &a, &b, 40)?;
         // And the other key back a step: left, as the drag went.
-        w.press_until_title("comma", |t| t.contains("split A|B at x 35"))?;
+        w.press_until_title("comma", |t| t.contains("divider at x 35"))?;
         Ok(())
     };
     let heat_map = |w: &mut LessonWindow| {
         let (a, b) = (headless_frame(&on)?, headless_frame(&off)?);
         let (a, b) = (Shown::new(&a), Shown::new(&b));
         let max = common::compare::difference(&a, &b, "on", "off").max_abs;
-        let wanted = format!("A/B: |A-B| max {max:.3}");
-        let title = w.press_until_title("m", |t| t.contains("|A-B| max"))?;
+        let levels = a
+            .srgb
+            .as_raw()
+            .iter()
+            .zip(b.srgb.as_raw())
+            .map(|(p, q)| p.abs_diff(*q))
+            .max()
+            .unwrap_or(0);
+        let wanted = format!("|A-B| largest {levels} of 255 levels ({max:.3} linear)");
+        let title = w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
         ensure!(title.contains(&wanted), "expected {wanted:?} in {title}");
-        // Below the legend, the heat-map is --compare's, pixel for pixel.
+        ensure!(
+            title.contains("| |A-B| of A: reflections on | B: reflections off |"),
+            "{title}"
+        );
+        // Below the legend (one line and its colour scale), the heat-map is --compare's,
+        // pixel for pixel.
         let expected = common::compare::heat_map(&a, &b);
-        let top = 40;
+        let top = 50;
         // (The screenshot holds the heads-up strip too: only the picture is compared.)
         let below = |image: &RgbImage| crop(image, 0, top, SETTINGS.width, SETTINGS.height - top);
         w.shoot_until("8-heat-map", &expected, |shot| {
             compare_within(&below(shot), &below(&expected))
         })?;
-        w.press_until_title("m", |t| t.contains("A/B: showing B"))?;
+        w.press_until_title("m", |t| t.contains("| showing B: "))?;
         Ok(())
     };
     let exposure = |w: &mut LessonWindow| {
         let frame = headless_frame(&off)?;
         w.press_until_title("equal", |t| t.contains("exposure +1 stop"))?;
         let brighter = common::image_io::to_rgb8_exposed(&frame, false, 1);
-        let shot = w.shoot_matching("9-exposure-plus-1", &brighter)?;
+        let shot = w.shoot_below_label("9-exposure-plus-1", &brighter)?;
         // A few pixels by hand: twice the linear radiance, through the sRGB curve.
         for (x, y) in [(20, 70), (80, 45), (140, 20)] {
             let doubled = frame.pixels[y * 160 + x] * 2.0;
@@ -622,26 +686,36 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.press_until_title("minus", |t| t.contains("exposure 0 |"))?;
         w.press_until_title("minus", |t| t.contains("exposure -1 stop"))?;
         let darker = common::image_io::to_rgb8_exposed(&frame, false, -1);
-        w.shoot_matching("10-exposure-minus-1", &darker)?;
+        w.shoot_below_label("10-exposure-minus-1", &darker)?;
         w.press_until_title("equal", |t| t.contains("exposure 0 |"))?;
         Ok(())
     };
     let heads_up = |w: &mut LessonWindow| {
         let title = w.title()?;
         for part in [
-            "lesson01_mirror [reflections off] | ",
+            "lesson01_mirror | showing B: reflections off | A: reflections on | B ",
             " ms, ",
-            " Mrays/s | exposure 0 | A/B: showing B [reflections off] | A frozen [reflections on]",
-            "Space freeze A",
+            " Mrays/s | exposure 0",
         ] {
             ensure!(
                 title.contains(part),
                 "{part:?} missing from the title {title:?}"
             );
         }
-        // The strip under the picture holds the title's words.
-        let lines = title_lines(&title, "lesson01_mirror")?;
-        let strip = common::window::hud::draw(160, &lines);
+        // Off the picture, the strip says no pixel: it holds the title's words, fitted to
+        // the window, the help key last.
+        w.move_mouse(80, SETTINGS.height + 20)?;
+        let parts: Vec<String> = title.split(" | ").skip(1).map(String::from).collect();
+        let (shown, details) = parts.split_at(2);
+        let hud = common::window::hud::Hud {
+            shown: shown.to_vec(),
+            separator: " | ",
+            cursor: None,
+            details: [details, &["H: keys".to_string()]].concat(),
+        };
+        let layout = common::window::text::Layout::opening((160, 90), 1.0);
+        let lines = hud.lines(160, layout.px);
+        let strip = common::window::hud::draw(160, layout.px, &lines);
         let height = SETTINGS.height;
         w.shoot_until("11-heads-up", &strip, |shot| {
             ensure!(
@@ -704,16 +778,27 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             }
             bail!("no ray tree in three clicks")
         };
-        w.press_until_title("m", |t| t.contains("|A-B| max"))?;
+        w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
         let first = click_for_why(w)?;
         ensure!(first.contains("why A [reflections on] has it:"), "{first}");
         w.next_line_containing("why B [reflections off] has it:", Duration::from_secs(5))?
             .context("on the heat-map, no tree of B after A's")?;
-        w.press_until_title("m", |t| t.contains("A/B: showing B"))?;
-        w.press_until_title("Tab", |t| t.contains("A/B: showing A"))?;
+        w.press_until_title("m", |t| t.contains("| showing B: "))?;
+        w.press_until_title("Tab", |t| t.contains("| showing A: "))?;
         let first = click_for_why(w)?;
         ensure!(first.contains("why A [reflections on] has it:"), "{first}");
-        w.press_until_title("Tab", |t| t.contains("A/B: showing B"))?;
+        // And on screen: the value and the tree over the picture, until the next key.
+        let plain = headless(&on)?;
+        w.shoot_until("12-click-on-screen", &plain, |shot| {
+            let under = crop(shot, 0, 50, SETTINGS.width, 40);
+            ensure!(
+                compare_within(&under, &crop(&plain, 0, 50, SETTINGS.width, 40)).is_err(),
+                "nothing drawn over the picture after the click"
+            );
+            Ok(())
+        })?;
+        w.press_until_title("Tab", |t| t.contains("| showing B: "))?;
+        w.shoot_below_label("13-click-words-gone", &headless(&off)?)?;
         Ok(())
     };
     let steps: [Step; 8] = [
@@ -735,11 +820,11 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             &exposure,
         ),
         (
-            "heads-up: the title and the strip say the switches, the frame's cost, exposure and A/B",
+            "heads-up: the title and the strip say the frame shown (only what tells A from B), its cost and the exposure",
             &heads_up,
         ),
         (
-            "click: a click says the pixel's exact linear radiance, and its ray tree (explain): on the heat-map A's and B's, with A shown A's",
+            "click: a click says the pixel's exact linear radiance, and its ray tree (explain): on the heat-map A's and B's, with A shown A's; on screen until the next key",
             &click,
         ),
         ("Esc closes it with exit status 0", &|w| {
@@ -767,17 +852,21 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.shoot_matching("1-preview", &headless_at(&magenta, one_sample)?)?;
         let title = w.title()?;
         ensure!(
-            title.contains("preview 1 spp") && title.contains("rendering..."),
+            title.contains("(preview 1 spp, full frame ") && title.contains(" %)"),
             "{title}"
         );
         Ok(())
     };
     let key = |w: &mut LessonWindow| {
-        w.press_until_title("x", |t| t.contains("on-depth-exhausted black"))?;
+        w.press_until_title("x", |t| t.contains("rendering on-depth-exhausted black..."))?;
         // Only a render given up lets the new one start: otherwise this waits for 4096 spp.
         w.shoot_matching("2-new-preview", &headless_at(&black, one_sample)?)?;
         let title = w.title()?;
         ensure!(title.contains("preview 1 spp"), "{title}");
+        ensure!(
+            !title.contains("rendering "),
+            "the preview shown is the render's: {title}"
+        );
         Ok(())
     };
     let closes = |w: &mut LessonWindow| {
@@ -803,6 +892,260 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
     ];
     let args = [&SIZE_ARGS[..], &["--spp", "4096"]].concat();
     run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
+}
+
+/// labels: with A and B differing in the lesson's own concept (one press of `key`), the
+/// strip's first line names each side's differing setting whole, concept first, at 960, 1280
+/// and 1920 wide, and so does the split view's; the title says the same.
+fn labels_scenario<L: Lesson + Default>(
+    report: &mut Report,
+    display: &str,
+    dir: &Path,
+    key_name: &'static str,
+    key: Key,
+) {
+    let mut a = L::default();
+    a.for_window(&|_| false);
+    let mut b = a.clone();
+    let changed = b.press(key, false);
+    let a_words = common::window::labels::differing(&a, &b).join(", ");
+    let b_words = common::window::labels::differing(&b, &a).join(", ");
+    let freeze_and_press = |w: &mut LessonWindow| {
+        ensure!(changed, "{key_name} changes no switch");
+        let concept = L::CONCEPT
+            .first()
+            .map(|&f| L::field_id(f).replace('_', "-"));
+        ensure!(
+            concept.is_some_and(|c| b_words.starts_with(&c)),
+            "B's words {b_words:?} do not start with the concept"
+        );
+        w.first_render()?;
+        w.find_window()?;
+        w.press_until_title("space", |t| t.contains("| showing B: "))?;
+        w.press_for_render(key_name)?;
+        let wanted = format!("| showing B: {b_words} | A: {a_words} |");
+        let title = w.title()?;
+        ensure!(title.contains(&wanted), "expected {wanted:?} in {title:?}");
+        Ok(())
+    };
+    let whole_at_each_width = |w: &mut LessonWindow| {
+        for (view, first_line) in [
+            ("b", format!("showing B: {b_words} | A: {a_words}")),
+            ("split", format!("left A: {a_words} | right B: {b_words}")),
+        ] {
+            if view == "split" {
+                w.press_until_title("v", |t| t.contains("divider at x"))?;
+            }
+            for width in [960, 1280, 1920] {
+                let layout = Layout::opening((width, width * 9 / 16), 1.0);
+                let (width, height) = layout.window;
+                w.resize(width, height)?;
+                let px = layout.px;
+                let parts: Vec<String> = first_line.split(" | ").map(String::from).collect();
+                let hud = common::window::hud::Hud {
+                    shown: parts,
+                    separator: " | ",
+                    ..Default::default()
+                };
+                let fitted = hud.lines(width, px)[0].clone();
+                ensure!(
+                    fitted == first_line,
+                    "at {width} wide the strip cannot hold {first_line:?}: {fitted:?}"
+                );
+                let strip = common::window::hud::draw(width, px, &[fitted, String::new()]);
+                let row = line_height(px);
+                let expected = crop(&strip, 0, 0, width, row);
+                let top = height - strip_height(px);
+                let step = format!("{view}-{width}");
+                w.shoot_until(&step, &expected, |shot| {
+                    ensure!(
+                        shot.dimensions() == (width, height),
+                        "the window is {:?}, not {width}x{height}",
+                        shot.dimensions()
+                    );
+                    compare_within(&crop(shot, 0, top, width, row), &expected)
+                })?;
+            }
+        }
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        (
+            "labels: Space, then the concept's key: the title names what differs, concept first",
+            &freeze_and_press,
+        ),
+        (
+            "labels: at 960, 1280 and 1920 wide each side's differing setting is drawn whole, in the strip and for the split",
+            &whole_at_each_width,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, L::NAME, &SIZE_ARGS, &steps);
+}
+
+/// orbit after freeze: a camera move with A frozen renders A again from the new view, so
+/// that the heat-map compares one viewpoint with two settings.
+fn orbit_after_freeze_scenario(report: &mut Report, display: &str, dir: &Path) {
+    use common::window::orbit::{Orbit, STEP_DEGREES};
+    let on = Mirror::default();
+    let off = Mirror {
+        reflections: common::switch::Toggle::Off,
+    };
+    let both_turned = |w: &mut LessonWindow| {
+        let scene = common::cli::load_scene(&default_scene::<Mirror>())?;
+        let mut orbit = Orbit::default();
+        orbit.turn(-STEP_DEGREES, 0.0, &scene.camera);
+        let mut turned = scene.clone();
+        turned.camera = orbit.apply(&scene.camera);
+        let renderer = Renderer::new(None)?;
+        let a = render_lesson(&on, &turned, SETTINGS, &renderer);
+        let b = render_lesson(&off, &turned, SETTINGS, &renderer);
+        w.first_render()?;
+        w.find_window()?;
+        w.press_until_title("space", |t| t.contains("| showing B: "))?;
+        w.press_for_render("r")?;
+        let line = w.press_for_render("Left")?;
+        ensure!(
+            line.contains("[reflections off; camera turned -10 deg"),
+            "{line}"
+        );
+        w.next_line_containing(
+            "A re-rendered from the moved camera",
+            Duration::from_secs(10),
+        )?
+        .context("A was not rendered again from the moved camera")?;
+        let title = w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
+        ensure!(
+            title.contains("| |A-B| of A: reflections on | B: reflections off |"),
+            "A and B differ only in their switches: {title}"
+        );
+        let (a, b) = (Shown::new(&a), Shown::new(&b));
+        let expected = common::compare::heat_map(&a, &b);
+        let below = |image: &RgbImage| crop(image, 0, 50, SETTINGS.width, SETTINGS.height - 50);
+        w.shoot_until("1-heat-map-turned", &expected, |shot| {
+            compare_within(&below(shot), &below(&expected))
+        })?;
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "orbit after freeze: Left with A frozen turns A too, and the heat-map compares one view",
+            &both_turned,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
+}
+
+/// preview heat-map: with A final and B a preview of a slow render, the heat-map and the
+/// strip say B is a preview and how far its full frame has come, and give no largest
+/// difference until B is final.
+fn preview_heat_map_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let steps_taken = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        w.press_until_title("space", |t| t.contains("| showing B: "))?;
+        w.press_until_title("2", |t| t.contains("showing B: max-depth 2 (preview "))?;
+        let title = w.press_until_title("m", |t| t.contains("|A-B| of A: "))?;
+        ensure!(
+            title.contains("B: max-depth 2 (preview ") && title.contains(" %)"),
+            "B is a preview, and says so: {title}"
+        );
+        ensure!(
+            title.contains("|A-B| largest: once both frames are final"),
+            "no largest difference of a preview: {title}"
+        );
+        w.next_render(Duration::from_secs(60))?
+            .context("B's full frame never came")?;
+        let title = w.press_until_title("minus", |t| t.contains("exposure -1 stop"))?;
+        ensure!(
+            title.contains("|A-B| largest ") && title.contains(" of 255 levels ("),
+            "B final: its largest difference is given: {title}"
+        );
+        ensure!(!title.contains("preview"), "{title}");
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "preview heat-map: a preview is said to be one, with its progress, and has no largest difference",
+            &steps_taken,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    let args = [&SIZE_ARGS[..], &["--spp", "1024"]].concat();
+    run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
+}
+
+/// zoom and overlay: Z shows the pixels round the cursor blown up, in the top corner away
+/// from it; H draws the keys over the picture; each again takes it away.
+fn zoom_and_overlay_scenario(report: &mut Report, display: &str, dir: &Path) {
+    use common::window::magnifier::{REACH, magnified};
+    let plain = headless(&Tir::default());
+    let zoom = |w: &mut LessonWindow| {
+        let plain = plain.as_ref().map_err(|e| anyhow!("{e:#}"))?;
+        w.first_render()?;
+        w.find_window()?;
+        w.press_until_title("z", |t| t.contains("| magnifier on"))?;
+        w.move_mouse(40, 30)?;
+        let layout = Layout::opening((SETTINGS.width, SETTINGS.height), 1.0);
+        let cell = (SETTINGS.height / 3 / (2 * REACH + 1)).max(2);
+        let big = magnified(plain, (40, 30), cell);
+        let (left, top) = (SETTINGS.width - big.width() - layout.px / 2, 2 * layout.px);
+        w.shoot_until("1-magnifier", &big, |shot| {
+            compare_within(&crop(shot, left, top, big.width(), big.height()), &big)
+        })?;
+        w.press_until_title("z", |t| !t.contains("magnifier on"))?;
+        w.shoot_matching("2-magnifier-gone", plain)?;
+        Ok(())
+    };
+    let overlay = |w: &mut LessonWindow| {
+        let plain = plain.as_ref().map_err(|e| anyhow!("{e:#}"))?;
+        w.press_until_title("h", |t| t.contains("| H: hide the keys"))?;
+        ensure!(
+            w.log.iter().any(|l| l == "lesson04_tir: keys")
+                || w.next_line_containing("lesson04_tir: keys", Duration::from_secs(5))?
+                    .is_some(),
+            "H lists no keys on stderr"
+        );
+        // The picture under the keys is darkened to a fifth: most pixels are dark now.
+        let brightness = |image: &RgbImage| {
+            image
+                .pixels()
+                .map(|p| p.0.iter().map(|&c| c as u64).sum::<u64>())
+                .sum::<u64>()
+        };
+        w.shoot_until("3-help", plain, |shot| {
+            let picture = crop(shot, 0, 0, SETTINGS.width, SETTINGS.height);
+            ensure!(
+                brightness(&picture) < brightness(plain) / 2,
+                "the keys are not over the picture"
+            );
+            Ok(())
+        })?;
+        w.press_until_title("h", |t| !t.contains("H: hide the keys"))?;
+        w.shoot_matching("4-help-gone", plain)?;
+        Ok(())
+    };
+    let steps: [Step; 3] = [
+        (
+            "zoom: Z blows up the pixels round the cursor, nearest neighbour, away from it; Z again hides it",
+            &zoom,
+        ),
+        (
+            "overlay: H draws the keys over the picture (and lists them on stderr); H again hides them",
+            &overlay,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
 }
 
 /// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
@@ -925,21 +1268,6 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         }),
     ];
     run_scenario(report, display, dir, "lesson01_mirror", &SIZE_ARGS, &steps);
-}
-
-/// The two heads-up lines as the title holds them: "NAME line0 | line1 | keys: ...", line0
-/// being the switches in brackets.
-fn title_lines(title: &str, name: &str) -> Result<[String; 2]> {
-    let rest = title
-        .strip_prefix(&format!("{name} "))
-        .context("the title does not start with the lesson")?;
-    let (lines, _) = rest
-        .split_once(" | keys: ")
-        .context("no keys in the title")?;
-    let (first, second) = lines
-        .split_once("] | ")
-        .context("no switches in the title")?;
-    Ok([format!("{first}]"), second.to_string()])
 }
 
 fn crop(image: &RgbImage, x: u32, y: u32, width: u32, height: u32) -> RgbImage {
@@ -1340,11 +1668,51 @@ impl LessonWindow {
         }
     }
 
+    /// Screenshots the window until its picture, below the label of the side shown (the top
+    /// [`LABEL_ROWS`] rows), is `expected`.
+    fn shoot_below_label(&self, step: &str, expected: &RgbImage) -> Result<RgbImage> {
+        let (width, height) = expected.dimensions();
+        let below = |image: &RgbImage| crop(image, 0, LABEL_ROWS, width, height - LABEL_ROWS);
+        self.shoot_until(step, expected, |shot| {
+            ensure!(
+                shot.width() >= width && shot.height() >= height,
+                "screenshot too small"
+            );
+            compare_within(&below(shot), &below(expected))
+        })
+    }
+
+    /// Resizes the window to `width` x `height`, and waits a few frames.
+    fn resize(&self, width: u32, height: u32) -> Result<()> {
+        let id = self.window.as_deref().context("window not found yet")?;
+        let (w, h) = (width.to_string(), height.to_string());
+        tool(
+            &self.display,
+            "xdotool",
+            &["windowmove", id, "0", "0", "windowsize", id, &w, &h],
+        )?;
+        sleep(Duration::from_millis(300));
+        Ok(())
+    }
+
+    /// Moves the pointer to `(x, y)` of the window, and waits a few frames.
+    fn move_mouse(&self, x: u32, y: u32) -> Result<()> {
+        let id = self.window.as_deref().context("window not found yet")?;
+        let (x, y) = (x.to_string(), y.to_string());
+        tool(
+            &self.display,
+            "xdotool",
+            &["mousemove", "--window", id, &x, &y],
+        )?;
+        sleep(Duration::from_millis(200));
+        Ok(())
+    }
+
     /// Screenshots the split view until its left of `divider` is `a` and its right `b`, but
-    /// for the line (two pixels either side) and the labels (the top 32 rows).
+    /// for the line (two pixels either side) and the labels (the top [`LABEL_ROWS`] rows).
     fn shoot_split(&self, step: &str, a: &RgbImage, b: &RgbImage, divider: u32) -> Result<()> {
         let (width, height) = a.dimensions();
-        let (top, left, right) = (32, divider - 2, divider + 2);
+        let (top, left, right) = (LABEL_ROWS, divider - 2, divider + 2);
         let halves = |shot: &RgbImage| {
             ensure!(
                 shot.width() >= width && shot.height() >= height,
@@ -1500,7 +1868,7 @@ impl Xvfb {
             let child = Command::new("Xvfb")
                 // -noreset: by default the server resets when its last client leaves, and a
                 // window opened during the reset fails (XOpenDisplay), between scenarios.
-                .args([&format!(":{n}"), "-noreset", "-screen", "0", "1280x800x24"])
+                .args([&format!(":{n}"), "-noreset", "-screen", "0", "2048x1280x24"])
                 .stdin(Stdio::null())
                 .stdout(log.try_clone()?)
                 .stderr(log)

@@ -275,28 +275,17 @@ pub fn draw_words(image: &mut RgbImage, view: View, divider: u32, words: &Words,
     }
 }
 
-/// The words of the heat-map: what it compares, its largest difference in the unit its
-/// colours show (8-bit sRGB levels; in linear radiance beside it), and under them its colour
-/// scale from 0 to 255 levels, in the top left corner.
+/// The words of the heat-map: its largest difference in the unit its colours show (8-bit
+/// sRGB levels apart), and under them its colour scale from 0 to 255 levels, in the top left
+/// corner. (What it compares, and the difference in linear radiance, are in the strip.)
 fn draw_heat_legend(image: &mut RgbImage, words: &Words, px: u32) {
     let m = margin(px);
-    let max = match words.heat_max {
-        Some(max) => format!(
-            "largest {} of 255 levels ({:.3} linear)",
-            max.levels, max.linear
-        ),
-        None => "no largest difference: a preview is not the final frame".to_string(),
+    let line = match words.heat_max {
+        Some(max) => format!("|A-B| largest {} of 255 levels", max.levels),
+        None => "|A-B| of a preview: no largest yet".to_string(),
     };
-    let lines = [
-        format!("|A-B| of {} and {}", words.a, words.b),
-        max,
-        "colours: 0 to 255 sRGB levels apart".to_string(),
-    ];
-    let mut y = m;
-    for line in &lines {
-        let (_, h) = label_sized(image, line, m, y, px);
-        y += h;
-    }
+    let (_, h) = label_sized(image, &line, m, m, px);
+    let y = m + h;
     let width = image.width().saturating_sub(2 * m).min(8 * px);
     let bar = (px / 2).max(6);
     if width == 0 || image.height() < y + m + bar {
@@ -405,7 +394,7 @@ mod tests {
         let mut tall = RgbImage::new(300, 200);
         draw_words(&mut tall, View::Heat, 0, &words, px);
         assert_eq!(scale_rows(&tall), (px / 2).max(6));
-        let mut short = RgbImage::new(300, 60);
+        let mut short = RgbImage::new(300, 35);
         draw_words(&mut short, View::Heat, 0, &words, px);
         assert_eq!(
             scale_rows(&short),

@@ -14,7 +14,7 @@ pub mod hud;
 mod job;
 mod keys;
 pub mod labels;
-mod magnifier;
+pub mod magnifier;
 mod mouse;
 pub mod orbit;
 mod pointer;
@@ -130,6 +130,7 @@ pub fn run<L: Lesson>(
             last_drag: None,
             refused: None,
             a_setup: None,
+            a_moved: false,
             save_path: options.save_path,
             waiting_since: Some(asked),
             ui_scale: options.ui_scale,
@@ -170,6 +171,8 @@ struct Class<'a, L> {
     refused: Option<String>,
     /// What the frozen A was rendered with, for its label and a click on A to explain.
     a_setup: Option<Setup<L>>,
+    /// The camera moved since A was last rendered: A is to be rendered again from there.
+    a_moved: bool,
     save_path: &'a Path,
     /// When the window was asked for, until its first picture is on screen.
     waiting_since: Option<Instant>,
@@ -195,6 +198,8 @@ impl<'a, L: Lesson> Class<'a, L> {
         let settings = self.settings;
         let start = |setup| Job::start(scope, setup, scene, settings, renderer, max_rays);
         let mut job = Some(first);
+        // A's render from a moved camera, while it runs.
+        let mut a_job: Option<Job<'scope, L>> = None;
         // The switches changed since the running job started.
         let mut stale = false;
         let mut buffer = Vec::new();
@@ -255,6 +260,31 @@ impl<'a, L: Lesson> Class<'a, L> {
                 stale = false;
                 redraw = true;
             }
+            if self.a_moved
+                && let Some(a) = &self.a_setup
+            {
+                // The old one is for no one now; each renders in its own thread.
+                if let Some(old) = a_job.take() {
+                    old.watch.cancel.store(true, Ordering::Relaxed);
+                }
+                let setup = Setup {
+                    orbit: self.orbit,
+                    ..a.clone()
+                };
+                a_job = Some(start(setup));
+                self.a_moved = false;
+            }
+            if let Some(running) = &a_job {
+                for update in running.updates.try_iter() {
+                    if !running.watch.cancel.load(Ordering::Relaxed) {
+                        self.take_a(update, &running.setup);
+                        redraw = true;
+                    }
+                }
+            }
+            if a_job.take_if(|job| job.thread.is_finished()).is_some() {
+                redraw = true;
+            }
             if job.is_some() && last_drawn.elapsed() >= PROGRESS_REDRAW {
                 redraw = true;
             }
@@ -285,6 +315,9 @@ impl<'a, L: Lesson> Class<'a, L> {
                 self.take(update, &job.setup);
             }
             job.give_up()?;
+        }
+        if let Some(a_job) = a_job {
+            a_job.give_up()?;
         }
         let last = self
             .full
@@ -352,6 +385,31 @@ impl<'a, L: Lesson> Class<'a, L> {
         }
     }
 
+    /// Takes a pass of A's render from a moved camera: it becomes A, with that setup.
+    fn take_a(&mut self, update: Update, setup: &Setup<L>) {
+        self.screen.picture = None;
+        self.screen.inspected = None;
+        // A frozen again since this render started, with other switches, is not its A.
+        let same_a = self
+            .a_setup
+            .as_ref()
+            .is_some_and(|a| a.switches.describe() == setup.switches.describe());
+        if let (Update::Frame { frame, pass }, Some(a), true) = (update, self.ab.a.as_mut(), same_a)
+        {
+            if pass == Pass::Full {
+                crate::note!(
+                    "{}: A re-rendered from the moved camera [{}], in {:.3} s",
+                    L::NAME,
+                    setup.label(Pass::Full),
+                    frame.seconds
+                );
+            }
+            a.frame = *frame;
+            a.pass = pass;
+            self.a_setup = Some(setup.clone());
+        }
+    }
+
     /// Acts on a key press.
     fn press(&mut self, key: Key, shift: bool) -> Pressed {
         let step = (self.settings.width / 32).max(1) as i64;
@@ -368,6 +426,7 @@ impl<'a, L: Lesson> Class<'a, L> {
                 self.a_setup = shown
                     .map(|(_, setup, _)| setup)
                     .filter(|_| self.ab.a.is_some());
+                self.a_moved = false;
                 self.screen.note = None;
             }
             Key::Tab => self.needs_a(|ab| ab.flip()),
@@ -408,15 +467,12 @@ impl<'a, L: Lesson> Class<'a, L> {
         Pressed::Redraw
     }
 
-    /// The camera moved: an A frozen from the old view is let go (A and B would otherwise be
-    /// two viewpoints, and their difference everywhere), and the screen says so.
+    /// The camera moved: a frozen A is rendered again from the new view, as B is, so that
+    /// A and B stay one viewpoint with different switches. Until its frame arrives, its label
+    /// says the camera it was rendered from.
     fn camera_moved(&mut self) {
         if self.ab.a.is_some() {
-            self.ab.freeze_or_release(None);
-            self.a_setup = None;
-            let why = "A let go: the camera moved (Space freezes a new A)";
-            crate::note!("{}: {why}", L::NAME);
-            self.screen.note = Some(why.to_string());
+            self.a_moved = true;
         }
     }
 

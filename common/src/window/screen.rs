@@ -248,7 +248,17 @@ impl<L: Lesson> Class<'_, L> {
                 details.push(format!("rendering {next}..."));
             }
         }
-        details.push("H: keys".to_string());
+        if self.screen.magnifier {
+            details.push("magnifier on".to_string());
+        }
+        details.push(
+            if self.screen.help {
+                "H: hide the keys"
+            } else {
+                "H: keys"
+            }
+            .to_string(),
+        );
         let cursor = self
             .screen
             .cursor
@@ -264,14 +274,13 @@ impl<L: Lesson> Class<'_, L> {
     /// The title: the lesson, what the picture shows in short, and the strip's details
     /// (without the cursor, which moves too often for a title).
     fn title(&self, hud: &Hud) -> String {
-        let shown = match (&self.ab.a, self.shown()) {
-            // Without an A, the concept's settings say what is shown; the strip has them all.
-            (None, Some((_, setup, _))) => {
-                let all = concept_first(&setup.switches);
-                let concept = L::CONCEPT.len().max(1).min(all.len());
-                all[..concept].join(", ")
+        let shown = match &self.ab.a {
+            // Without an A, the concept's settings say what is shown (the strip has them all).
+            None => {
+                let concept = L::CONCEPT.len().max(1).min(hud.shown.len());
+                hud.shown[..concept].join(hud.separator)
             }
-            _ => hud.shown.join(hud.separator),
+            Some(_) => hud.shown.join(hud.separator),
         };
         let details: Vec<&str> = hud
             .details
