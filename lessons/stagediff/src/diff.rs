@@ -1,9 +1,8 @@
-//! A line diff in unified form, as `diff -u` writes it: the longest common subsequence of the
-//! two files' lines, changes grouped into hunks with [`CONTEXT`] unchanged lines around them.
-//!
-//! The lessons' tracers are 100 to 550 lines long, so the plain O(n·m) table of the longest
-//! common subsequence is small (a few hundred kilobytes at most, once the common first and
-//! last lines are set aside) and fast; a cleverer algorithm would buy nothing here.
+//! A line diff in unified form, as `diff -u` writes it: the lines GNU diff keeps of the two
+//! files ([`align`]), changes grouped into hunks with [`CONTEXT`] unchanged lines around them,
+//! and hunk headers written as `diff` writes them.
+
+use crate::align;
 
 /// Unchanged lines shown before and after each change, as `diff -u` does.
 pub const CONTEXT: usize = 3;
@@ -52,77 +51,26 @@ pub fn lines(text: &str) -> Vec<&str> {
     text.split_inclusive('\n').collect()
 }
 
-/// The edits that turn `old` into `new`: as many lines kept as can be (a longest common
-/// subsequence), and within each change (the lines between two kept ones) the removed lines
-/// before the added ones, as `diff` shows them.
+/// The edits that turn `old` into `new`, the lines kept and changed as GNU `diff` chooses
+/// them ([`align`]), at each place the removed lines before the added ones, as it shows them.
 pub fn edits<'a>(old: &[&'a str], new: &[&'a str]) -> Vec<Edit<'a>> {
-    // The lines both files start and end with are kept whatever the rest is: set aside, they
-    // leave the table only the part that changed.
-    let prefix = old.iter().zip(new).take_while(|(a, b)| a == b).count();
-    let suffix = old[prefix..]
-        .iter()
-        .rev()
-        .zip(new[prefix..].iter().rev())
-        .take_while(|(a, b)| a == b)
-        .count();
-    let (a, b) = (
-        &old[prefix..old.len() - suffix],
-        &new[prefix..new.len() - suffix],
-    );
-
-    // kept[i * (m + 1) + j]: how many lines a[i..] and b[j..] can keep in common.
-    let (n, m) = (a.len(), b.len());
-    let mut kept = vec![0u32; (n + 1) * (m + 1)];
-    let at = |i: usize, j: usize| i * (m + 1) + j;
-    for i in (0..n).rev() {
-        for j in (0..m).rev() {
-            kept[at(i, j)] = if a[i] == b[j] {
-                kept[at(i + 1, j + 1)] + 1
-            } else {
-                kept[at(i + 1, j)].max(kept[at(i, j + 1)])
-            };
-        }
-    }
-
-    let mut out: Vec<Edit<'a>> = old[..prefix].iter().map(|&line| Edit::Same(line)).collect();
-    // The lines of the change being walked through, written out at the next kept line.
-    let (mut removed, mut added) = (Vec::new(), Vec::new());
+    let (removed, added) = align::changed_lines(old, new);
+    let mut out = Vec::with_capacity(old.len().max(new.len()));
     let (mut i, mut j) = (0, 0);
-    while i < n || j < m {
-        if i < n && j < m && a[i] == b[j] {
-            // Keeping an equal pair never loses a longer common subsequence.
-            flush_change(&mut out, &mut removed, &mut added);
-            out.push(Edit::Same(a[i]));
-            (i, j) = (i + 1, j + 1);
-        } else if i < n && j < m && kept[at(i + 1, j + 1)] == kept[at(i, j)] {
-            // Where replacing a line by a line loses nothing, the change pairs them: the
-            // lines after them then stay side by side (a file's first line changed keeps its
-            // second line, not some later one that reads the same).
-            removed.push(a[i]);
-            added.push(b[j]);
-            (i, j) = (i + 1, j + 1);
-        } else if j == m || (i < n && kept[at(i + 1, j)] == kept[at(i, j)]) {
-            // Removing a[i] loses nothing; otherwise adding b[j] cannot.
-            removed.push(a[i]);
+    while i < old.len() || j < new.len() {
+        if i < old.len() && removed[i] {
+            out.push(Edit::Removed(old[i]));
             i += 1;
-        } else {
-            added.push(b[j]);
+        } else if j < new.len() && added[j] {
+            out.push(Edit::Added(new[j]));
             j += 1;
+        } else {
+            // Neither is changed, so both are the same kept line.
+            out.push(Edit::Same(old[i]));
+            (i, j) = (i + 1, j + 1);
         }
     }
-    flush_change(&mut out, &mut removed, &mut added);
-    out.extend(
-        old[old.len() - suffix..]
-            .iter()
-            .map(|&line| Edit::Same(line)),
-    );
     out
-}
-
-/// Writes out one change, as `diff` shows it: its old lines, then its new ones.
-fn flush_change<'a>(out: &mut Vec<Edit<'a>>, removed: &mut Vec<&'a str>, added: &mut Vec<&'a str>) {
-    out.extend(removed.drain(..).map(Edit::Removed));
-    out.extend(added.drain(..).map(Edit::Added));
 }
 
 /// A run of changes with their context, and where it stands in each file.
@@ -141,11 +89,16 @@ pub struct Hunk<'a> {
 }
 
 impl Hunk<'_> {
-    /// `@@ -a,b +c,d @@`.
+    /// `@@ -a,b +c,d @@`, a range of one line written `a` alone, as `diff -u` writes it.
     pub fn header(&self) -> String {
+        let range = |start: usize, len: usize| match len {
+            1 => start.to_string(),
+            _ => format!("{start},{len}"),
+        };
         format!(
-            "@@ -{},{} +{},{} @@",
-            self.old_start, self.old_len, self.new_start, self.new_len
+            "@@ -{} +{} @@",
+            range(self.old_start, self.old_len),
+            range(self.new_start, self.new_len)
         )
     }
 }
@@ -284,28 +237,6 @@ mod tests {
         assert_eq!(kept, 3);
     }
 
-    /// A changed line is paired with its replacement when that loses nothing, so that the
-    /// line after it is kept beside its twin, not matched with a later one that reads the
-    /// same: a first line changed, then a `//!` both files have, in both.
-    #[test]
-    fn a_changed_line_is_paired_with_its_replacement() {
-        // (Their last lines differ, so that no common end is set aside before the walk.)
-        let old = lines("title 3\n//!\nmore\n//!\nend 3\n");
-        let new = lines("title 4\n//!\nend 4\n");
-        assert_eq!(
-            edits(&old, &new),
-            [
-                Edit::Removed("title 3\n"),
-                Edit::Added("title 4\n"),
-                Edit::Same("//!\n"),
-                Edit::Removed("more\n"),
-                Edit::Removed("//!\n"),
-                Edit::Removed("end 3\n"),
-                Edit::Added("end 4\n"),
-            ]
-        );
-    }
-
     #[test]
     fn hunk_headers_count_lines_as_diff_does() {
         // One line changed in the middle of 20: 3 lines of context each side.
@@ -334,12 +265,13 @@ mod tests {
         assert_eq!(diff[2], "@@ -1,3 +1,4 @@");
         assert_eq!(diff[7], "@@ -17,4 +18,3 @@");
         // Into and out of an empty file: the empty side starts at line 0.
-        assert_eq!(unified("a", "b", "", "x\n", false)[2], "@@ -0,0 +1,1 @@");
-        assert_eq!(unified("a", "b", "x\n", "", false)[2], "@@ -1,1 +0,0 @@");
+        // A range of one line is written without its length.
+        assert_eq!(unified("a", "b", "", "x\n", false)[2], "@@ -0,0 +1 @@");
+        assert_eq!(unified("a", "b", "x\n", "", false)[2], "@@ -1 +0,0 @@");
         // Only added lines, in the middle: the hunk goes after old line 4 (with context 0).
         let (a, b) = (lines("1\n2\n3\n4\n5\n"), lines("1\n2\n3\n4\nnew\n5\n"));
         let hunk = &hunks(&edits(&a, &b), 0)[0];
-        assert_eq!(hunk.header(), "@@ -4,0 +5,1 @@");
+        assert_eq!(hunk.header(), "@@ -4,0 +5 @@");
     }
 
     #[test]

@@ -14,6 +14,7 @@
 //! (an unknown lesson, a bad `--out`), 1 for a failure (a disk that fills up, a stdout that
 //! cannot be written: the picture is written first).
 
+pub mod align;
 pub mod diff;
 pub mod stage;
 pub mod summary;

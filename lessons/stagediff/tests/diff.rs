@@ -1,9 +1,11 @@
 //! The diff is a true one: applied to A by a patch program of its own, each hunk checked
 //! against A's lines as it goes, it makes B exactly, for every pair of lessons and for random
-//! small texts; and it keeps as many lines as can be kept.
+//! small texts; it keeps no more lines than can be kept; and it is, line for line, the diff
+//! GNU `diff -u` prints, where that is installed.
 
 use std::path::Path;
 use std::process::Command;
+use std::sync::OnceLock;
 
 use proptest::prelude::*;
 use stagediff::diff::{CONTEXT, Edit, NO_NEWLINE, edits, lines, unified};
@@ -19,7 +21,7 @@ struct ParsedHunk {
     lines: Vec<(char, String)>,
 }
 
-/// `-a,b +c,d` of `@@ -a,b +c,d @@`.
+/// `-a,b +c,d` of `@@ -a,b +c,d @@` (a length of 1 may go unwritten: `-a`).
 fn parse_header(header: &str) -> (usize, usize, usize, usize) {
     let inner = header
         .strip_prefix("@@ -")
@@ -27,7 +29,7 @@ fn parse_header(header: &str) -> (usize, usize, usize, usize) {
         .unwrap_or_else(|| panic!("not a hunk header: {header:?}"));
     let (old, new) = inner.split_once(" +").expect("two ranges");
     let range = |text: &str| {
-        let (start, len) = text.split_once(',').expect("start,length");
+        let (start, len) = text.split_once(',').unwrap_or((text, "1"));
         (start.parse().unwrap(), len.parse().unwrap())
     };
     let ((a, b), (c, d)) = (range(old), range(new));
@@ -186,6 +188,67 @@ fn every_pair_of_lessons_patches_into_the_second() {
     }
 }
 
+/// Whether GNU `diff` is installed: the tests that compare with it say so, and pass, when it
+/// is not.
+fn gnu_diff_installed() -> bool {
+    static INSTALLED: OnceLock<bool> = OnceLock::new();
+    *INSTALLED.get_or_init(|| {
+        let found = Command::new("diff")
+            .arg("--version")
+            .output()
+            .is_ok_and(|out| String::from_utf8_lossy(&out.stdout).contains("GNU diffutils"));
+        if !found {
+            eprintln!("skipped: no GNU diff on this machine to compare the hunks with");
+        }
+        found
+    })
+}
+
+/// What GNU `diff -u` (with `extra` flags) prints for `old` and `new`, without its two file
+/// headers (they carry dates).
+fn gnu_diff(old: &str, new: &str, extra: &[&str]) -> Vec<String> {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    std::fs::write(&a, old).unwrap();
+    std::fs::write(&b, new).unwrap();
+    let output = Command::new("diff")
+        .arg("-u")
+        .args(extra)
+        .arg(&a)
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(matches!(output.status.code(), Some(0 | 1)), "{output:?}");
+    let text = String::from_utf8(output.stdout).unwrap();
+    text.lines().skip(2).map(String::from).collect()
+}
+
+/// The hunk headers of a diff's lines.
+fn headers(diff: &[String]) -> Vec<&str> {
+    diff.iter()
+        .filter(|line| line.starts_with("@@"))
+        .map(String::as_str)
+        .collect()
+}
+
+/// Every pair of lessons (each step of the workbook among them) has the hunks `diff -u`
+/// prints for the two files, and the same lines in them.
+#[test]
+fn every_pair_of_lessons_has_the_hunks_of_diff_u() {
+    if !gnu_diff_installed() {
+        return;
+    }
+    for a in &STAGES {
+        for b in &STAGES {
+            let ours = unified(a.path, b.path, a.source, b.source, false);
+            let body = ours.get(2..).unwrap_or_default();
+            let theirs = gnu_diff(a.source, b.source, &[]);
+            assert_eq!(headers(body), headers(&theirs), "{} -> {}", a.name, b.name);
+            assert!(body == theirs, "{} -> {}: the lines differ", a.name, b.name);
+        }
+    }
+}
+
 /// The tracers built in are the files on disk, which the diff names.
 #[test]
 fn the_built_in_tracers_are_the_lessons_files() {
@@ -298,18 +361,39 @@ fn text() -> impl Strategy<Value = String> {
         })
 }
 
+/// Two long texts of the kind that make GNU diff set lines aside before it searches: lines
+/// found in one file only, among lines found very often (`}`, blank) and a few shared ones.
+fn long_texts() -> impl Strategy<Value = (String, String)> {
+    let text = |file: &'static str| {
+        prop::collection::vec(0u8..6, 0..300).prop_map(move |picks| {
+            let line = |(at, pick): (usize, &u8)| match pick {
+                0 | 1 => "}\n".to_string(),
+                2 => "\n".to_string(),
+                3 => "shared\n".to_string(),
+                _ => format!("only in {file} {at}\n"),
+            };
+            picks.iter().enumerate().map(line).collect::<String>()
+        })
+    };
+    (text("a"), text("b"))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
 
     #[test]
-    fn random_texts_patch_exactly_and_keep_a_longest_common_part(old in text(), new in text()) {
+    fn random_texts_patch_exactly_as_diff_u_does(old in text(), new in text()) {
         let diff = diff_of(&old, &new);
         prop_assert_eq!(apply(&old, &diff, "a", "b"), new.clone());
         prop_assert_eq!(diff.is_empty(), old == new);
+        if gnu_diff_installed() {
+            prop_assert_eq!(diff.get(2..).unwrap_or_default(), gnu_diff(&old, &new, &[]));
+        }
         let (a, b) = (lines(&old), lines(&new));
         let edits = edits(&a, &b);
         let kept = edits.iter().filter(|e| matches!(e, Edit::Same(_))).count();
-        prop_assert_eq!(kept, common_length(&a, &b));
+        // As many as can be, or (plain `diff` setting lines aside to be fast) fewer.
+        prop_assert!(kept <= common_length(&a, &b));
         // Within each change, the removed lines come before the added ones.
         for pair in edits.windows(2) {
             prop_assert!(!matches!(pair, [Edit::Added(_), Edit::Removed(_)]), "{:?}", edits);
@@ -335,6 +419,23 @@ proptest! {
             }
         }
         let (old, new) = (old.concat(), new.concat());
-        prop_assert_eq!(apply(&old, &diff_of(&old, &new), "a", "b"), new);
+        let diff = diff_of(&old, &new);
+        prop_assert_eq!(apply(&old, &diff, "a", "b"), new.clone());
+        if gnu_diff_installed() {
+            prop_assert_eq!(diff.get(2..).unwrap_or_default(), gnu_diff(&old, &new, &[]));
+        }
+    }
+
+    /// Where lines are set aside before the search, the diff is still `diff -u`'s.
+    #[test]
+    fn texts_with_lines_set_aside_have_the_hunks_of_diff_u((old, new) in long_texts()) {
+        let diff = diff_of(&old, &new);
+        prop_assert_eq!(apply(&old, &diff, "a", "b"), new.clone());
+        if gnu_diff_installed() {
+            let body = diff.get(2..).unwrap_or_default();
+            let theirs = gnu_diff(&old, &new, &[]);
+            prop_assert_eq!(headers(body), headers(&theirs));
+            prop_assert_eq!(body, theirs);
+        }
     }
 }
