@@ -117,10 +117,25 @@ where
 /// switches may be given: a shared flag (`--width`) or an instrument's (`--chart`) would make
 /// B another kind of run, and is bad input.
 pub fn compare_switches<L: Lesson>(argv: &[OsString], switches: &str) -> Result<L> {
+    switches_given::<L>("--compare", "B", argv, switches)
+}
+
+/// The lesson `argv` gives (nothing: its defaults) with `switches` on top, as
+/// [`compare_switches`] makes it, for the flag `flag` that gives them to the picture `whose`
+/// (`"B"`): its messages name both.
+pub fn switches_given<L: Lesson>(
+    flag: &str,
+    whose: &str,
+    argv: &[OsString],
+    switches: &str,
+) -> Result<L> {
     let extra: Vec<&str> = switches.split_whitespace().collect();
-    let bad = |why: String| BadInput(format!("--compare {:?}: {why}", printable(switches)));
+    let bad = |why: String| BadInput(format!("{flag} {:?}: {why}", printable(switches)));
     if extra.is_empty() {
-        return Err(bad("give the switches B changes, e.g. --compare \"--tir off\"".into()).into());
+        return Err(bad(format!(
+            "give the switches {whose} changes, e.g. {flag} \"--tir off\""
+        ))
+        .into());
     }
     let alone = parse::<L, _, _>(std::iter::once(L::NAME).chain(extra.iter().copied()))
         .map_err(|err| bad(first_line(&err.to_string())))?;
@@ -130,14 +145,14 @@ pub fn compare_switches<L: Lesson>(argv: &[OsString], switches: &str) -> Result<
     let lab = flag_ids(<L::Lab as clap::Args>::augment_args(clap::Command::new(
         "lab",
     )));
-    if let Some(flag) = alone
+    if let Some(given) = alone
         .given
         .iter()
         .find(|id| shared.contains(id) || lab.contains(id))
     {
-        let flag = flag.replace('_', "-");
+        let given = given.replace('_', "-");
         return Err(bad(format!(
-            "--{flag} is not a switch: B may change the switches only"
+            "--{given} is not a switch: {whose} may change the switches only"
         ))
         .into());
     }

@@ -5,13 +5,15 @@
 //!   stdout, so it can be piped to a pager or to `patch`.
 //! - **The switches**, one line on stderr: the flags B adds and those it drops, with their
 //!   keys, and how many of A's it keeps ([`summary`]).
-//! - **The pictures**: both lessons' default renders (their default switches, each on its
-//!   own scene, or both on `--scene`) side by side with their |A − B| heat-map, labelled, written to `--out` as one
-//!   PNG (`common::compare`, the picture of `--compare`); where it went is said on stderr.
+//! - **The pictures**: both lessons rendered on one scene, the later lesson's own (or
+//!   `--scene`), so that the heat-map shows only what the later one's idea changes; with their
+//!   default switches, or the later one with `--switches` on top. Side by side with their
+//!   |A − B| heat-map, labelled, written to `--out` as one PNG (`common::compare`, the
+//!   picture of `--compare`); the scene and where the picture went are said on stderr.
 //!
 //! Any two lessons compare, in either order, and a lesson with itself (an empty diff, said
 //! so). Errors are those of every lesson: `error: ...` on stderr, exit code 2 for bad input
-//! (an unknown lesson, a bad `--out`), 1 for a failure (a disk that fills up, a stdout that
+//! (an unknown lesson, a bad `--out`, a switch the later lesson does not have), 1 for a failure (a disk that fills up, a stdout that
 //! cannot be written: the picture is written first).
 
 pub mod align;
@@ -25,7 +27,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Result;
-use common::cli::{BadInput, MAX_PIXELS, exit_code};
+use common::cli::{BadInput, MAX_PIXELS, exit_code, load_scene};
 use common::compare::{Shown, difference, side_by_side};
 use common::console::print_lines;
 use common::image_io::{
@@ -34,7 +36,7 @@ use common::image_io::{
 use common::lesson::display_path;
 use common::render::{RenderSettings, Renderer};
 
-use crate::stage::{Stage, parse_stage};
+use crate::stage::{Setup, Stage, parse_stage};
 use crate::summary::{summary, switch_changes};
 
 /// The program's name, as its messages start.
@@ -59,7 +61,8 @@ pub enum ColorWhen {
              side by side with their difference",
     after_help = "The diff goes to stdout; the line about the switches and where the picture \
                   went, to stderr.\n\nExamples:\n  stagediff 03 04\n  \
-                  stagediff 03 04 --scene scenes/lesson04_tir.toml\n  \
+                  stagediff 05 06 --switches \"--max-depth 2\"\n  \
+                  stagediff 03 04 --scene scenes/lesson03_snell.toml\n  \
                   stagediff lesson01 lesson06 --out out/all.png --color never"
 )]
 pub struct Args {
@@ -73,10 +76,14 @@ pub struct Args {
     /// out/stagediff_AA_BB.png]
     #[arg(long, value_name = "FILE.png")]
     pub out: Option<PathBuf>,
-    /// Render both lessons on this scene file [default: each lesson on its own scene,
-    /// scenes/<lesson>.toml]
+    /// Render both lessons on this scene file [default: the later lesson's own,
+    /// scenes/<later lesson>.toml]
     #[arg(long, value_name = "PATH")]
     pub scene: Option<PathBuf>,
+    /// Render the later lesson (the higher number; B for a lesson against itself) with these
+    /// of its switches on top of its defaults, e.g. --switches "--max-depth 2"
+    #[arg(long, value_name = "SWITCHES", allow_hyphen_values = true)]
+    pub switches: Option<String>,
     /// Width of each render in pixels
     #[arg(long, default_value_t = 480, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(1..=16384))]
@@ -135,6 +142,7 @@ pub fn run(args: Args) -> Result<()> {
         b,
         out,
         scene,
+        switches,
         width,
         height,
         color,
@@ -157,11 +165,21 @@ pub fn run(args: Args) -> Result<()> {
         std::env::var_os("NO_COLOR").as_deref(),
     );
     let diff = diff::unified(a.path, b.path, a.source, b.source, coloured);
-    let switches = summary(
+    let switch_line = summary(
         a.name,
         b.name,
         &switch_changes(&a.switches(), &b.switches()),
     );
+
+    // The later lesson takes the switches, and gives the scene: its idea is the one shown.
+    let b_is_later = b.number >= a.number;
+    let (a_setup, b_setup) = if b_is_later {
+        (a.setup(None, "A")?, b.setup(switches.as_deref(), "B")?)
+    } else {
+        (a.setup(switches.as_deref(), "A")?, b.setup(None, "B")?)
+    };
+    let scene = scene.unwrap_or_else(|| if b_is_later { b } else { a }.default_scene());
+    let loaded = load_scene(&scene)?;
 
     let renderer = Renderer::new(None)?.reporting_progress(NAME);
     let settings = RenderSettings {
@@ -170,8 +188,8 @@ pub fn run(args: Args) -> Result<()> {
         spp: 1,
     };
     let (a_frame, b_frame) = (
-        a.render(scene.as_deref(), settings, &renderer)?,
-        b.render(scene.as_deref(), settings, &renderer)?,
+        a_setup.render(&loaded, settings, &renderer)?,
+        b_setup.render(&loaded, settings, &renderer)?,
     );
     let (a_shown, b_shown) = (Shown::new(&a_frame), Shown::new(&b_frame));
     let measured = difference(&a_shown, &b_shown, a.name, b.name);
@@ -182,18 +200,40 @@ pub fn run(args: Args) -> Result<()> {
     let picture = side_by_side(
         &a_shown,
         &b_shown,
-        [&format!("A: {}", a.name), &format!("B: {}", b.name), &heat],
+        [&label("A", a, &a_setup), &label("B", b, &b_setup), &heat],
     );
     // The picture first: a stdout that cannot take the diff loses the diff only.
     write_png(&picture, &out)?;
 
     let printed = print_lines(&diff);
-    common::note!("{switches}");
+    common::note!("{switch_line}");
     if diff.is_empty() {
         common::note!("{}", same_tracer_line(a, b));
     }
+    common::note!("{NAME}: both lessons on {}", display_path(&scene));
+    if measured.frac_differ == 0.0 && switches.is_none() && a.number != b.number {
+        common::note!("{}", same_picture_line(if b_is_later { b } else { a }));
+    }
     common::note!("{NAME}: wrote {}", display_path(&out));
     printed
+}
+
+/// A picture's label: its letter, its lesson, and the switches it was given on top of the
+/// lesson's defaults, if any: `B: lesson06_ray_depth --max-depth 2`.
+pub fn label(letter: &str, stage: &Stage, setup: &Setup) -> String {
+    match &setup.switches {
+        Some(switches) => format!("{letter}: {} {switches}", stage.name),
+        None => format!("{letter}: {}", stage.name),
+    }
+}
+
+/// What is said when two lessons render the same picture (lesson 06's defaults are lesson
+/// 05's): the later one's switches show what it adds.
+pub fn same_picture_line(later: &Stage) -> String {
+    format!(
+        "{NAME}: the same picture with default switches; --switches \"...\" sets {}'s",
+        later.name
+    )
 }
 
 /// The program: parse, run, and report an error as `error: ...` with the exit code of every

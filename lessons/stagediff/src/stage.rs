@@ -1,13 +1,14 @@
 //! The six lessons as stages to compare: each one's tracer as a student reads it (its
 //! `src/lib.rs`, built into this program so that it runs from any folder), its switches as its
-//! own clap declaration lists them, and its default render.
+//! own clap declaration lists them, and its render, with its default switches or others.
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use anyhow::Result;
-use common::cli::load_scene;
-use common::lesson::{Lesson, default_scene, render_lesson_within};
+use common::cli::switches_given;
+use common::lesson::{Lesson, render_lesson_within, scenes_dir};
 use common::render::{Frame, MAX_RAYS, RenderSettings, Renderer};
+use common::scene::Scene;
 
 /// One lesson, as `stagediff` compares it.
 #[derive(Debug)]
@@ -21,7 +22,7 @@ pub struct Stage {
     /// Its tracer, `src/lib.rs`, as it was when this program was built.
     pub source: &'static str,
     switches: fn() -> Vec<Switch>,
-    render: fn(Option<&Path>, RenderSettings, &Renderer) -> Result<Frame>,
+    setup: fn(Option<&str>, &str) -> Result<Setup>,
 }
 
 impl Stage {
@@ -30,16 +31,17 @@ impl Stage {
         (self.switches)()
     }
 
-    /// The lesson with its default switches, on `scene` or else its own default scene
-    /// (`scenes/<name>.toml`), at `settings`. A bad scene file, and a render estimated past
-    /// [`MAX_RAYS`], are bad input, refused before it starts, as a lesson refuses them.
-    pub fn render(
-        &self,
-        scene: Option<&Path>,
-        settings: RenderSettings,
-        renderer: &Renderer,
-    ) -> Result<Frame> {
-        (self.render)(scene, settings, renderer)
+    /// The lesson with its default switches, or with `switches` (`"--max-depth 2"`, split at
+    /// white space) on top, parsed by the lesson's own command line: a flag it does not know,
+    /// a bad value or a flag that is not a switch (`--width`) is bad input, its message naming
+    /// `--switches` and the picture `whose` (`"B"`).
+    pub fn setup(&self, switches: Option<&str>, whose: &str) -> Result<Setup> {
+        (self.setup)(switches, whose)
+    }
+
+    /// The lesson's own scene, `scenes/<name>.toml`.
+    pub fn default_scene(&self) -> PathBuf {
+        scenes_dir().join(format!("{}.toml", self.name))
     }
 
     /// The number as file names write it: `03`.
@@ -94,22 +96,43 @@ pub fn switches_of<L: Lesson>() -> Vec<Switch> {
         .collect()
 }
 
-fn render_of<L: Lesson + Default>(
-    scene: Option<&Path>,
-    settings: RenderSettings,
-    renderer: &Renderer,
-) -> Result<Frame> {
-    let scene = match scene {
-        Some(path) => load_scene(path)?,
-        None => load_scene(&default_scene::<L>())?,
+/// A lesson's render of a scene, its switches set.
+type RenderFn = Box<dyn Fn(&Scene, RenderSettings, &Renderer) -> Result<Frame>>;
+
+/// A lesson with its switches set, ready to render.
+pub struct Setup {
+    /// The switches given on top of its defaults, one space apart (`--max-depth 2`); `None`
+    /// with its defaults.
+    pub switches: Option<String>,
+    render: RenderFn,
+}
+
+impl Setup {
+    /// The lesson on `scene` at `settings`. A render estimated past [`MAX_RAYS`] is bad
+    /// input, refused before it starts, as a lesson refuses it.
+    pub fn render(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        renderer: &Renderer,
+    ) -> Result<Frame> {
+        (self.render)(scene, settings, renderer)
+    }
+}
+
+fn setup_of<L: Lesson + Default>(switches: Option<&str>, whose: &str) -> Result<Setup> {
+    let lesson = match switches {
+        Some(switches) => switches_given::<L>("--switches", whose, &[], switches)?,
+        None => L::default(),
     };
-    Ok(render_lesson_within(
-        &L::default(),
-        &scene,
-        settings,
-        renderer,
-        MAX_RAYS,
-    )?)
+    Ok(Setup {
+        switches: switches.map(|text| text.split_whitespace().collect::<Vec<_>>().join(" ")),
+        render: Box::new(move |scene, settings, renderer| {
+            Ok(render_lesson_within(
+                &lesson, scene, settings, renderer, MAX_RAYS,
+            )?)
+        }),
+    })
 }
 
 /// The [`Stage`] of lesson number `$number`, the package `$package`.
@@ -126,7 +149,7 @@ macro_rules! stage {
                 "/src/lib.rs"
             )),
             switches: switches_of::<$package::Switches>,
-            render: render_of::<$package::Switches>,
+            setup: setup_of::<$package::Switches>,
         }
     };
 }

@@ -1,5 +1,6 @@
 //! `stagediff` as a person runs it: the line about the switches, colour only where asked for,
-//! a lesson against itself, and bad input refused with exit code 2 before anything is done.
+//! a lesson against itself, the scene both render, and bad input (a bad `--switches` too)
+//! refused with exit code 2 before anything is done.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -198,6 +199,46 @@ fn the_picture_goes_where_it_says() {
     );
 }
 
+/// Both lessons render the later one's scene, and stderr says which, as the picture does not.
+#[test]
+fn stderr_says_which_scene_both_rendered() {
+    let dir = scratch();
+    let tir_scene = common::lesson::default_scene::<Tir>();
+    for (a, b) in [("03", "04"), ("04", "03"), ("4", "4")] {
+        let output = stagediff(dir.path(), &[a, b, "--out", "x.png"], None);
+        assert!(output.status.success(), "{output:?}");
+        let said = text(&output.stderr);
+        let line = format!("stagediff: both lessons on {}\n", tir_scene.display());
+        assert!(said.contains(&line), "{a} {b}: {said}");
+    }
+    std::fs::copy(&tir_scene, dir.path().join("mine.toml")).unwrap();
+    let output = stagediff(dir.path(), &["03", "04", "--scene", "mine.toml"], None);
+    assert!(output.status.success(), "{output:?}");
+    assert!(text(&output.stderr).contains("stagediff: both lessons on mine.toml\n"));
+}
+
+/// Lesson 06's defaults are lesson 05's: said, with the way to see what lesson 06 adds.
+#[test]
+fn the_same_picture_from_two_lessons_is_said_with_the_way_out() {
+    let dir = scratch();
+    let hint = "stagediff: the same picture with default switches; --switches \"...\" sets \
+                lesson06_ray_depth's";
+    for (a, b) in [("05", "06"), ("06", "05")] {
+        let said = text(&stagediff(dir.path(), &[a, b, "--out", "x.png"], None).stderr);
+        assert!(said.contains(hint), "{a} {b}: {said}");
+    }
+    let with_switches = stagediff(
+        dir.path(),
+        &["05", "06", "--switches", "--max-depth 2", "--out", "x.png"],
+        None,
+    );
+    assert!(with_switches.status.success(), "{with_switches:?}");
+    assert!(!text(&with_switches.stderr).contains(hint));
+    // Lessons that differ on the scene need no hint.
+    let said = text(&stagediff(dir.path(), &["03", "04", "--out", "x.png"], None).stderr);
+    assert!(!said.contains("the same picture"), "{said}");
+}
+
 /// Exit code 2, one clear `error:` line, nothing on stdout, no file written, no panic.
 fn assert_refused(args: &[&str], says: &str) {
     let dir = scratch();
@@ -264,13 +305,52 @@ fn bad_input_is_exit_code_2_with_a_clear_message() {
     );
 }
 
+/// `--switches` goes to the later lesson's own parser: a flag it lacks (lesson 05 has no
+/// `--max-depth`, whichever side it is on), a bad value, a flag that is no switch, or nothing.
+#[test]
+fn a_bad_switch_is_refused_naming_the_flag() {
+    assert_refused(
+        &["05", "06", "--switches", "--bogus 2"],
+        "error: --switches \"--bogus 2\": unexpected argument '--bogus' found",
+    );
+    for (a, b) in [("04", "05"), ("05", "04")] {
+        assert_refused(
+            &[a, b, "--switches", "--max-depth 2"],
+            "unexpected argument '--max-depth' found",
+        );
+    }
+    assert_refused(
+        &["05", "06", "--switches", "--max-depth deep"],
+        "invalid value 'deep' for '--max-depth <N>'",
+    );
+    assert_refused(
+        &["05", "06", "--switches", "--width 9"],
+        "--width is not a switch",
+    );
+    assert_refused(
+        &["05", "06", "--switches", " "],
+        "give the switches B changes",
+    );
+    assert_refused(
+        &["06", "05", "--switches", ""],
+        "give the switches A changes",
+    );
+}
+
 #[test]
 fn help_lists_the_flags_and_says_where_each_output_goes() {
     let dir = scratch();
     let output = stagediff(dir.path(), &["--help"], None);
     assert!(output.status.success());
     let help = text(&output.stdout);
-    for flag in ["--out", "--scene", "--width", "--height", "--color"] {
+    for flag in [
+        "--out",
+        "--scene",
+        "--switches",
+        "--width",
+        "--height",
+        "--color",
+    ] {
         assert!(help.contains(flag), "{flag}");
     }
     assert!(help.contains("The diff goes to stdout"));

@@ -1,21 +1,25 @@
 //! The picture: three panels as `common::compare` lays them out, A and B the lessons'
-//! headless renders (each under its label), and a heat-map black exactly where they agree.
+//! headless renders on one scene (each under its label), and a heat-map black exactly where
+//! they agree.
 
-use std::path::Path;
 use std::process::Command;
 
 use common::chart::label;
 use common::compare::GAP;
 use common::image_io::to_rgb8;
 use common::lesson::Lesson;
+use common::scene::Scene;
 use common::snapshot::{DEFAULT_TOLERANCE, compare};
 use image::{Rgb, RgbImage};
 use lesson03_snell::Switches as Snell;
 use lesson04_tir::Switches as Tir;
+use lesson05_fresnel::Switches as Fresnel;
+use lesson06_ray_depth::Switches as Depth;
 
-/// The snapshot tests' size.
-const WIDTH: u32 = 160;
-const HEIGHT: u32 = 90;
+/// Each render's size: wide enough for a label with switches (`common::chart::label` does
+/// not clip a label to its panel).
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 180;
 
 /// Runs `stagediff A B` at the snapshot size, with `extra` flags, into a scratch folder, and
 /// reads its picture.
@@ -84,13 +88,9 @@ fn unmasked(image: &RgbImage, under: &RgbImage, mask: &[bool]) -> RgbImage {
     })
 }
 
-/// Lesson `L` as its own tests render it: default switches, on `scene` or its default one.
-fn headless<L: Lesson + Default>(scene: Option<&Path>) -> RgbImage {
-    let scene = match scene {
-        Some(path) => testkit::load(path),
-        None => testkit::lesson_scene::<L>(),
-    };
-    let frame = testkit::render(&L::default(), &scene, testkit::settings(WIDTH, HEIGHT));
+/// `lesson` on `scene`, as the lessons' own tests render it.
+fn headless<L: Lesson>(lesson: &L, scene: &Scene) -> RgbImage {
+    let frame = testkit::render(lesson, scene, testkit::settings(WIDTH, HEIGHT));
     to_rgb8(&frame, false)
 }
 
@@ -163,47 +163,111 @@ fn check_panels(
     (agree, differ)
 }
 
-/// Each lesson on its own default scene: what the issue asks for, and what a student sees
-/// running each lesson.
-#[test]
-fn the_panels_are_the_lessons_default_renders_and_their_heat_map() {
-    let picture = picture("03", "04", &[]);
-    let (a, b) = (headless::<Snell>(None), headless::<Tir>(None));
+/// The share of pixels that differ between `a` and `b`, as the heat-map's label writes it.
+fn heat_label(a: &RgbImage, b: &RgbImage) -> String {
     let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
     let percent = 100.0 * differing as f64 / f64::from(WIDTH * HEIGHT);
-    let heat_label = format!("|A - B|: {percent:.2} % of pixels differ");
-    let (_, differ) = check_panels(
-        &picture,
-        &a,
-        &b,
-        ["A: lesson03_snell", "B: lesson04_tir", &heat_label],
-    );
-    assert!(differ > 1000, "two scenes: {differ} pixels differ");
+    format!("|A - B|: {percent:.2} % of pixels differ")
 }
 
-/// Both on lesson 04's scene: lesson 03's black beyond the critical angle is the only
-/// difference, so the heat-map is black inside Snell's window and lit outside it.
+/// By default both lessons render the later one's scene, lesson 04's: lesson 03's black
+/// beyond the critical angle is the only difference, so the heat-map is black inside Snell's
+/// window and lit outside it (each on its own scene, every pixel differed).
 #[test]
-fn on_one_scene_the_heat_map_is_black_where_the_lessons_agree() {
-    let scene = common::lesson::default_scene::<Tir>();
-    let scene_arg = scene.to_str().unwrap();
-    let picture = picture("lesson03_snell", "4", &["--scene", scene_arg]);
+fn both_lessons_render_the_later_lesson_s_scene() {
+    let scene = testkit::lesson_scene::<Tir>();
     let (a, b) = (
-        headless::<Snell>(Some(&scene)),
-        headless::<Tir>(Some(&scene)),
+        headless(&Snell::default(), &scene),
+        headless(&Tir::default(), &scene),
     );
-    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
-    let percent = 100.0 * differing as f64 / f64::from(WIDTH * HEIGHT);
-    let heat_label = format!("|A - B|: {percent:.2} % of pixels differ");
+    let heat = heat_label(&a, &b);
     let (agree, differ) = check_panels(
-        &picture,
+        &picture("03", "04", &[]),
         &a,
         &b,
-        ["A: lesson03_snell", "B: lesson04_tir", &heat_label],
+        ["A: lesson03_snell", "B: lesson04_tir", &heat],
     );
     assert!(
         agree > 2000 && differ > 2000,
         "{agree} agree, {differ} differ"
+    );
+    // In the other order the later lesson is A, and its scene is still the one.
+    check_panels(
+        &picture("04", "lesson03", &[]),
+        &b,
+        &a,
+        ["A: lesson04_tir", "B: lesson03_snell", &heat],
+    );
+}
+
+/// `--scene` puts both on another scene: lesson 03's own.
+#[test]
+fn the_scene_flag_puts_both_on_the_scene_it_names() {
+    let path = common::lesson::default_scene::<Snell>();
+    let scene = testkit::load(&path);
+    let (a, b) = (
+        headless(&Snell::default(), &scene),
+        headless(&Tir::default(), &scene),
+    );
+    let own = testkit::lesson_scene::<Tir>();
+    assert!(
+        b != headless(&Tir::default(), &own),
+        "the two scenes look different"
+    );
+    check_panels(
+        &picture("lesson03_snell", "4", &["--scene", path.to_str().unwrap()]),
+        &a,
+        &b,
+        ["A: lesson03_snell", "B: lesson04_tir", &heat_label(&a, &b)],
+    );
+}
+
+/// Lesson 06's defaults are lesson 05's, so the two agree everywhere; with `--switches` the
+/// later lesson changes, whichever side it is on, and its label says how.
+#[test]
+fn the_later_lesson_takes_the_switches() {
+    let scene = testkit::lesson_scene::<Depth>();
+    let fresnel = headless(&Fresnel::default(), &scene);
+    let (_, differ) = check_panels(
+        &picture("05", "06", &[]),
+        &fresnel,
+        &headless(&Depth::default(), &scene),
+        [
+            "A: lesson05_fresnel",
+            "B: lesson06_ray_depth",
+            "|A - B|: 0.00 % of pixels differ",
+        ],
+    );
+    assert_eq!(differ, 0, "lesson 06 with its defaults is lesson 05");
+
+    let shallow = headless(
+        &Depth {
+            max_depth: 2,
+            ..Depth::default()
+        },
+        &scene,
+    );
+    let heat = heat_label(&fresnel, &shallow);
+    let (_, differ) = check_panels(
+        &picture("05", "06", &["--switches", "--max-depth 2"]),
+        &fresnel,
+        &shallow,
+        [
+            "A: lesson05_fresnel",
+            "B: lesson06_ray_depth --max-depth 2",
+            &heat,
+        ],
+    );
+    assert!(differ > 100, "a depth of 2 changes {differ} pixels");
+    check_panels(
+        &picture("06", "05", &["--switches", " --max-depth  2 "]),
+        &shallow,
+        &fresnel,
+        [
+            "A: lesson06_ray_depth --max-depth 2",
+            "B: lesson05_fresnel",
+            &heat,
+        ],
     );
 }
 
