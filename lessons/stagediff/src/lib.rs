@@ -11,10 +11,13 @@
 //!   |A − B| heat-map, labelled, written to `--out` as one PNG (`common::compare`, the
 //!   picture of `--compare`); the scene and where the picture went are said on stderr.
 //!
+//! The diff is GNU `diff -u`'s, line for line ([`align`] makes its choices).
+//!
 //! Any two lessons compare, in either order, and a lesson with itself (an empty diff, said
 //! so). Errors are those of every lesson: `error: ...` on stderr, exit code 2 for bad input
-//! (an unknown lesson, a bad `--out`, a switch the later lesson does not have), 1 for a failure (a disk that fills up, a stdout that
-//! cannot be written: the picture is written first).
+//! (an unknown lesson, a bad `--out`, a switch the later lesson does not have), 1 for a
+//! failure (a disk that fills up, a stdout that cannot be written: the picture is written
+//! first).
 
 pub mod align;
 pub mod diff;
