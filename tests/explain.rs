@@ -1,8 +1,9 @@
 //! `--explain`'s ray trees, checked against what they explain on every lesson's default scene:
 //! the value is the render's own pixel, the tree is shaped as the lessons cast it, and the
 //! light that enters it (the sky each escaping ray sees, each light a shadow ray finds, each
-//! matte surface's ambient light), each times the weight `--explain` measured for its ray,
-//! adds up to the pixel.
+//! matte surface's ambient light, the light a ray not cast stands for), each times the weight
+//! `--explain` measured for its ray, adds up to the pixel; and every line of the printed tree
+//! fits a terminal of [`COLUMNS`].
 
 use common::Vec3;
 use common::explain::{CannotExplain, Explanation, Node, Reached, explain};
@@ -20,10 +21,23 @@ use lesson06_ray_depth::Switches as Depth;
 
 const SETTINGS: RenderSettings = testkit::settings(64, 36);
 
+/// The widest line of a printed tree: a terminal's width, with room to spare.
+const COLUMNS: usize = 100;
+
+/// The lines of `why` as printed, each checked to fit [`COLUMNS`].
+fn printed_lines_fit(why: &Explanation, at: &str) -> String {
+    let text = why.to_string();
+    for line in text.lines() {
+        let columns = line.chars().count();
+        assert!(columns <= COLUMNS, "{at}: {columns} columns: {line}");
+    }
+    text
+}
+
 /// The light that enters `node`'s subtree from the scene, each source times the weight of the
 /// ray that meets it.
 fn entering(scene: &Scene, node: &Node) -> Vec3 {
-    let weight = node.weight.expect("a cast ray has a weight");
+    let weight = node.weight;
     let own = match &node.reached {
         Reached::Background => weight * scene.background.radiance(node.direction),
         Reached::Light { light, through } => {
@@ -34,24 +48,15 @@ fn entering(scene: &Scene, node: &Node) -> Vec3 {
             Material::Diffuse(diffuse) => weight * diffuse.albedo(surface.local) * scene.ambient,
             _ => Vec3::ZERO,
         },
-        Reached::NotCast(_) => unreachable!("not-cast rays are handled by their parent"),
+        // What the lesson gives a ray it does not cast (`--on-depth-exhausted`) is taken as
+        // measured here; `rays_not_cast_bring_back_what_on_depth_exhausted_says` checks it.
+        Reached::NotCast(_) => node.contribution,
     };
-    let mut sum = own;
-    for child in &node.children {
-        if !matches!(child.reached, Reached::NotCast(_)) {
-            sum += entering(scene, child);
-        }
-    }
-    // What rays not cast bring back (`--on-depth-exhausted`), the lesson adds at their
-    // parent, without a query: that much of its own light is taken as measured.
-    if node
+    own + node
         .children
         .iter()
-        .any(|c| matches!(c.reached, Reached::NotCast(_)))
-    {
-        sum += node.own - own;
-    }
-    sum
+        .map(|c| entering(scene, c))
+        .sum::<Vec3>()
 }
 
 /// Checks the shape of a tree: depths, kinds, leaves.
@@ -105,7 +110,7 @@ fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
             assert_eq!(root.kind, RayKind::Camera, "{at}");
             assert_eq!(
                 root.weight,
-                Some(Vec3::ONE),
+                Vec3::ONE,
                 "{at}: the camera ray carries it all"
             );
             let entering = entering(&prepared, root);
@@ -120,7 +125,7 @@ fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
             // nothing, one through glass the light its glass lets through.
             for leaf in root.walk() {
                 if leaf.children.is_empty() && !matches!(leaf.reached, Reached::NotCast(_)) {
-                    let adds = leaf.contribution.expect("a cast ray adds something");
+                    let adds = leaf.contribution;
                     let enters = self::entering(&prepared, leaf);
                     assert!(
                         close(adds, enters),
@@ -128,6 +133,7 @@ fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
                     );
                 }
             }
+            printed_lines_fit(&why, &at);
             explanations.push(why);
         }
     }
@@ -295,12 +301,19 @@ fn a_depth_limit_shows_as_rays_not_cast() {
             for node in why.tree.walk() {
                 if let Reached::NotCast(_) = node.reached {
                     assert_eq!(node.depth, 3, "the ray the limit keeps from being cast");
-                    assert!(node.weight.is_none() && node.contribution.is_none());
+                    assert_eq!(node.own, node.contribution, "its light is its own");
                     not_cast += 1;
                 }
             }
             let prepared = lesson.prepare_scene(&scene);
             assert!(close(entering(&prepared, &why.tree), why.value), "{x},{y}");
+            let text = printed_lines_fit(&why, &format!("{x},{y}"));
+            let lines = text.matches(": not cast: depth limit; w ").count();
+            let nodes = why.tree.walk();
+            let uncast = nodes
+                .iter()
+                .filter(|n| matches!(n.reached, Reached::NotCast(_)));
+            assert_eq!(lines, uncast.count(), "a line of its own each: {text}");
         }
     }
     assert!(not_cast > 10, "{not_cast}");
@@ -341,6 +354,150 @@ fn rays_not_cast_that_bring_back_magenta_leave_every_weight_measured() {
             .any(|n| matches!(n.reached, Reached::NotCast(_))),
         "the limit is reached"
     );
+    // The reflections not cast still say what R the glass reflected with.
+    let models: Vec<&str> = nodes(&all)
+        .iter()
+        .filter_map(|n| n.fresnel.as_ref().map(|f| f.model))
+        .collect();
+    assert!(models.contains(&"exact"), "{models:?}");
+    assert!(
+        models
+            .iter()
+            .all(|m| *m == "exact" || *m == "total internal reflection"),
+        "{models:?}"
+    );
+}
+
+/// The glass surfaces camera rays meet in lesson 06's default scene at `--max-depth 0`, where
+/// neither the reflected nor the refracted ray is cast, with the R the lesson's `--fresnel`
+/// gives there by `common::optics`, from the scene's own sphere and index.
+fn glass_at_depth_zero(lesson: &Depth, formula: fn(f32, f32, f32) -> f32) -> usize {
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let prepared = lesson.prepare_scene(&scene);
+    let mut checked = 0;
+    for y in (0..SETTINGS.height).step_by(2) {
+        for x in (0..SETTINGS.width).step_by(2) {
+            let why = explain(lesson, &scene, SETTINGS, (x, y)).unwrap();
+            let root = &why.tree;
+            let Reached::Surface(surface) = &root.reached else {
+                continue;
+            };
+            let (Material::Dielectric(glass), common::object::ObjectId::Sphere(i)) =
+                (prepared.material(surface.material_id), surface.object)
+            else {
+                continue;
+            };
+            let sphere = &prepared.spheres[i as usize];
+            let normal = (surface.point - sphere.center).normalize();
+            let cos = root.direction.normalize().dot(normal).abs();
+            let r = formula(cos, 1.0, glass.ior);
+            let fresnel = root.fresnel.as_ref().expect("R and T at glass");
+            let at = format!("{x},{y}: {fresnel:?}, {r} by the formula");
+            assert!(
+                root.children
+                    .iter()
+                    .all(|c| matches!(c.reached, Reached::NotCast(_))),
+                "{at}"
+            );
+            assert!((fresnel.r - r).abs() <= 1e-4 * r, "{at}");
+            assert!((fresnel.t - (1.0 - r)).abs() <= 1e-4, "{at}");
+            let text = why.to_string();
+            let line = text.lines().nth(2).unwrap();
+            // The line says R and T to three digits, and the formula.
+            let said: Vec<&str> = line.split("; R ").nth(1).unwrap().split(' ').collect();
+            let printed = |i: usize| said[i].parse::<f32>().unwrap();
+            assert!((printed(0) - r).abs() <= 5e-3 * r, "{line}");
+            assert!((printed(2) - (1.0 - r)).abs() <= 5e-3, "{line}");
+            assert_eq!(said[3], format!("{};", fresnel.model), "{line}");
+            checked += 1;
+        }
+    }
+    checked
+}
+
+#[test]
+fn glass_at_the_depth_limit_has_the_r_and_t_the_tracer_used() {
+    let exact = |cos, n1, n2| common::optics::fresnel(cos, n1, n2).reflectance();
+    let lesson = Depth {
+        max_depth: 0,
+        ..Depth::default()
+    };
+    assert!(glass_at_depth_zero(&lesson, exact) > 10, "glass is met");
+    let schlick = Depth {
+        fresnel: lesson06_ray_depth::FresnelModel::Schlick,
+        ..lesson
+    };
+    assert!(glass_at_depth_zero(&schlick, common::optics::schlick) > 10);
+}
+
+/// How much a ray not cast in medium `n` brings back of what it sees outside: `(n/1)²` with
+/// `--n-squared on`, as lesson 06 weighs it.
+fn inside(lesson: &Depth, n: f32) -> f32 {
+    if lesson.n_squared.is_on() { n * n } else { 1.0 }
+}
+
+#[test]
+fn rays_not_cast_bring_back_what_on_depth_exhausted_says() {
+    use lesson06_ray_depth::{EXHAUSTED_COLOR, OnDepthExhausted};
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    for exhausted in [
+        OnDepthExhausted::Black,
+        OnDepthExhausted::Background,
+        OnDepthExhausted::Magenta,
+    ] {
+        let lesson = Depth {
+            max_depth: 1,
+            on_depth_exhausted: exhausted,
+            ..Depth::default()
+        };
+        let prepared = lesson.prepare_scene(&scene);
+        let mut not_cast = 0;
+        for y in (1..SETTINGS.height).step_by(3) {
+            for x in (1..SETTINGS.width).step_by(3) {
+                let why = explain(&lesson, &scene, SETTINGS, (x, y)).unwrap();
+                for parent in why.tree.walk() {
+                    let Reached::Surface(surface) = &parent.reached else {
+                        continue;
+                    };
+                    let mut uncast = 0;
+                    for child in &parent.children {
+                        if !matches!(child.reached, Reached::NotCast(_)) {
+                            continue;
+                        }
+                        // Reflected, it stays in the medium its parent arrived in.
+                        let n = match child.kind {
+                            RayKind::Refraction => surface.ior_after,
+                            _ => surface.ior_before,
+                        };
+                        let outside = match exhausted {
+                            OnDepthExhausted::Black => Vec3::ZERO,
+                            OnDepthExhausted::Background => {
+                                prepared.background.radiance(child.direction)
+                            }
+                            OnDepthExhausted::Magenta => EXHAUSTED_COLOR,
+                        };
+                        let want = inside(&lesson, n) * outside;
+                        let brought = child.radiance().map(|c| c.unwrap_or(f32::NAN));
+                        let at = format!("{exhausted:?} {x},{y}: {child:?}");
+                        assert!(
+                            close(Vec3::from(brought), want),
+                            "{at}: brought {brought:?}"
+                        );
+                        assert!(close(child.contribution, child.weight * want), "{at}");
+                        assert_eq!(child.own, child.contribution, "{at}: its own light");
+                        uncast += 1;
+                    }
+                    if uncast == parent.children.len() && uncast > 0 {
+                        // Glass or a mirror adds nothing itself: its light is its children's.
+                        let own = parent.own.abs().max_element();
+                        assert!(own < 1e-6, "{exhausted:?} {x},{y}: {parent:?}");
+                    }
+                    not_cast += uncast;
+                }
+            }
+        }
+        assert!(not_cast > 20, "{exhausted:?}: {not_cast}");
+    }
 }
 
 #[test]
@@ -394,7 +551,7 @@ fn glass_that_no_light_reaches_the_pixel_through_names_no_reflectance() {
         .collect();
     assert!(!at_glass.is_empty(), "the mirror shows the glass: {why}");
     for node in at_glass {
-        assert_eq!(node.weight, Some(Vec3::ZERO));
+        assert_eq!(node.weight, Vec3::ZERO);
         assert!(node.fresnel.is_none(), "{:?}", node.fresnel);
     }
 }

@@ -1,5 +1,6 @@
 //! Counts of the rays a render casts, by kind and by depth, and of self-intersections.
 
+use glam::Vec3;
 use serde::ser::{Serialize, Serializer};
 
 use crate::ray::{Ray, RayKind};
@@ -87,15 +88,18 @@ impl RayStats {
     }
 
     /// Counts `ray`, which a bounce would have spawned, as not cast, and why
-    /// ([`RayStats::out_of_depth`], [`RayStats::below_min_weight`]).
-    pub fn not_cast(&mut self, ray: &Ray, why: NotCast) {
+    /// ([`RayStats::out_of_depth`], [`RayStats::below_min_weight`]), and hands back `light`,
+    /// what the lesson has it bring back instead. (Handed through here so that `--explain`
+    /// can weigh that light as it weighs a traced ray's: [`crate::explain`].)
+    pub fn not_cast(&mut self, ray: &Ray, why: NotCast, light: Vec3) -> Vec3 {
         match why {
             NotCast::OutOfDepth => self.out_of_depth += 1,
             NotCast::BelowMinWeight => self.below_min_weight += 1,
         }
         if self.observed {
-            crate::watch::watch_not_cast(ray, why, self.total_internal_reflections);
+            return crate::watch::watch_not_cast(ray, why, light, self.total_internal_reflections);
         }
+        light
     }
 
     /// Rays cast of `kind`.
@@ -160,7 +164,6 @@ impl Serialize for RayStats {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec3;
 
     fn ray(kind: RayKind, depth: u32) -> Ray {
         Ray {

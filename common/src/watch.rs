@@ -3,7 +3,8 @@
 //! [`crate::stats::RayStats::not_cast`], call in here when
 //! [`crate::stats::RayStats::observed`] is set (never in a render). Each thread has its own
 //! watch: it either records every query, as asked and as answered, or replays the pixel with
-//! one query's answer replaced and the light through every other ray cut off.
+//! one query's answer replaced and the light through every other ray cut off. A ray not cast
+//! counts as a query here: its answer is the light the lesson gives it instead.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -27,9 +28,9 @@ pub enum NotCast {
 /// What a query answers, when a replay replaces it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Answer {
-    /// A nearest-hit query finds a black matte surface.
+    /// A nearest-hit query finds a black matte surface; a ray not cast brings back black.
     Black,
-    /// A nearest-hit query finds nothing; the ray escapes.
+    /// A nearest-hit query finds nothing; the ray escapes. A ray not cast brings back 1.
     Escape,
     /// A shadow query finds its light blocked.
     Block,
@@ -45,7 +46,8 @@ pub(crate) enum Watch {
     Record(Record),
     /// Answer query number `query` with `answer` (nearest hits with material `black`), and
     /// every query that is neither in its subtree nor one of its ancestors with no light (a
-    /// nearest-hit query finds the black surface, a shadow query finds its light blocked), so
+    /// nearest-hit query finds the black surface, a shadow query finds its light blocked, a
+    /// ray not cast brings back black), so
     /// that only the light that passes through `query` reaches the pixel. `ends[i]` is where
     /// the subtree of query `i` ends (depth first, the queries after `i` up to one no deeper).
     /// Queries from the black surface itself are not counted: they are not in the record.
@@ -201,16 +203,39 @@ pub(crate) fn passes_light(index: usize, query: usize, ends: &[usize]) -> bool {
     ancestor || descendant
 }
 
-/// Told by [`crate::stats::RayStats::not_cast`].
+/// Told by [`crate::stats::RayStats::not_cast`], with `light`, what the lesson has the ray
+/// bring back instead: records it, or replaces it as a query's answer is replaced. (The
+/// black surface is matte: no ray not cast leaves it, so none needs telling apart.)
 #[cold]
 #[inline(never)]
-pub(crate) fn watch_not_cast(ray: &Ray, why: NotCast, tir_count: u64) {
-    WATCH.with_borrow_mut(|watch| {
-        if let Some(Watch::Record(record)) = watch {
+pub(crate) fn watch_not_cast(ray: &Ray, why: NotCast, light: Vec3, tir_count: u64) -> Vec3 {
+    WATCH.with_borrow_mut(|watch| match watch {
+        Some(Watch::Record(record)) => {
             record.notice_tir(tir_count);
             record.push(ray, Found::NotCast(why));
+            light
         }
-    });
+        Some(Watch::Replace {
+            query,
+            answer,
+            ends,
+            seen,
+            ..
+        }) => {
+            let index = *seen;
+            *seen += 1;
+            // A ray not cast is a leaf, never an ancestor: off the way of `query`'s light
+            // unless it is `query`.
+            match answer {
+                _ if index != *query && !passes_light(index, *query, ends) => Vec3::ZERO,
+                _ if index != *query => light,
+                Answer::Keep => light,
+                Answer::Escape | Answer::Unblock => Vec3::ONE,
+                Answer::Black | Answer::Block => Vec3::ZERO,
+            }
+        }
+        None => light,
+    })
 }
 
 impl Record {

@@ -4,7 +4,9 @@
 //! The pixel is traced as a render traces it (one sample, at the pixel's centre), with every
 //! query the lesson's tracer makes of the scene watched: [`Scene::cast`],
 //! [`Scene::occluded`] and [`Scene::transmittance`] tell this module what they were asked and
-//! what they answered. The queries make the tree: a ray at depth `d + 1` leaves the hit of the
+//! what they answered, and [`RayStats::not_cast`] what ray a bounce did not cast and the light
+//! the lesson gives it instead (which counts as that ray's answer below). The queries make
+//! the tree: a ray at depth `d + 1` leaves the hit of the
 //! latest ray at depth `d` that hit something, as the depth-first recursion of every lesson's
 //! tracer casts them.
 //!
@@ -24,8 +26,11 @@
 //! - what it **brought back** is its contribution over its weight, per channel.
 //!
 //! Each is a difference of two traces in `f32` in which little else is lit, so it is exact to
-//! about the rounding of itself. The light a lesson adds without a query (a flat tint, what a
-//! ray not cast brings back) shows in its ray's own light, [`Node::own`].
+//! about the rounding of itself. The light a lesson adds without a query (a flat tint) shows in
+//! its ray's own light, [`Node::own`].
+//!
+//! Fresnel's R at a transparent surface is what the tracer multiplied the reflected ray's light
+//! by: that ray's weight over the surface's, measured so whether the ray was cast or not.
 
 use std::fmt;
 use std::rc::Rc;
@@ -71,16 +76,17 @@ pub struct Node {
     pub direction: Vec3,
     /// What it met.
     pub reached: Reached,
-    /// What its radiance is multiplied by on the way to the pixel, per channel; `None` for a
-    /// ray that was not cast.
-    pub weight: Option<Vec3>,
-    /// What it adds to the pixel: weight × what it brought back; `None` if not cast.
-    pub contribution: Option<Vec3>,
+    /// What its radiance is multiplied by on the way to the pixel, per channel.
+    pub weight: Vec3,
+    /// What it adds to the pixel: weight × what it brought back (for a ray not cast, what the
+    /// lesson gives it instead: `--on-depth-exhausted`).
+    pub contribution: Vec3,
     /// Its contribution less its children's: the light it adds itself (a matte surface's
-    /// ambient light, the sky an escaping ray sees, a flat tint, what a ray not cast brings
-    /// back). Over the whole tree these add up to the pixel's value.
+    /// ambient light, the sky an escaping ray sees, a flat tint, all of a ray not cast's).
+    /// Over the whole tree these add up to the pixel's value.
     pub own: Vec3,
-    /// Fresnel at a transparent surface, when the ray's children say what it was.
+    /// Fresnel at a transparent surface, when the weights of the ray's children say what it
+    /// was (not where the surface's own weight is 0).
     pub fresnel: Option<FresnelAt>,
     /// The ray met a transparent surface beyond the critical angle: no refracted ray exists.
     pub total_internal_reflection: bool,
@@ -154,7 +160,7 @@ fn traced<L: Lesson>(
 pub enum CannotExplain {
     /// The pixel is not in the image.
     OutsideImage { pixel: (u32, u32), size: (u32, u32) },
-    /// Its tree casts more rays than `--explain` measures ([`MAX_QUERIES`]).
+    /// Its tree has more rays (cast or not) than `--explain` measures ([`MAX_QUERIES`]).
     TooManyRays { rays: usize, most: usize },
 }
 
@@ -173,7 +179,7 @@ impl fmt::Display for CannotExplain {
             ),
             CannotExplain::TooManyRays { rays, most } => write!(
                 f,
-                "the pixel's tree casts {rays} rays, more than --explain measures ({most}: \
+                "the pixel's tree has {rays} rays, more than --explain measures ({most}: \
                  each is measured by tracing the pixel again); lower the depth"
             ),
         }
@@ -226,10 +232,9 @@ pub fn explain_within<L: Lesson>(
     };
     record.notice_tir(stats.total_internal_reflections);
     let entries = record.entries;
-    let queries = entries.iter().filter(|e| e.is_query()).count();
-    if queries > max_queries {
+    if entries.len() > max_queries {
         return Err(CannotExplain::TooManyRays {
-            rays: queries,
+            rays: entries.len(),
             most: max_queries,
         });
     }
@@ -245,11 +250,7 @@ pub fn explain_within<L: Lesson>(
         light.intensity = Vec3::ONE;
     }
     // Depth first, a ray's subtree is the queries after it until one no deeper than itself.
-    let depths: Vec<u32> = entries
-        .iter()
-        .filter(|e| e.is_query())
-        .map(|e| e.ray.depth)
-        .collect();
+    let depths: Vec<u32> = entries.iter().map(|e| e.ray.depth).collect();
     let ends: Rc<[usize]> = (0..depths.len())
         .map(|k| {
             (k + 1..depths.len())
@@ -268,13 +269,8 @@ pub fn explain_within<L: Lesson>(
         traced(lesson, scene, &ray, watch).0
     };
     let mut measured = Vec::with_capacity(entries.len());
-    let mut query = 0;
-    for entry in &entries {
+    for (query, entry) in entries.iter().enumerate() {
         let (gone, clear, blocked) = match entry.found {
-            Found::NotCast(_) => {
-                measured.push(None);
-                continue;
-            }
             Found::Light(_) => (Answer::Block, Answer::Unblock, Answer::Block),
             _ => (Answer::Black, Answer::Escape, Answer::Black),
         };
@@ -282,8 +278,7 @@ pub fn explain_within<L: Lesson>(
         // pixel: of two small numbers, not of two pixel values.
         let contribution = replay(&real, query, Answer::Keep) - replay(&real, query, gone);
         let weight = replay(&dark, query, clear) - replay(&dark, query, blocked);
-        measured.push(Some((weight, contribution)));
-        query += 1;
+        measured.push((weight, contribution));
     }
     let tree = build_tree(&scene, &entries, &measured);
     Ok(Explanation { pixel, value, tree })
@@ -307,7 +302,7 @@ fn with_black(scene: &Scene) -> (Scene, MaterialId) {
 /// before it, one level shallower, that hit a surface. (Depth first, the latest ray one level
 /// shallower always hit one: a ray's children come straight after it, before its siblings.
 /// So the test of the hit changes nothing, and is there to say what a parent is.)
-fn build_tree(scene: &Scene, entries: &[Entry], measured: &[Option<(Vec3, Vec3)>]) -> Node {
+fn build_tree(scene: &Scene, entries: &[Entry], measured: &[(Vec3, Vec3)]) -> Node {
     let mut nodes: Vec<Node> = entries
         .iter()
         .zip(measured)
@@ -339,8 +334,8 @@ fn placeholder() -> Node {
         origin: Vec3::ZERO,
         direction: Vec3::ZERO,
         reached: Reached::Background,
-        weight: None,
-        contribution: None,
+        weight: Vec3::ZERO,
+        contribution: Vec3::ZERO,
         own: Vec3::ZERO,
         fresnel: None,
         total_internal_reflection: false,
@@ -348,7 +343,7 @@ fn placeholder() -> Node {
     }
 }
 
-fn node(scene: &Scene, entry: &Entry, measured: Option<(Vec3, Vec3)>) -> Node {
+fn node(scene: &Scene, entry: &Entry, (weight, contribution): (Vec3, Vec3)) -> Node {
     let ray = &entry.ray;
     let reached = match &entry.found {
         Found::Hit(hit) => Reached::Surface(surface(scene, ray, hit)),
@@ -365,8 +360,8 @@ fn node(scene: &Scene, entry: &Entry, measured: Option<(Vec3, Vec3)>) -> Node {
         origin: ray.origin,
         direction: ray.dir,
         reached,
-        weight: measured.map(|m| m.0),
-        contribution: measured.map(|m| m.1),
+        weight,
+        contribution,
         own: Vec3::ZERO,
         fresnel: None,
         total_internal_reflection: entry.tir,
@@ -423,12 +418,13 @@ fn finish(scene: &Scene, node: &mut Node) {
     for child in &mut node.children {
         finish(scene, child);
     }
-    let children: Vec3 = node.children.iter().filter_map(|c| c.contribution).sum();
-    node.own = node.contribution.map_or(Vec3::ZERO, |c| c - children);
+    let children: Vec3 = node.children.iter().map(|c| c.contribution).sum();
+    node.own = node.contribution - children;
     node.fresnel = fresnel_at(scene, node);
 }
 
-/// What a transparent surface reflected with, from the weights of the rays it spawned.
+/// What a transparent surface reflected with, from the weights of the rays it spawned (cast
+/// or not: what the tracer multiplied their light by).
 fn fresnel_at(scene: &Scene, node: &Node) -> Option<FresnelAt> {
     let Reached::Surface(surface) = &node.reached else {
         return None;
@@ -443,9 +439,9 @@ fn fresnel_at(scene: &Scene, node: &Node) -> Option<FresnelAt> {
             model: "total internal reflection",
         });
     }
-    let weight = node.weight?;
+    let weight = node.weight;
     let of_kind = |kind| node.children.iter().find(|c| c.kind == kind);
-    let reflected = of_kind(RayKind::Reflection).and_then(|c| c.weight);
+    let reflected = of_kind(RayKind::Reflection).map(|c| c.weight);
     let refracted = of_kind(RayKind::Refraction);
     // The channel carrying most weight: reflection is not tinted, so every channel agrees.
     let channel = weight.max_position();
@@ -497,7 +493,7 @@ mod tests {
     use super::*;
     use crate::lesson::NoLab;
     use crate::ray::RayKind;
-    use serde_json::{Value, json};
+    use serde_json::json;
 
     crate::switches! {
         /// A made-up lesson: mirrors reflect up to a depth, matte surfaces see one light,
@@ -527,8 +523,8 @@ mod tests {
                     let dir = crate::optics::reflect(ray.dir, hit.normal);
                     let next = ray.spawn(RayKind::Reflection, hit.point, dir, hit.object);
                     if next.depth > self.depth {
-                        stats.not_cast(&next, NotCast::OutOfDepth);
-                        return mirror.reflectance() * UNCAST;
+                        let uncast = stats.not_cast(&next, NotCast::OutOfDepth, UNCAST);
+                        return mirror.reflectance() * uncast;
                     }
                     mirror.reflectance() * self.trace(scene, &next, stats)
                 }
@@ -609,8 +605,8 @@ mod tests {
         let why = centre();
         let root = &why.tree;
         assert!(matches!(&root.reached, Reached::Surface(s) if s.material == "silver"));
-        assert_eq!(root.weight, Some(Vec3::ONE));
-        assert_eq!(root.contribution, Some(why.value));
+        assert_eq!(root.weight, Vec3::ONE);
+        assert_eq!(root.contribution, why.value);
         let [reflected] = &root.children[..] else {
             panic!("one reflected ray: {root:?}");
         };
@@ -618,10 +614,10 @@ mod tests {
         assert_eq!(reflected.kind, RayKind::Reflection);
         assert_eq!(reflected.depth, 1);
         assert!(matches!(reflected.reached, Reached::Background));
-        assert_eq!(reflected.weight, Some(Vec3::splat(0.5)));
+        assert_eq!(reflected.weight, Vec3::splat(0.5));
         let sky = Vec3::new(0.2, 0.3, 0.4);
-        assert_eq!(reflected.contribution, Some(0.5 * sky));
-        assert_eq!(reflected.radiance(), Some(sky.to_array().map(Some)));
+        assert_eq!(reflected.contribution, 0.5 * sky);
+        assert_eq!(reflected.radiance(), sky.to_array().map(Some));
         assert_eq!(why.value, 0.5 * sky);
         assert_eq!(root.own, Vec3::ZERO, "the mirror adds nothing itself");
         assert_eq!(reflected.own, 0.5 * sky);
@@ -643,9 +639,9 @@ mod tests {
         };
         assert_eq!((light, through), (Some(0), Vec3::ONE));
         let intensity = Vec3::new(1.0, 0.5, 0.25);
-        let brought = shadow.radiance().unwrap().map(Option::unwrap);
+        let brought = shadow.radiance().map(Option::unwrap);
         assert!((Vec3::from(brought) - intensity).abs().max_element() < 1e-6);
-        let weight = shadow.weight.unwrap();
+        let weight = shadow.weight;
         // Albedo 0.8 times the cosine at the light, the same in every channel.
         assert!(
             weight.x > 0.0 && weight.x < 0.8 && weight.x == weight.z,
@@ -687,7 +683,7 @@ mod tests {
     }
 
     #[test]
-    fn a_ray_not_cast_is_shown_and_its_light_kept_by_its_parent() {
+    fn a_ray_not_cast_is_shown_with_its_light_as_its_own() {
         let toy = Toy { depth: 0 };
         let why = explain(&toy, &scene(), SETTINGS, (10, 10)).unwrap();
         let [uncast] = &why.tree.children[..] else {
@@ -698,15 +694,27 @@ mod tests {
             Reached::NotCast(NotCast::OutOfDepth)
         ));
         assert_eq!((uncast.kind, uncast.depth), (RayKind::Reflection, 1));
-        assert_eq!(
-            (uncast.weight, uncast.contribution, uncast.radiance()),
-            (None, None, None)
-        );
+        // The mirror's tint is the weight of the ray it did not cast, and the light the toy
+        // gives that ray is what it brought back: all of it its own, none of it the mirror's.
+        assert_eq!(uncast.weight, Vec3::splat(0.5));
+        assert_eq!(uncast.radiance(), UNCAST.to_array().map(Some));
+        assert_eq!(uncast.contribution, 0.5 * UNCAST);
+        assert_eq!(uncast.own, 0.5 * UNCAST);
+        assert_eq!(why.tree.own, Vec3::ZERO);
         assert_eq!(uncast.ended(), Some("not cast: past the depth limit"));
-        assert_eq!(why.tree.own, 0.5 * UNCAST);
         assert_eq!(why.value, 0.5 * UNCAST);
+        let text = why.to_string();
+        let line = text.lines().nth(3).unwrap();
+        assert_eq!(
+            line,
+            "  reflection d1: not cast: depth limit; w 0.5; brought [0.25 0.5 1]; \
+             adds [0.12 0.25 0.5]"
+        );
         let json = why.to_json();
-        assert_eq!(json["tree"]["children"][0]["weight"], Value::Null);
+        assert_eq!(
+            json["tree"]["children"][0]["weight"],
+            json!([0.5, 0.5, 0.5])
+        );
         assert_eq!(
             json["tree"]["children"][0]["ended"],
             "not cast: past the depth limit"
@@ -743,19 +751,10 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 4, "{text}");
         assert!(lines[0].starts_with("pixel 10,10: linear radiance [0.1000, 0.1500, 0.2000]"));
-        assert!(
-            lines[2].starts_with("camera d0: sphere 0 \"silver\" (mirror), front face at 0.0°")
-        );
-        assert!(
-            lines[2].contains("weight [1.0000, 1.0000, 1.0000]"),
-            "{}",
-            lines[2]
-        );
-        assert!(lines[3].starts_with("  reflection d1: the background; weight [0.5000"));
-        assert!(
-            lines[3].ends_with("; escaped: sees the background"),
-            "{}",
-            lines[3]
+        assert_eq!(lines[2], "camera d0: \"silver\" front 0.0°; w 1");
+        assert_eq!(
+            lines[3],
+            "  reflection d1: the background; w 0.5; adds [0.1 0.15 0.2]"
         );
     }
 
@@ -767,7 +766,7 @@ mod tests {
         assert!(
             refused
                 .to_string()
-                .starts_with("the pixel's tree casts 2 rays, more than")
+                .starts_with("the pixel's tree has 2 rays, more than")
         );
         assert!(explain_within(&toy, &scene(), SETTINGS, (10, 10), 2).is_ok());
     }

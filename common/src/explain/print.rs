@@ -25,11 +25,9 @@ impl Explanation {
 impl Node {
     /// What the ray brought back, per channel: its contribution over its weight, `None`
     /// where its weight is zero (whatever came back adds nothing).
-    pub fn radiance(&self) -> Option<[Option<f32>; 3]> {
-        let (weight, contribution) = (self.weight?, self.contribution?);
-        Some(std::array::from_fn(|i| {
-            (weight[i] != 0.0).then(|| contribution[i] / weight[i])
-        }))
+    pub fn radiance(&self) -> [Option<f32>; 3] {
+        let (weight, contribution) = (self.weight, self.contribution);
+        std::array::from_fn(|i| (weight[i] != 0.0).then(|| contribution[i] / weight[i]))
     }
 
     /// Every node of the subtree, this one first.
@@ -47,9 +45,9 @@ impl Node {
             "depth": self.depth,
             "origin": vector(self.origin),
             "direction": vector(self.direction),
-            "radiance": self.radiance().map(|r| r.to_vec()),
-            "weight": self.weight.map(vector),
-            "contribution": self.contribution.map(vector),
+            "radiance": self.radiance().to_vec(),
+            "weight": vector(self.weight),
+            "contribution": vector(self.contribution),
             "own": vector(self.own),
             "total_internal_reflection": self.total_internal_reflection,
             "ended": self.ended(),
@@ -121,20 +119,25 @@ fn object_name(object: ObjectId) -> String {
     }
 }
 
-/// The tree, indented, one ray a line.
+/// The tree, indented, one ray a line, short enough for a terminal: R and T to three
+/// significant digits, light and weights to two, one number where the three channels print
+/// alike, and a ray's own light only (every digit,
+/// and what each branch adds in all, is in [`Explanation::to_json`]).
 impl fmt::Display for Explanation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "pixel {},{}: linear radiance {} (one sample, at the pixel's centre)",
+            "pixel {},{}: linear radiance [{}, {}, {}] (one sample, at the pixel's centre)",
             self.pixel.0,
             self.pixel.1,
-            triple(self.value)
+            number(self.value.x),
+            number(self.value.y),
+            number(self.value.z)
         )?;
         writeln!(
             f,
-            "each ray: what it met; the weight it carries to the pixel; what it brought back; \
-             what that adds to the pixel"
+            "each ray: what it met; w: the weight it carries to the pixel; \
+             adds, itself: its own light"
         )?;
         write_node(f, &self.tree, 0)
     }
@@ -144,59 +147,65 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
     let mut line = format!("{:indent$}{} d{}: ", "", node.kind.name(), node.depth);
     match &node.reached {
         Reached::Surface(s) => {
+            let matte = if s.material_kind == "diffuse" {
+                " (matte)"
+            } else {
+                ""
+            };
+            let face = if s.front_face { "front" } else { "back" };
             let _ = write!(
                 line,
-                "{} \"{}\" ({}), {} face at {:.1}°",
-                object_name(s.object),
-                s.material,
-                s.material_kind,
-                if s.front_face { "front" } else { "back" },
-                s.angle_degrees
+                "\"{}\"{matte} {face} {:.1}°",
+                s.material, s.angle_degrees
             );
             if s.ior_before != s.ior_after {
-                let _ = write!(line, ", n {:.3} -> {:.3}", s.ior_before, s.ior_after);
+                let _ = write!(line, ", n {} -> {}", ior(s.ior_before), ior(s.ior_after));
             } else if s.ior_before != 1.0 {
-                let _ = write!(line, ", in n {:.3}", s.ior_before);
+                let _ = write!(line, ", in n {}", ior(s.ior_before));
             }
         }
         Reached::Background => line.push_str("the background"),
         Reached::Light { light, through } => {
             let light = light.map_or("a light".to_string(), |i| format!("light {i}"));
-            let _ = write!(line, "towards {light}, lets through {}", triple(*through));
+            let through = match *through {
+                Vec3::ONE => "clear".to_string(),
+                Vec3::ZERO => "blocked".to_string(),
+                partly => format!("dimmed to {}", channels(partly)),
+            };
+            let _ = write!(line, "{light}, {through}");
         }
-        Reached::NotCast(_) => {}
+        Reached::NotCast(NotCast::OutOfDepth) => line.push_str("not cast: depth limit"),
+        Reached::NotCast(NotCast::BelowMinWeight) => line.push_str("not cast: below --min-weight"),
     }
-    if let Some(fresnel) = &node.fresnel {
-        let _ = write!(
-            line,
-            "; R {} T {} ({})",
-            number(fresnel.r),
-            number(fresnel.t),
-            fresnel.model
-        );
-    } else if node.total_internal_reflection {
-        line.push_str("; total internal reflection");
+    match &node.fresnel {
+        Some(fresnel) if fresnel.model == "total internal reflection" => {
+            line.push_str("; R 1 T 0 TIR");
+        }
+        Some(fresnel) => {
+            let (r, t) = (significant(fresnel.r, 3), significant(fresnel.t, 3));
+            let _ = write!(line, "; R {r} T {t} {}", fresnel.model);
+        }
+        None if node.total_internal_reflection => line.push_str("; TIR"),
+        None => {}
     }
-    if let (Some(weight), Some(contribution)) = (node.weight, node.contribution) {
-        let radiance = node.radiance().unwrap_or([None; 3]);
-        let brought: Vec<String> = radiance
-            .iter()
-            .map(|c| c.map_or("-".to_string(), number))
-            .collect();
-        let _ = write!(
-            line,
-            "; weight {}; brought [{}]; adds {}",
-            triple(weight),
-            brought.join(", "),
-            triple(contribution)
-        );
+    let _ = write!(line, "; w {}", channels(node.weight));
+    if node.children.is_empty() {
+        // What the lesson gave a ray it did not cast; what the others brought back is the
+        // scene's own light, in the JSON.
+        if let Reached::NotCast(_) = node.reached {
+            let brought = node.radiance().map(|c| c.unwrap_or(f32::NAN));
+            let _ = write!(line, "; brought {}", channels(Vec3::from(brought)));
+        }
+        let _ = write!(line, "; adds {}", channels(node.contribution));
+    } else if node.own.abs().max_element() > 1e-6 {
+        // (Rounding leaves a residue of about 1e-7 where a ray adds nothing itself.)
+        let _ = write!(line, "; itself {}", channels(node.own));
     }
-    // Rounding leaves a residue of about 1e-7 where a node adds nothing itself.
-    if node.own.abs().max_element() > 1e-6 && !node.children.is_empty() {
-        let _ = write!(line, " (itself {})", triple(node.own));
-    }
-    if let Some(why) = node.ended() {
-        let _ = write!(line, "; {why}");
+    if let Reached::Surface(s) = &node.reached
+        && node.children.is_empty()
+        && s.material_kind != "diffuse"
+    {
+        line.push_str("; stops here");
     }
     writeln!(f, "{line}")?;
     for child in &node.children {
@@ -205,8 +214,50 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
     Ok(())
 }
 
-fn triple(v: Vec3) -> String {
-    format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
+/// An index of refraction: three decimals, less any trailing zeros (`1`, `1.52`, `1.333`).
+fn ior(n: f32) -> String {
+    trimmed(format!("{n:.3}"))
+}
+
+/// `v`'s three channels, to two significant digits: one number where they print alike; below
+/// 0.01, with the power of ten of the largest written once (`[1.2 3.4 5.6]e-5`).
+fn channels(v: Vec3) -> String {
+    let [x, y, z] = v.to_array().map(|c| significant(c, 2));
+    if x == y && y == z {
+        return x;
+    }
+    let largest = v.abs().max_element();
+    if largest > 0.0 && largest < 1e-2 {
+        let exponent = largest.log10().floor() as i32;
+        let [x, y, z] = (v / 10f32.powi(exponent))
+            .to_array()
+            .map(|c| significant(c, 2));
+        return format!("[{x} {y} {z}]e{exponent}");
+    }
+    format!("[{x} {y} {z}]")
+}
+
+/// `v` to `digits` significant digits, less any trailing zeros; with a power of ten below
+/// 0.01.
+fn significant(v: f32, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if v.abs() < 1e-2 {
+        let text = format!("{v:.*e}", digits - 1);
+        let (mantissa, exponent) = text.split_once('e').expect("an exponent");
+        return format!("{}e{exponent}", trimmed(mantissa.to_string()));
+    }
+    let decimals = (digits as i32 - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    trimmed(format!("{v:.decimals$}"))
+}
+
+/// `text`, a decimal, less its trailing zeros after the point (and the point, if that is all).
+fn trimmed(text: String) -> String {
+    if !text.contains('.') {
+        return text;
+    }
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// Four decimals, or four significant digits for what they would show as zero.
@@ -248,8 +299,8 @@ mod tests {
             origin: Vec3::ZERO,
             direction: Vec3::Z,
             reached,
-            weight: Some(Vec3::splat(0.5)),
-            contribution: Some(Vec3::splat(0.25)),
+            weight: Vec3::splat(0.5),
+            contribution: Vec3::splat(0.25),
             own: Vec3::ZERO,
             fresnel: None,
             total_internal_reflection: false,
@@ -270,10 +321,10 @@ mod tests {
     #[test]
     fn a_surface_line_says_the_indices_on_both_sides_or_the_one_it_is_in() {
         let crossing = line(&node(RayKind::Camera, 0, glass(1.0, 1.5), vec![]));
-        assert!(crossing.contains(", n 1.000 -> 1.500"), "{crossing}");
+        assert!(crossing.contains(", n 1 -> 1.5;"), "{crossing}");
         let within = line(&node(RayKind::Camera, 0, glass(1.333, 1.333), vec![]));
         assert!(
-            within.contains(", in n 1.333") && !within.contains("->"),
+            within.contains(", in n 1.333;") && !within.contains("->"),
             "{within}"
         );
         let in_vacuum = line(&node(RayKind::Camera, 0, glass(1.0, 1.0), vec![]));
@@ -290,18 +341,11 @@ mod tests {
             model: "exact",
         });
         let text = line(&parent);
-        assert!(text.contains("; R 0.2500 T 0.7500 (exact)"), "{text}");
+        assert!(text.ends_with("; R 0.25 T 0.75 exact; w 0.5"), "{text}");
         assert!(!text.contains("itself"), "no light of its own: {text}");
-        assert!(
-            !text.contains("nothing traced on"),
-            "it has children: {text}"
-        );
-        parent.own = Vec3::splat(0.125);
+        parent.own = Vec3::new(0.25, 0.25, 0.5);
         let text = line(&parent);
-        assert!(
-            text.contains(" (itself [0.1250, 0.1250, 0.1250])"),
-            "{text}"
-        );
+        assert!(text.ends_with("; w 0.5; itself [0.25 0.25 0.5]"), "{text}");
         let mut lone = parent.clone();
         lone.children.clear();
         let text = line(&lone);
@@ -309,10 +353,69 @@ mod tests {
             !text.contains("itself"),
             "a leaf's light is all its own: {text}"
         );
-        assert!(text.ends_with("; nothing traced on from here (a depth limit, or the switches)"));
+        assert!(text.ends_with("; w 0.5; adds 0.25; stops here"), "{text}");
         lone.fresnel = None;
         lone.total_internal_reflection = true;
-        assert!(line(&lone).contains("; total internal reflection"));
+        assert!(line(&lone).contains("; TIR; w"));
+        lone.fresnel = Some(FresnelAt {
+            r: 1.0,
+            t: 0.0,
+            model: "total internal reflection",
+        });
+        let text = line(&lone);
+        assert!(text.contains("; R 1 T 0 TIR; w"), "{text}");
+        assert_eq!(text.matches("TIR").count(), 1, "{text}");
+    }
+
+    #[test]
+    fn a_tree_line_keeps_few_digits_and_one_number_for_three_alike() {
+        let three = |v| significant(v, 3);
+        assert_eq!(three(0.0), "0");
+        assert_eq!(three(1.0), "1");
+        assert_eq!(three(0.14063), "0.141");
+        assert_eq!(three(0.024812), "0.0248");
+        assert_eq!(three(0.010004), "0.01");
+        assert_eq!(three(0.0010004), "1e-3");
+        assert_eq!(three(7.503e-7), "7.5e-7");
+        assert_eq!(three(12.345), "12.3");
+        assert_eq!(three(12345.0), "12345");
+        assert_eq!(three(-0.5), "-0.5");
+        assert_eq!(three(f32::NAN), "NaN");
+        assert_eq!(significant(0.14063, 2), "0.14");
+        assert_eq!(significant(9.46e-4, 2), "9.5e-4");
+        assert_eq!(channels(Vec3::splat(0.25)), "0.25");
+        assert_eq!(channels(Vec3::new(0.25, 0.25, 0.2501)), "0.25");
+        assert_eq!(channels(Vec3::new(0.25, 0.5, 1.0)), "[0.25 0.5 1]");
+        assert_eq!(
+            channels(Vec3::new(0.1298, 0.1858, 0.3181)),
+            "[0.13 0.19 0.32]"
+        );
+        assert_eq!(
+            channels(Vec3::new(1.2e-5, 3.4e-5, 5.6e-5)),
+            "[1.2 3.4 5.6]e-5"
+        );
+        assert_eq!(channels(Vec3::new(0.0, 1e-3, 5e-3)), "[0 1 5]e-3");
+        assert_eq!(ior(1.0), "1");
+        assert_eq!(ior(2.42), "2.42");
+        assert_eq!(ior(1.333), "1.333");
+    }
+
+    #[test]
+    fn a_shadow_ray_says_whether_its_light_is_clear_blocked_or_dimmed() {
+        let shadow = |through| {
+            let reached = Reached::Light {
+                light: Some(0),
+                through,
+            };
+            line(&node(RayKind::Shadow, 0, reached, vec![]))
+        };
+        assert_eq!(
+            shadow(Vec3::ONE),
+            "shadow d0: light 0, clear; w 0.5; adds 0.25"
+        );
+        assert!(shadow(Vec3::ZERO).starts_with("shadow d0: light 0, blocked;"));
+        let dimmed = shadow(Vec3::new(0.5, 0.5, 0.25));
+        assert!(dimmed.starts_with("shadow d0: light 0, dimmed to [0.5 0.5 0.25];"));
     }
 
     #[test]

@@ -314,8 +314,8 @@ impl Switches {
 
     /// The radiance along `next`, spawned by a bounce of kind `bounce` at the tip of
     /// `branch` and carrying `factor` of its weight: traced when the depth limits allow and the
-    /// branch weighs at least `--min-weight`, otherwise what `--on-depth-exhausted` says, and
-    /// counted.
+    /// branch weighs at least `--min-weight`, otherwise what `--on-depth-exhausted` says,
+    /// counted (and handed back by `stats`, so that `--explain` can weigh it).
     fn follow(
         &self,
         scene: &Scene,
@@ -327,12 +327,10 @@ impl Switches {
     ) -> Vec3 {
         let branch = self.extend(branch, bounce, factor);
         if !self.within_depth(next.depth, branch) {
-            stats.not_cast(next, NotCast::OutOfDepth);
-            return self.exhausted(scene, next);
+            return stats.not_cast(next, NotCast::OutOfDepth, self.exhausted(scene, next));
         }
         if branch.weight < self.min_weight {
-            stats.not_cast(next, NotCast::BelowMinWeight);
-            return self.exhausted(scene, next);
+            return stats.not_cast(next, NotCast::BelowMinWeight, self.exhausted(scene, next));
         }
         self.radiance(scene, next, branch, stats)
     }
