@@ -205,7 +205,7 @@ fn lessons_describe_their_switches_from_the_declaration() {
     assert_eq!(Mirror::default().describe(), "reflections on");
     assert_eq!(
         Epsilon::default().describe(),
-        "reflections on, epsilon 1e-3, offset fixed, scale 1e0, intersection stable"
+        "reflections on, epsilon 0.001, offset fixed, scale 1, intersection stable"
     );
     let mut lesson = Epsilon::default();
     assert!(lesson.press(common::switch::Key::S, false));
@@ -215,7 +215,7 @@ fn lessons_describe_their_switches_from_the_declaration() {
     assert!(lesson.press(common::switch::Key::R, false));
     assert_eq!(
         lesson.describe(),
-        "reflections off, epsilon 1e-4, offset scaled, scale 1e1, intersection textbook"
+        "reflections off, epsilon 1e-4, offset scaled, scale 10, intersection textbook"
     );
     assert!(!lesson.press(common::switch::Key::Q, false));
 }

@@ -62,7 +62,7 @@ pub trait SwitchSet {
     fn press(&mut self, key: Key, shift: bool) -> bool;
 
     /// The keyed switches' current values, for the window title and the log:
-    /// "epsilon 1e-3, offset fixed".
+    /// "epsilon 0.001, offset fixed".
     fn describe(&self) -> String;
 
     /// The switches by name, as the compiler checks them: the enum `Field` that
@@ -262,15 +262,16 @@ impl Press<f32> for Decades {
 
     fn action(&self, name: &str, key: &str) -> String {
         let zero = if self.zero {
-            format!(", after {:e} comes 0", self.max)
+            format!(", after {} comes 0", show_number(self.max))
         } else {
             String::new()
         };
         format!("{name} x10 (Shift+{key}: /10{zero})")
     }
 
+    /// As a person writes it ([`show_number`]): `0`, `0.001`, `1e-4`, never `0e0`.
     fn show(&self, value: &f32) -> String {
-        format!("{value:e}")
+        show_number(*value)
     }
 }
 
@@ -564,7 +565,7 @@ mod tests {
                 (
                     Key::G,
                     "G",
-                    "grain-size x10 (Shift+G: /10, after 1e-1 comes 0)"
+                    "grain-size x10 (Shift+G: /10, after 0.1 comes 0)"
                 ),
                 (Key::Z, "Z", "zoom x10 (Shift+Z: /10)"),
             ]
@@ -700,7 +701,7 @@ mod tests {
         };
         assert_eq!(
             demo.describe(),
-            "light off, shape round, grain-size 1e-3, zoom 1e4"
+            "light off, shape round, grain-size 0.001, zoom 1e4"
         );
     }
 
@@ -721,6 +722,30 @@ mod tests {
             Press::<u32>::action(&steps, "max-depth", "D"),
             "max-depth +1, up to 3 (Shift+D: -1)"
         );
+    }
+
+    /// Every value a decade switch takes shows as a person writes it: 0 as `0`, never `0e0`.
+    #[test]
+    fn decades_show_their_values_as_people_write_them() {
+        let decades = Decades {
+            min: 1.0e-6,
+            max: 1.0e6,
+            zero: true,
+        };
+        let shown: Vec<String> = [0.0, 1.0e-6, 1.0e-4, 1.0e-3, 0.1, 1.0, 1.0e3, 1.0e4, 1.0e6]
+            .iter()
+            .map(|value| decades.show(value))
+            .collect();
+        assert_eq!(
+            shown,
+            ["0", "1e-6", "1e-4", "0.001", "0.1", "1", "1000", "1e4", "1e6"]
+        );
+        let mut demo = Demo::default();
+        for _ in 0..8 {
+            demo.press(Key::G, false);
+            let described = demo.describe();
+            assert!(!described.contains("e0"), "{described}");
+        }
     }
 
     #[test]

@@ -921,6 +921,10 @@ fn the_window_starts_in_magenta_unless_told_otherwise() {
 fn the_depth_keys_count_up_and_down() {
     use common::switch::{Key, SwitchSet};
     let mut lesson = Depth::default();
+    // No minimum weight is 0, as the flag writes it (not "0e0").
+    assert_eq!(lesson.min_weight, 0.0);
+    let described = lesson.describe();
+    assert!(described.ends_with("min-weight 0"), "{described}");
     assert!(lesson.press(Key::D, false));
     assert_eq!(lesson.max_depth, 9);
     lesson.press(Key::D, true);
