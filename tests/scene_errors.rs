@@ -646,7 +646,7 @@ fn a_dielectric_with_a_name_or_a_number_is_good() {
 #[test]
 fn ior_out_of_range_or_nan_is_refused() {
     let names =
-        "vacuum, air, water, ethanol, oil, ice, fused-silica, glass, quartz, sapphire, diamond";
+        "vacuum, air, ice, water, ethanol, fused-silica, oil, glass, quartz, sapphire, diamond";
     for (value, test) in [
         ("0", "ior-zero"),
         ("-1.5", "ior-negative"),
@@ -680,7 +680,7 @@ fn an_unknown_ior_name_lists_the_known_ones() {
         &[
             "materials.chrome: ior",
             "\"glas\"",
-            "vacuum, air, water, ethanol, oil, ice, fused-silica, glass, quartz, sapphire, diamond",
+            "vacuum, air, ice, water, ethanol, fused-silica, oil, glass, quartz, sapphire, diamond",
         ],
     );
     rejected_on_load("ior-name", &source, CHROME_BODY_LINE + 1, &["glas"]);

@@ -74,14 +74,17 @@ pub fn critical_angle(n1: f32, n2: f32) -> Option<f32> {
 /// for air too; `air` is dry air at 0 °C and one atmosphere, 1.000293. `quartz` is crystalline
 /// quartz for its ordinary ray (the crystal is birefringent; its extraordinary ray sees 1.553);
 /// `fused-silica` is quartz glass ("fused quartz"), 1.458.
+///
+/// In increasing index, so that every list of them (an error's, `--help`'s) and the key that
+/// walks them ([`crate::switch::Indices`]) go from the thinnest medium to the densest.
 pub const REFRACTIVE_INDICES: [(&str, f32); 11] = [
     ("vacuum", 1.0),
     ("air", 1.000293),
+    ("ice", 1.309),
     ("water", 1.333),
     ("ethanol", 1.361),
-    ("oil", 1.47),
-    ("ice", 1.309),
     ("fused-silica", 1.458),
+    ("oil", 1.47),
     ("glass", 1.52),
     ("quartz", 1.544),
     ("sapphire", 1.77),
@@ -424,7 +427,10 @@ mod tests {
         assert_eq!(parse_ior("10"), Ok(10.0));
         for bad in ["0", "-1", "nan", "inf", "10.5", "glas", ""] {
             let err = parse_ior(bad).unwrap_err();
-            assert!(err.contains("vacuum, air, water, ethanol"), "{bad}: {err}");
+            assert!(
+                err.contains("vacuum, air, ice, water, ethanol"),
+                "{bad}: {err}"
+            );
         }
         assert_eq!(REFRACTIVE_INDICES.len(), 11);
         assert_eq!(refractive_index("ice"), Some(1.309));
@@ -432,5 +438,13 @@ mod tests {
         assert_eq!(parse_ior("air"), Ok(1.000293));
         assert_eq!(refractive_index("quartz"), Some(1.544));
         assert_eq!(refractive_index("fused-silica"), Some(1.458));
+    }
+
+    /// The table is listed (and walked) thinnest first: each index above the one before.
+    #[test]
+    fn the_indices_are_in_increasing_order() {
+        for pair in REFRACTIVE_INDICES.windows(2) {
+            assert!(pair[0].1 < pair[1].1, "{pair:?}");
+        }
     }
 }

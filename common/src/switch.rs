@@ -8,8 +8,8 @@
 //! - [`Cycle`]: an enum moves to its next value, in the order `--help` lists them (Shift: back);
 //! - [`Decades`]: a number is multiplied by ten within a range, optionally round through 0
 //!   (Shift: divided);
-//! - [`Indices`]: an optional index of refraction steps through the named media and back to
-//!   the scene's own (Shift: back);
+//! - [`Indices`]: an optional index of refraction steps through the named media by increasing
+//!   index and back to the scene's own (Shift: by decreasing index);
 //! - [`Steps`]: a count goes up by one, and an optional one round through "no limit" (Shift:
 //!   down).
 //!
@@ -144,28 +144,28 @@ impl Press<bool> for Flip {
 }
 
 /// A press steps an optional index of refraction through the named ones
-/// ([`crate::optics::REFRACTIVE_INDICES`]) and back to `None` ("as the scene says"); with
-/// Shift, backwards.
+/// ([`crate::optics::REFRACTIVE_INDICES`]) by increasing index, from the scene's own (`None`)
+/// to the smallest and on to the next larger, and after the largest back to `None`; with
+/// Shift, by decreasing index. An index between two named ones steps to its neighbour.
 pub struct Indices;
 
 impl Press<Option<f32>> for Indices {
     fn press(&self, value: &mut Option<f32>, shift: bool) {
-        let table = crate::optics::REFRACTIVE_INDICES;
-        // Positions 0..n are the table, n is "the scene's own".
-        let n = table.len();
-        let current = value
-            .and_then(|ior| table.iter().position(|&(_, known)| known == ior))
-            .unwrap_or(n);
-        let next = if shift {
-            (current + n) % (n + 1)
-        } else {
-            (current + 1) % (n + 1)
+        let indices = crate::optics::REFRACTIVE_INDICES
+            .iter()
+            .map(|&(_, ior)| ior);
+        // By value, not by place in the table, so that the walk is in order whatever the
+        // table's order.
+        *value = match (*value, shift) {
+            (None, false) => indices.min_by(f32::total_cmp),
+            (None, true) => indices.max_by(f32::total_cmp),
+            (Some(now), false) => indices.filter(|&ior| ior > now).min_by(f32::total_cmp),
+            (Some(now), true) => indices.filter(|&ior| ior < now).max_by(f32::total_cmp),
         };
-        *value = table.get(next).map(|&(_, ior)| ior);
     }
 
     fn action(&self, name: &str, key: &str) -> String {
-        format!("{name} through the named media and back to the scene's (Shift+{key}: back)")
+        format!("{name} through the named media by index, then the scene's (Shift+{key}: back)")
     }
 
     fn show(&self, value: &Option<f32>) -> String {
@@ -682,14 +682,52 @@ mod tests {
         assert_eq!(ior, None, "back to the scene's own");
         assert_eq!(Indices.show(&ior), "as in the scene");
         Indices.press(&mut ior, true);
-        assert_eq!(ior, Some(2.42), "backwards from the scene's comes the last");
+        assert_eq!(
+            ior,
+            Some(2.42),
+            "backwards from the scene's comes the largest"
+        );
         Indices.press(&mut ior, false);
         assert_eq!(ior, None);
-        // An index from the command line that is not in the table steps to the first.
+        // An index from the command line that is not in the table steps to its neighbours.
         let mut own = Some(1.6);
         assert_eq!(Indices.show(&own), "1.6");
         Indices.press(&mut own, false);
-        assert_eq!(own, Some(1.0));
+        assert_eq!(own, Some(1.77), "up from 1.6: sapphire");
+        let mut own = Some(1.6);
+        Indices.press(&mut own, true);
+        assert_eq!(own, Some(1.544), "down from 1.6: quartz");
+    }
+
+    /// N walks every named medium once, each index above the last, then back to the scene's
+    /// own; Shift+N walks them the other way.
+    #[test]
+    fn indices_walk_every_medium_once_by_increasing_index() {
+        let walk = |shift: bool| {
+            let mut ior = None;
+            let mut seen = Vec::new();
+            loop {
+                Indices.press(&mut ior, shift);
+                match ior {
+                    Some(ior) if seen.len() <= crate::optics::REFRACTIVE_INDICES.len() => {
+                        seen.push(ior)
+                    }
+                    Some(_) => panic!("no end to the walk: {seen:?}"),
+                    None => return seen,
+                }
+            }
+        };
+        let up = walk(false);
+        assert!(up.windows(2).all(|pair| pair[0] < pair[1]), "{up:?}");
+        let mut named: Vec<f32> = crate::optics::REFRACTIVE_INDICES
+            .iter()
+            .map(|&(_, ior)| ior)
+            .collect();
+        named.sort_by(f32::total_cmp);
+        assert_eq!(up, named, "every medium, once");
+        let mut down = walk(true);
+        down.reverse();
+        assert_eq!(down, up, "Shift walks the same media the other way");
     }
 
     #[test]
@@ -703,6 +741,32 @@ mod tests {
             demo.describe(),
             "light off, shape round, grain-size 0.001, zoom 1e4"
         );
+    }
+
+    /// Every value a decade switch takes shows as a person writes it: 0 as `0`, never `0e0`.
+    #[test]
+    fn decades_show_their_values_as_people_write_them() {
+        let decades = Decades {
+            min: 1.0e-6,
+            max: 1.0e6,
+            zero: true,
+        };
+        let shown: Vec<String> = [0.0, 1.0e-6, 1.0e-4, 1.0e-3, 0.1, 1.0, 1.0e3, 1.0e4, 1.0e6]
+            .iter()
+            .map(|value| decades.show(value))
+            .collect();
+        assert_eq!(
+            shown,
+            [
+                "0", "1e-6", "1e-4", "0.001", "0.1", "1", "1000", "1e4", "1e6"
+            ]
+        );
+        let mut demo = Demo::default();
+        for _ in 0..8 {
+            demo.press(Key::G, false);
+            let described = demo.describe();
+            assert!(!described.contains("e0"), "{described}");
+        }
     }
 
     #[test]
@@ -722,30 +786,6 @@ mod tests {
             Press::<u32>::action(&steps, "max-depth", "D"),
             "max-depth +1, up to 3 (Shift+D: -1)"
         );
-    }
-
-    /// Every value a decade switch takes shows as a person writes it: 0 as `0`, never `0e0`.
-    #[test]
-    fn decades_show_their_values_as_people_write_them() {
-        let decades = Decades {
-            min: 1.0e-6,
-            max: 1.0e6,
-            zero: true,
-        };
-        let shown: Vec<String> = [0.0, 1.0e-6, 1.0e-4, 1.0e-3, 0.1, 1.0, 1.0e3, 1.0e4, 1.0e6]
-            .iter()
-            .map(|value| decades.show(value))
-            .collect();
-        assert_eq!(
-            shown,
-            ["0", "1e-6", "1e-4", "0.001", "0.1", "1", "1000", "1e4", "1e6"]
-        );
-        let mut demo = Demo::default();
-        for _ in 0..8 {
-            demo.press(Key::G, false);
-            let described = demo.describe();
-            assert!(!described.contains("e0"), "{described}");
-        }
     }
 
     #[test]

@@ -87,7 +87,7 @@ common::switches! {
         #[arg(long, value_enum, default_value_t = SphereIntersection::Stable)]
         pub intersection: SphereIntersection,
         /// Give every dielectric this index of refraction: a number from 0.1 to 10 or a medium's
-        /// name (vacuum, air, water, ethanol, oil, ice, fused-silica, glass, quartz, sapphire,
+        /// name (vacuum, air, ice, water, ethanol, fused-silica, oil, glass, quartz, sapphire,
         /// diamond)
         /// [default: each material's own]
         #[arg(long, value_name = "VALUE|NAME", value_parser = parse_ior)]

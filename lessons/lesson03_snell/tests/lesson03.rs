@@ -421,7 +421,7 @@ fn a_bad_ior_flag_exits_2_and_lists_the_known_names() {
         let text = err.to_string();
         assert!(text.contains("--ior"), "{bad:?}: {text}");
         assert!(
-            text.contains("vacuum, air, water, ethanol, oil, ice, fused-silica, glass, quartz, sapphire, diamond"),
+            text.contains("vacuum, air, ice, water, ethanol, fused-silica, oil, glass, quartz, sapphire, diamond"),
             "{bad:?}: {text}"
         );
     }
