@@ -727,6 +727,61 @@ fn compare_writes_the_two_renders_and_their_heat_map() {
     assert_eq!(files_in(&dir), ["slide.png"]);
 }
 
+/// At a size with room for it, `--compare`'s heat-map carries its legend: the colour bar and
+/// the largest difference in sRGB levels, the one `difference` measures on the two renders.
+#[test]
+fn compare_draws_the_heat_maps_colour_bar_and_its_largest_difference() {
+    use common::compare::{LEGEND_TEXT_PX, Shown, difference, draw_heat_legend, heat_map};
+    let dir = scratch("compare-legend");
+    let out = dir.join("slide.png");
+    let (width, height) = (320, 180);
+    let mut args = vec!["--width", "320", "--height", "180"];
+    args.extend(["--compare", "--reflections off", "--out"]);
+    args.push(out.to_str().unwrap());
+    run(cli::<Mirror>(&args)).unwrap();
+    let image = image::open(&out).unwrap().to_rgb8();
+    let gap = common::compare::GAP;
+    let heat = image::imageops::crop_imm(&image, 2 * (width + gap), 0, width, height).to_image();
+
+    let scene = common::cli::load_scene(&default_scene::<Mirror>()).unwrap();
+    let renderer = Renderer::new(None).unwrap();
+    let settings = testkit::settings(width, height);
+    let on = render_lesson(&Mirror::default(), &scene, settings, &renderer);
+    let off_switches = cli::<Mirror>(&["--reflections", "off"]).lesson;
+    let off = render_lesson(&off_switches, &scene, settings, &renderer);
+    let (a, b) = (Shown::new(&on), Shown::new(&off));
+    let measured = difference(&a, &b, "on", "off");
+    assert!(measured.max_levels > 0, "{measured:?}");
+    let heat_label = format!(
+        "|A - B|: {:.2} % of pixels differ",
+        100.0 * measured.frac_differ
+    );
+    let label_height = common::chart::label_size(&heat_label).1;
+    let mut expected = heat_map(&a, &b);
+    let legend = draw_heat_legend(
+        &mut expected,
+        measured.max_levels,
+        LEGEND_TEXT_PX,
+        6,
+        4 + label_height + 4,
+    )
+    .expect("room for the legend at 320x180");
+    common::chart::label(&mut expected, &heat_label, 6, 4);
+    assert_eq!(heat, expected, "the heat-map, its label and its legend");
+    // Not the heat-map alone: the bar is there, from black (no difference) to hot.
+    let bar = legend.bar;
+    assert_eq!(heat.get_pixel(bar.x, bar.y).0, [0, 0, 0]);
+    let white = image::RgbImage::from_pixel(1, 1, image::Rgb([255; 3]));
+    let hottest = common::snapshot::diff_image(&white, &image::RgbImage::new(1, 1));
+    let right_end = heat.get_pixel(bar.x + bar.width - 1, bar.y + bar.height - 1);
+    assert_eq!(right_end, hottest.get_pixel(0, 0));
+    assert_ne!(
+        heat_map(&a, &b).get_pixel(bar.x + bar.width - 1, bar.y),
+        right_end
+    );
+    assert_eq!(files_in(&dir), ["slide.png"]);
+}
+
 /// What `--compare` cannot honour is bad input (exit code 2), refused before anything is
 /// rendered or written: no switches, a flag that is not a switch, one that does not exist, a
 /// picture that is not a PNG, `--stats`, an instrument.

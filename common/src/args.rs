@@ -48,7 +48,7 @@ pub struct CommonArgs {
     /// Render twice, as the command line says (A) and with these switches on top (B), e.g.
     /// --compare "--fresnel schlick"; write A, B and their heat-map side by side to --out (a
     /// .png) [default: out/<lesson>_compare.png] and print one line of JSON: mean_abs,
-    /// max_abs, frac_differ
+    /// max_abs, max_levels, frac_differ
     #[arg(long, value_name = "SWITCHES", allow_hyphen_values = true)]
     pub compare: Option<String>,
     /// Print the ray tree of pixel X,Y (column X and row Y, from 0,0 at the top left, of the

@@ -225,6 +225,78 @@ pub fn label(image: &mut RgbImage, text: &str, x: u32, y: u32) {
     let _ = area.present();
 }
 
+/// The size of the box [`label`] draws for `text`, at its top left corner: (width, height).
+pub fn label_size(text: &str) -> (u32, u32) {
+    if text.is_empty() {
+        return (0, 0);
+    }
+    register_font();
+    let (w, h) = ("sans-serif", 16)
+        .into_font()
+        .box_size(text)
+        .unwrap_or((0, 0));
+    (w + 8, h + 8)
+}
+
+/// The pixels that `text`, written `px` high from `(0, 0)`, lights: the left and top of their
+/// bounding box (the glyphs reach above the point text is drawn from) and its width and height.
+/// Measured by drawing it, as no font metric says where the rasterised glyphs land.
+fn ink(text: &str, px: f32) -> Option<(i32, i32, u32, u32)> {
+    register_font();
+    let (w, h) = ("sans-serif", f64::from(px))
+        .into_font()
+        .box_size(text)
+        .ok()?;
+    let margin = px.ceil() as u32 + 2;
+    let mut scratch = RgbImage::new(w + 2 * margin, h + 2 * margin);
+    draw_text(&mut scratch, text, margin as i32, margin as i32, px);
+    let lit: Vec<(u32, u32)> = scratch
+        .enumerate_pixels()
+        .filter(|(_, _, p)| p.0 != [0, 0, 0])
+        .map(|(x, y, _)| (x, y))
+        .collect();
+    let (left, right) = (
+        lit.iter().map(|p| p.0).min()?,
+        lit.iter().map(|p| p.0).max()?,
+    );
+    let (top, bottom) = (
+        lit.iter().map(|p| p.1).min()?,
+        lit.iter().map(|p| p.1).max()?,
+    );
+    let offset = |at: u32| at as i32 - margin as i32;
+    Some((
+        offset(left),
+        offset(top),
+        right + 1 - left,
+        bottom + 1 - top,
+    ))
+}
+
+/// The width and height of the pixels `text` lights written `px` pixels high by
+/// [`write_text`]; (0, 0) for text that lights none.
+pub fn text_size(text: &str, px: f32) -> (u32, u32) {
+    ink(text, px).map_or((0, 0), |(_, _, w, h)| (w, h))
+}
+
+/// Writes `text` on `image` in white, `px` pixels high, its lit pixels' top left corner at
+/// `(x, y)` (so that it takes exactly [`text_size`] from there), with no box under it (for
+/// text on a box already drawn). What falls outside the image is cut off.
+pub fn write_text(image: &mut RgbImage, text: &str, x: i32, y: i32, px: f32) {
+    if let Some((left, top, _, _)) = ink(text, px) {
+        draw_text(image, text, x - left, y - top, px);
+    }
+}
+
+/// Draws `text` white, `px` high, from plotters' anchor `(x, y)`.
+fn draw_text(image: &mut RgbImage, text: &str, x: i32, y: i32, px: f32) {
+    let (width, height) = image.dimensions();
+    let area = BitMapBackend::with_buffer(image, (width, height)).into_drawing_area();
+    let style = ("sans-serif", f64::from(px)).into_font().color(&WHITE);
+    // Text that cannot be drawn is left out: the picture is still right without it.
+    let _ = area.draw(&Text::new(text.to_string(), (x, y), style));
+    let _ = area.present();
+}
+
 fn register_font() {
     static REGISTER: Once = Once::new();
     REGISTER.call_once(|| {
@@ -355,6 +427,50 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `label_size` is the box `label` darkens, and `write_text` lights pixels exactly in the
+    /// `text_size` it gives from where it is told, at any size and whatever the letters.
+    #[test]
+    fn text_is_measured_as_it_is_drawn() {
+        let text = "|A - B|: 12.5 %";
+        let mut image = RgbImage::from_pixel(300, 60, image::Rgb([255, 255, 255]));
+        label(&mut image, text, 10, 7);
+        let darkened: Vec<(u32, u32)> = image
+            .enumerate_pixels()
+            .filter(|(_, _, p)| p.0[0] < 200)
+            .map(|(x, y, _)| (x, y))
+            .collect();
+        let right = darkened.iter().map(|p| p.0).max().unwrap();
+        let bottom = darkened.iter().map(|p| p.1).max().unwrap();
+        assert_eq!((right + 1 - 10, bottom + 1 - 7), label_size(text));
+        assert_eq!(label_size(""), (0, 0));
+
+        for (text, px) in [
+            (text, 24.0),
+            (text, 10.0),
+            ("0", 16.0),
+            ("abc", 16.0),
+            ("|", 40.0),
+        ] {
+            let mut black = RgbImage::new(300, 80);
+            write_text(&mut black, text, 20, 10, px);
+            let lit: Vec<(u32, u32)> = black
+                .enumerate_pixels()
+                .filter(|(_, _, p)| p.0 != [0, 0, 0])
+                .map(|(x, y, _)| (x, y))
+                .collect();
+            let (xs, ys) = (lit.iter().map(|p| p.0), lit.iter().map(|p| p.1));
+            let (w, h) = text_size(text, px);
+            let bounds = (xs.clone().min(), xs.max(), ys.clone().min(), ys.max());
+            let expected = (Some(20), Some(20 + w - 1), Some(10), Some(10 + h - 1));
+            assert_eq!(bounds, expected, "{text:?} at {px} px");
+        }
+        assert!(
+            text_size("abc", 24.0).0 > text_size("abc", 12.0).0,
+            "larger is wider"
+        );
+        assert_eq!(text_size("", 16.0), (0, 0));
+    }
 
     #[test]
     fn log_or_zero_keeps_small_values_and_puts_zero_on_its_floor() {

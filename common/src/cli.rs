@@ -225,6 +225,7 @@ fn run_compare<L: Lesson>(
     let picture = crate::compare::side_by_side(
         &a_shown,
         &b_shown,
+        &difference,
         [&format!("A: {a_label}"), &format!("B: {b_label}"), &heat],
     );
     write_png(&picture, out)?;

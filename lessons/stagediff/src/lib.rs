@@ -181,6 +181,7 @@ pub fn run(args: Args) -> Result<()> {
     let picture = side_by_side(
         &a_shown,
         &b_shown,
+        &measured,
         [&format!("A: {}", a.name), &format!("B: {}", b.name), &heat],
     );
     // The picture first: a stdout that cannot take the diff loses the diff only.
