@@ -649,8 +649,8 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             .map(|(p, q)| p.abs_diff(*q))
             .max()
             .unwrap_or(0);
-        let wanted = format!("|A-B| largest {levels} of 255 levels ({max:.3} linear)");
-        let title = w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
+        let wanted = format!("|A-B| in sRGB levels, max {levels} ({max:.3} in linear radiance)");
+        let title = w.press_until_title("m", |t| t.contains("|A-B| in sRGB levels"))?;
         ensure!(title.contains(&wanted), "expected {wanted:?} in {title}");
         ensure!(
             title.contains("| |A-B| of A: reflections on | B: reflections off |"),
@@ -778,7 +778,7 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             }
             bail!("no ray tree in three clicks")
         };
-        w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
+        w.press_until_title("m", |t| t.contains("|A-B| in sRGB levels"))?;
         let first = click_for_why(w)?;
         ensure!(first.contains("why A [reflections on] has it:"), "{first}");
         w.next_line_containing("why B [reflections off] has it:", Duration::from_secs(5))?
@@ -1016,7 +1016,7 @@ fn orbit_after_freeze_scenario(report: &mut Report, display: &str, dir: &Path) {
             Duration::from_secs(10),
         )?
         .context("A was not rendered again from the moved camera")?;
-        let title = w.press_until_title("m", |t| t.contains("|A-B| largest"))?;
+        let title = w.press_until_title("m", |t| t.contains("|A-B| in sRGB levels"))?;
         ensure!(
             title.contains("| |A-B| of A: reflections on | B: reflections off |"),
             "A and B differ only in their switches: {title}"
@@ -1056,14 +1056,14 @@ fn preview_heat_map_scenario(report: &mut Report, display: &str, dir: &Path) {
             "B is a preview, and says so: {title}"
         );
         ensure!(
-            title.contains("|A-B| largest: once both frames are final"),
+            title.contains("|A-B| max: once both frames are final"),
             "no largest difference of a preview: {title}"
         );
         w.next_render(Duration::from_secs(60))?
             .context("B's full frame never came")?;
         let title = w.press_until_title("minus", |t| t.contains("exposure -1 stop"))?;
         ensure!(
-            title.contains("|A-B| largest ") && title.contains(" of 255 levels ("),
+            title.contains("|A-B| in sRGB levels, max ") && title.contains(" in linear radiance)"),
             "B final: its largest difference is given: {title}"
         );
         ensure!(!title.contains("preview"), "{title}");

@@ -9,7 +9,7 @@ use image::{Rgb, RgbImage, imageops};
 
 use super::progressive::Pass;
 use crate::chart::label_sized;
-use crate::compare::{Shown, difference, heat_map, heat_scale};
+use crate::compare::{Shown, difference, heat_legend_words, heat_map, heat_scale};
 use crate::image_io::to_rgb8_exposed;
 use crate::render::Frame;
 
@@ -192,9 +192,12 @@ impl Ab {
             View::Heat => {
                 let (a_shown, b_shown) = (Shown::new(&a.frame), Shown::new(b));
                 let both_final = b_final && a.pass == Pass::Full;
-                let max = both_final.then(|| HeatMax {
-                    levels: max_levels(&a_shown.srgb, &b_shown.srgb),
-                    linear: difference(&a_shown, &b_shown, "", "").max_abs,
+                let max = both_final.then(|| {
+                    let measured = difference(&a_shown, &b_shown, "", "");
+                    HeatMax {
+                        levels: measured.max_levels,
+                        linear: measured.max_abs,
+                    }
                 });
                 (heat_map(&a_shown, &b_shown), max)
             }
@@ -206,16 +209,6 @@ impl Ab {
             heat_max,
         }
     }
-}
-
-/// The largest difference of any channel between two pictures of one size, in levels.
-fn max_levels(a: &RgbImage, b: &RgbImage) -> u8 {
-    a.as_raw()
-        .iter()
-        .zip(b.as_raw())
-        .map(|(p, q)| p.abs_diff(*q))
-        .max()
-        .unwrap_or(0)
 }
 
 /// A left of column `divider`, B from it on, and a white line either side of the divider.
@@ -281,8 +274,9 @@ pub fn draw_words(image: &mut RgbImage, view: View, divider: u32, words: &Words,
 fn draw_heat_legend(image: &mut RgbImage, words: &Words, px: u32) {
     let m = margin(px);
     let line = match words.heat_max {
-        Some(max) => format!("|A-B| largest {} of 255 levels", max.levels),
-        None => "|A-B| of a preview: no largest yet".to_string(),
+        // `--compare`'s own words.
+        Some(max) => heat_legend_words(max.levels),
+        None => "|A-B| of a preview: no max yet".to_string(),
     };
     let (_, h) = label_sized(image, &line, m, m, px);
     let y = m + h;

@@ -227,10 +227,11 @@ impl<L: Lesson> Class<'_, L> {
             if view == View::Heat {
                 details.push(match composed.heat_max {
                     Some(max) => format!(
-                        "|A-B| largest {} of 255 levels ({:.3} linear)",
-                        max.levels, max.linear
+                        "{} ({:.3} in linear radiance)",
+                        crate::compare::heat_legend_words(max.levels),
+                        max.linear
                     ),
-                    None => "|A-B| largest: once both frames are final".to_string(),
+                    None => "|A-B| max: once both frames are final".to_string(),
                 });
             }
         }

@@ -120,7 +120,7 @@ pub fn strip_height(px: u32) -> u32 {
 
 /// The width `text` takes in letters of `px`.
 pub fn width_of(text: &str, px: u32) -> u32 {
-    crate::chart::text_size(text, px).0
+    crate::chart::text_box(text, px).0
 }
 
 /// `parts` joined by " | ", as many from the first as fit in `width` pixels in letters of

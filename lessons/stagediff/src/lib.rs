@@ -203,6 +203,7 @@ pub fn run(args: Args) -> Result<()> {
     let picture = side_by_side(
         &a_shown,
         &b_shown,
+        &measured,
         [&label("A", a, &a_setup), &label("B", b, &b_setup), &heat],
     );
     // The picture first: a stdout that cannot take the diff loses the diff only.
