@@ -674,7 +674,8 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
         let brighter = common::image_io::to_rgb8_exposed(&frame, false, 1);
         let shot = w.shoot_below_label("9-exposure-plus-1", &brighter)?;
         // A few pixels by hand: twice the linear radiance, through the sRGB curve.
-        for (x, y) in [(20, 70), (80, 45), (140, 20)] {
+        // (Below the label of the side shown.)
+        for (x, y) in [(20, 70), (80, 45), (140, 60)] {
             let doubled = frame.pixels[y * 160 + x] * 2.0;
             let want = common::image_io::display_color(doubled);
             let got = shot.get_pixel(x as u32, y as u32).0;
@@ -683,11 +684,11 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
                 "pixel ({x}, {y}) is {got:?}, twice its radiance is {want:?}"
             );
         }
-        w.press_until_title("minus", |t| t.contains("exposure 0 |"))?;
+        w.press_until_title("minus", |t| t.contains("| exposure 0"))?;
         w.press_until_title("minus", |t| t.contains("exposure -1 stop"))?;
         let darker = common::image_io::to_rgb8_exposed(&frame, false, -1);
         w.shoot_below_label("10-exposure-minus-1", &darker)?;
-        w.press_until_title("equal", |t| t.contains("exposure 0 |"))?;
+        w.press_until_title("equal", |t| t.contains("| exposure 0"))?;
         Ok(())
     };
     let heads_up = |w: &mut LessonWindow| {
@@ -858,7 +859,9 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
         Ok(())
     };
     let key = |w: &mut LessonWindow| {
-        w.press_until_title("x", |t| t.contains("rendering on-depth-exhausted black..."))?;
+        w.press_until_title("x", |t| {
+            t.contains(", on-depth-exhausted black |") && t.contains("(preview 1 spp")
+        })?;
         // Only a render given up lets the new one start: otherwise this waits for 4096 spp.
         w.shoot_matching("2-new-preview", &headless_at(&black, one_sample)?)?;
         let title = w.title()?;
@@ -912,12 +915,10 @@ fn labels_scenario<L: Lesson + Default>(
     let b_words = common::window::labels::differing(&b, &a).join(", ");
     let freeze_and_press = |w: &mut LessonWindow| {
         ensure!(changed, "{key_name} changes no switch");
-        let concept = L::CONCEPT
-            .first()
-            .map(|&f| L::field_id(f).replace('_', "-"));
+        let mut concept = L::CONCEPT.iter().map(|&f| L::field_id(f).replace('_', "-"));
         ensure!(
-            concept.is_some_and(|c| b_words.starts_with(&c)),
-            "B's words {b_words:?} do not start with the concept"
+            concept.any(|c| b_words.starts_with(&format!("{c} "))),
+            "B's words {b_words:?} do not start with a switch of the concept"
         );
         w.first_render()?;
         w.find_window()?;
@@ -1011,11 +1012,11 @@ fn orbit_after_freeze_scenario(report: &mut Report, display: &str, dir: &Path) {
             line.contains("[reflections off; camera turned -10 deg"),
             "{line}"
         );
-        w.next_line_containing(
-            "A re-rendered from the moved camera",
-            Duration::from_secs(10),
-        )?
-        .context("A was not rendered again from the moved camera")?;
+        let rerendered = "A re-rendered from the moved camera [reflections on; camera turned -10";
+        if !w.log.iter().any(|l| l.contains(rerendered)) {
+            w.next_line_containing(rerendered, Duration::from_secs(10))?
+                .context("A was not rendered again from the moved camera")?;
+        }
         let title = w.press_until_title("m", |t| t.contains("|A-B| in sRGB levels"))?;
         ensure!(
             title.contains("| |A-B| of A: reflections on | B: reflections off |"),

@@ -16,6 +16,29 @@ pub fn concept_first<L: Lesson>(lesson: &L) -> Vec<String> {
     settings.into_iter().map(|(_, words)| words).collect()
 }
 
+/// Every keyed setting of `lesson` in the order the room reads them: its concept's, then
+/// those changed since `start` (the switches the window opened with), then the rest; and how
+/// many of them are the concept's and the changed ones (what the title names).
+pub fn by_interest<L: Lesson>(lesson: &L, start: &L) -> (Vec<String>, usize) {
+    let opened = start.settings();
+    let mut settings = lesson.settings();
+    let rank = |(field, words): &(L::Field, String)| {
+        if L::CONCEPT.contains(field) {
+            0
+        } else if !opened.iter().any(|(_, w)| w == words) {
+            1
+        } else {
+            2
+        }
+    };
+    settings.sort_by_key(|setting| {
+        let concept = L::CONCEPT.iter().position(|c| *c == setting.0);
+        (rank(setting), concept.unwrap_or(usize::MAX))
+    });
+    let named = settings.iter().filter(|s| rank(s) < 2).count();
+    (settings.into_iter().map(|(_, words)| words).collect(), named)
+}
+
 /// The settings of `this` that `other` does not share, concept first: "max-depth 2".
 pub fn differing<L: Lesson>(this: &L, other: &L) -> Vec<String> {
     let theirs = other.settings();
@@ -90,6 +113,27 @@ mod tests {
             concept_first(&Late::default()),
             ["max-depth 8", "reflections on", "model exact"]
         );
+    }
+
+    #[test]
+    fn the_concept_comes_first_then_what_changed_since_the_window_opened() {
+        let start = Late::default();
+        let changed = Late {
+            model: Model::Rough,
+            ..Late::default()
+        };
+        assert_eq!(
+            by_interest(&changed, &start),
+            (
+                vec![
+                    "max-depth 8".to_string(),
+                    "model rough".to_string(),
+                    "reflections on".to_string()
+                ],
+                2
+            )
+        );
+        assert_eq!(by_interest(&start, &start).1, 1, "the concept alone");
     }
 
     #[test]

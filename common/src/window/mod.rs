@@ -117,6 +117,7 @@ pub fn run<L: Lesson>(
         let mut class = Class {
             window,
             presses: KeyPresses::default(),
+            opened_with: lesson.clone(),
             lesson,
             settings,
             show_acne: options.show_acne,
@@ -151,6 +152,8 @@ struct Class<'a, L> {
     presses: KeyPresses,
     /// The switches as they are now (the next render's).
     lesson: L,
+    /// The switches the window opened with: what the title says has changed is against these.
+    opened_with: L,
     settings: RenderSettings,
     show_acne: bool,
     /// Exposure in stops, within ±[`MAX_STOPS`].

@@ -8,7 +8,7 @@ use super::compare::{Composed, View, Words, draw_words};
 use super::hud::{self, Hud, exposure_words};
 use super::job::Job;
 use super::keys::help_panel_lines;
-use super::labels::concept_first;
+use super::labels::by_interest;
 use super::pointer::cursor_words;
 use super::progressive::Pass;
 use super::text::{Layout, line_height, panel};
@@ -156,7 +156,7 @@ impl<L: Lesson> Class<'_, L> {
             }
             _ => Sides {
                 a: String::new(),
-                b: concept_first(&b_setup.switches).join(", "),
+                b: by_interest(&b_setup.switches, &self.opened_with).0.join(", "),
             },
         }
     }
@@ -190,7 +190,7 @@ impl<L: Lesson> Class<'_, L> {
         let view = self.ab.effective_view(frame);
         let (shown, separator) = match (&self.ab.a, view) {
             (None, _) => {
-                let mut settings = concept_first(&b_setup.switches);
+                let (mut settings, _) = by_interest(&b_setup.switches, &self.opened_with);
                 let state = self.pass_words(self.shown().map_or(Pass::Full, |s| s.2), b_setup, job);
                 if let (Some(first), false) = (settings.first_mut(), state.is_empty()) {
                     first.push_str(&state);
@@ -275,13 +275,16 @@ impl<L: Lesson> Class<'_, L> {
     /// The title: the lesson, what the picture shows in short, and the strip's details
     /// (without the cursor, which moves too often for a title).
     fn title(&self, hud: &Hud) -> String {
-        let shown = match &self.ab.a {
-            // Without an A, the concept's settings say what is shown (the strip has them all).
-            None => {
-                let concept = L::CONCEPT.len().max(1).min(hud.shown.len());
-                hud.shown[..concept].join(hud.separator)
+        let shown = match (&self.ab.a, self.shown()) {
+            // Without an A, the concept's settings and those changed since the window opened
+            // say what is shown (the strip has them all).
+            (None, Some((_, setup, _))) => {
+                let (_, named) = by_interest(&setup.switches, &self.opened_with);
+                let named = named.max(1).min(hud.shown.len());
+                hud.shown[..named].join(hud.separator)
             }
-            Some(_) => hud.shown.join(hud.separator),
+            (None, None) => hud.shown.join(hud.separator),
+            (Some(_), _) => hud.shown.join(hud.separator),
         };
         let details: Vec<&str> = hud
             .details
@@ -317,31 +320,36 @@ impl<L: Lesson> Class<'_, L> {
     }
 }
 
-/// The keys over the picture, in as many columns as they need to fit its height, in letters
-/// of `px` or smaller where the picture cannot hold them at that size (never below the floor,
-/// [`super::text::MIN_PX`]).
+/// The keys over the picture, in up to [`HELP_COLUMNS`] columns, every key listed: in
+/// letters of `px` where the picture holds them all at that size, else the largest size that
+/// does (down to [`HELP_MIN_PX`]; a small window shows fewer then). A line too long for its
+/// column is cut with "..."; H's lines on stderr have them whole.
 fn help_overlay(picture: &mut RgbImage, lines: &[String], px: u32) {
     let (width, height) = picture.dimensions();
-    for size in (super::text::MIN_PX..=px).rev() {
-        let rows = (height.saturating_sub(size) / line_height(size)).max(1) as usize;
-        let widths: Vec<u32> = lines
-            .chunks(rows)
-            .map(|column| {
-                column
-                    .iter()
-                    .map(|l| super::text::width_of(l, size))
-                    .max()
-                    .unwrap_or(0)
-                    + size
-            })
+    let rows = |size: u32| (height.saturating_sub(size / 2) / line_height(size)).max(1) as usize;
+    // The largest size, and the fewest columns at it, that list every key.
+    let (size, columns) = (1..=HELP_COLUMNS)
+        .filter_map(|columns| {
+            (HELP_MIN_PX..=px)
+                .rev()
+                .find(|&size| rows(size) * columns >= lines.len())
+                .map(|size| (size, columns))
+        })
+        .max_by_key(|&(size, columns)| (size, std::cmp::Reverse(columns)))
+        .unwrap_or((HELP_MIN_PX, HELP_COLUMNS));
+    let per_column = rows(size);
+    let column_width = width / columns as u32;
+    for (i, column) in lines.chunks(per_column).take(columns).enumerate() {
+        let cut: Vec<String> = column
+            .iter()
+            .map(|line| super::text::cut(line, column_width.saturating_sub(size), size))
             .collect();
-        if widths.iter().sum::<u32>() <= width || size == super::text::MIN_PX {
-            let mut x = 0;
-            for (column, w) in lines.chunks(rows).zip(widths) {
-                panel(picture, column, x, 0, size);
-                x += w;
-            }
-            return;
-        }
+        panel(picture, &cut, i as u32 * column_width, 0, size);
     }
 }
+
+/// The most columns the help is laid out in.
+const HELP_COLUMNS: usize = 3;
+
+/// The smallest letters the help shrinks to, in a window too small for the rule's size.
+const HELP_MIN_PX: u32 = 8;
