@@ -29,8 +29,7 @@ pub const COMMON_KEYS: &[KeyBinding] = &[
     common(
         Key::P,
         "P",
-        "save the picture shown, as shown, to out/: <lesson>.png, or once an A is frozen \
-         <lesson>-A.png, -B, -split or -heat-map, after the view",
+        "save the picture as shown to out/, named after the lesson and the A/B view",
     ),
     common(
         Key::Space,

@@ -36,7 +36,10 @@ pub fn by_interest<L: Lesson>(lesson: &L, start: &L) -> (Vec<String>, usize) {
         (rank(setting), concept.unwrap_or(usize::MAX))
     });
     let named = settings.iter().filter(|s| rank(s) < 2).count();
-    (settings.into_iter().map(|(_, words)| words).collect(), named)
+    (
+        settings.into_iter().map(|(_, words)| words).collect(),
+        named,
+    )
 }
 
 /// The settings of `this` that `other` does not share, concept first: "max-depth 2".

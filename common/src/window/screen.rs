@@ -156,7 +156,9 @@ impl<L: Lesson> Class<'_, L> {
             }
             _ => Sides {
                 a: String::new(),
-                b: by_interest(&b_setup.switches, &self.opened_with).0.join(", "),
+                b: by_interest(&b_setup.switches, &self.opened_with)
+                    .0
+                    .join(", "),
             },
         }
     }

@@ -76,6 +76,30 @@ fn label_mask(text: &str) -> Vec<bool> {
         .collect()
 }
 
+/// The heat-map panel's words: its label, and under it the legend (`--compare`'s colour bar
+/// and its largest difference), wherever the legend with the widest number would stand.
+fn heat_mask(text: &str) -> Vec<bool> {
+    let mut mask = label_mask(text);
+    let below_label = 4 + common::chart::label_size(text).1 + 4;
+    let mut scratch = RgbImage::new(WIDTH, HEIGHT);
+    let legend = common::compare::draw_heat_legend(
+        &mut scratch,
+        255,
+        common::compare::LEGEND_TEXT_PX,
+        6,
+        below_label,
+    );
+    if let Some(legend) = legend {
+        let area = legend.area;
+        for y in area.y..(area.y + area.height).min(HEIGHT) {
+            for x in area.x..(area.x + area.width).min(WIDTH) {
+                mask[(y * WIDTH + x) as usize] = true;
+            }
+        }
+    }
+    mask
+}
+
 /// `image` with the pixels under `mask` taken from `under`, so that a comparison sees only
 /// the rest.
 fn unmasked(image: &RgbImage, under: &RgbImage, mask: &[bool]) -> RgbImage {
@@ -130,7 +154,7 @@ fn check_panels(
         assert!(under_label > 100, "{text}: {under_label} pixels of a label");
     }
     let heat = panel(picture, 2);
-    let mask = label_mask(labels[2]);
+    let mask = heat_mask(labels[2]);
     let (mut agree, mut differ) = (0, 0);
     for (i, ((p, q), h)) in a.pixels().zip(b.pixels()).zip(heat.pixels()).enumerate() {
         if mask[i] {
@@ -276,7 +300,7 @@ fn the_later_lesson_takes_the_switches() {
 fn a_lesson_against_itself_has_a_black_heat_map() {
     let picture = picture("05", "05", &[]);
     let heat = panel(&picture, 2);
-    let mask = label_mask("|A - B|: 0.00 % of pixels differ");
+    let mask = heat_mask("|A - B|: 0.00 % of pixels differ");
     for (i, pixel) in heat.pixels().enumerate() {
         assert!(mask[i] || pixel.0 == [0, 0, 0], "pixel {i}: {pixel:?}");
     }
