@@ -608,10 +608,27 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
         Ok(())
     };
     let flip = |w: &mut LessonWindow| {
-        w.press_until_title("Tab", |t| {
+        let title = w.press_until_title("Tab", |t| {
             t.contains("| showing A: reflections on | B: reflections off |")
         })?;
         w.shoot_below_label("3-flip-a", &headless(&on)?)?;
+        // shown frame: with A shown, the time is A's (its render's, as logged), not B's.
+        let a_seconds: f64 = w
+            .log
+            .iter()
+            .find_map(|l| l.split_once("[reflections on] rendered 160x90 in "))
+            .and_then(|(_, rest)| rest.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .context("no log line of A's render")?;
+        let a_ms: f64 = title
+            .split_once(" | A ")
+            .and_then(|(_, rest)| rest.split(" ms").next())
+            .and_then(|ms| ms.parse().ok())
+            .with_context(|| format!("no time of A in the title {title:?}"))?;
+        ensure!(
+            (a_ms - a_seconds * 1e3).abs() <= 1.0,
+            "the title gives {a_ms} ms with A shown; A took {a_seconds} s: {title}"
+        );
         w.press_until_title("Tab", |t| {
             t.contains("| showing B: reflections off | A: reflections on |")
         })?;
@@ -807,7 +824,10 @@ fn classroom_scenario(report: &mut Report, display: &str, dir: &Path) {
             "flip: Tab before Space says there is no A; Space freezes A (reflections on), R renders B (off)",
             &freeze,
         ),
-        ("flip: Tab shows A, Tab again B, each as rendered", &flip),
+        (
+            "flip, shown frame: Tab shows A (the title and strip say A and A's time), Tab again B, each as rendered",
+            &flip,
+        ),
         (
             "split: V shows A left of the divider and B right of it; the keys and a drag move it",
             &split,

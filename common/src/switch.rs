@@ -386,7 +386,7 @@ impl Press<u32> for Depth {
 
     fn action(&self, name: &str, key: &str) -> String {
         format!(
-            "{name} +1, up to {} (Shift+{key}: -1); 0 to 9 set it at once",
+            "{name} +1, up to {}; 0 to 9 set it at once (Shift+{key}: -1)",
             self.max
         )
     }

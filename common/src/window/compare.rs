@@ -269,17 +269,27 @@ pub fn draw_words(image: &mut RgbImage, view: View, divider: u32, words: &Words,
 }
 
 /// The words of the heat-map: its largest difference in the unit its colours show (8-bit
-/// sRGB levels apart), and under them its colour scale from 0 to 255 levels, in the top left
-/// corner. (What it compares, and the difference in linear radiance, are in the strip.)
+/// sRGB levels apart), or, while a side is a preview, that side's label (how far its full
+/// frame has come) and no maximum; under them its colour scale from 0 to 255 levels, in the
+/// top left corner. (What it compares, and the difference in linear radiance, are in the
+/// strip.)
 fn draw_heat_legend(image: &mut RgbImage, words: &Words, px: u32) {
     let m = margin(px);
-    let line = match words.heat_max {
+    let mut y = m;
+    match words.heat_max {
         // `--compare`'s own words.
-        Some(max) => heat_legend_words(max.levels),
-        None => "|A-B| of a preview: no max yet".to_string(),
-    };
-    let (_, h) = label_sized(image, &line, m, m, px);
-    let y = m + h;
+        Some(max) => y += label_sized(image, &heat_legend_words(max.levels), m, y, px).1,
+        None => {
+            // Which side is not final yet, and how far it has come.
+            y += label_sized(image, "|A-B|: no max until both are final", m, y, px).1;
+            for side in [words.a, words.b]
+                .into_iter()
+                .filter(|w| w.contains("preview"))
+            {
+                y += label_sized(image, side, m, y, px).1;
+            }
+        }
+    }
     let width = image.width().saturating_sub(2 * m).min(8 * px);
     let bar = (px / 2).max(6);
     if width == 0 || image.height() < y + m + bar {
@@ -399,6 +409,32 @@ mod tests {
         let mut narrow = RgbImage::new(2 * m, 200);
         draw_words(&mut narrow, View::Heat, 0, &words, px);
         assert!((100..200).all(|y| narrow.get_pixel(m, y).0 == [0; 3]));
+    }
+
+    /// While a side is a preview, the legend names it (with how far it has come) under its
+    /// first line, and the scale comes after: no maximum is drawn.
+    #[test]
+    fn the_heat_legend_names_a_side_still_a_preview() {
+        let (px, m) = (16, margin(16));
+        let scale = heat_scale(8 * px, 1);
+        let first_scale_row = |words: &Words| {
+            let mut image = RgbImage::new(400, 200);
+            draw_words(&mut image, View::Heat, 0, words, px);
+            (0..200)
+                .find(|&y| (0..8 * px).all(|x| image.get_pixel(m + x, y) == scale.get_pixel(x, 0)))
+        };
+        let final_words = Words {
+            a: "A: on",
+            b: "B: off",
+            heat_max: None,
+        };
+        let preview = Words {
+            b: "B: off (preview 1 spp, full frame 37 %)",
+            ..final_words
+        };
+        let (one, two) = (first_scale_row(&final_words), first_scale_row(&preview));
+        let line = label_sized(&mut RgbImage::new(400, 100), "B: off (preview", 0, 0, px).1;
+        assert_eq!(two, one.map(|y| y + line), "one line more: {one:?} {two:?}");
     }
 
     #[test]
