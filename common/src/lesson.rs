@@ -76,6 +76,32 @@ impl<L> Lab<L> for NoLab {
     }
 }
 
+/// For tests of what surrounds a tracer (keys, labels): makes `$name`, a struct declared
+/// with [`crate::switches!`], a lesson called `$id` whose tracer sees nothing (black
+/// everywhere), its concept the fields listed.
+#[cfg(test)]
+macro_rules! dark_lesson {
+    ($name:ident, $id:literal $(, concept: [$($field:ident),*])?) => {
+        impl $crate::lesson::Lesson for $name {
+            const NAME: &'static str = $id;
+            const TITLE: &'static str = "a lesson for a test";
+            $(const CONCEPT: &'static [Field] = &[$(Field::$field),*];)?
+            type Lab = $crate::lesson::NoLab;
+
+            fn trace(
+                &self,
+                _: &$crate::scene::Scene,
+                _: &$crate::ray::Ray,
+                _: &mut $crate::stats::RayStats,
+            ) -> glam::Vec3 {
+                glam::Vec3::ZERO
+            }
+        }
+    };
+}
+#[cfg(test)]
+pub(crate) use dark_lesson;
+
 /// What a lesson draws a material with that it does not teach yet: flat magenta, so that any
 /// scene renders in any lesson and the surfaces a later lesson is about stand out.
 pub const UNTAUGHT_COLOR: Vec3 = Vec3::new(1.0, 0.0, 1.0);

@@ -234,20 +234,7 @@ mod tests {
         }
     }
 
-    impl Lesson for Plain {
-        const NAME: &'static str = "plain";
-        const TITLE: &'static str = "a plain lesson";
-        type Lab = crate::lesson::NoLab;
-
-        fn trace(
-            &self,
-            _: &crate::scene::Scene,
-            _: &crate::ray::Ray,
-            _: &mut crate::stats::RayStats,
-        ) -> glam::Vec3 {
-            glam::Vec3::ZERO
-        }
-    }
+    crate::lesson::dark_lesson!(Plain, "plain");
 
     #[test]
     fn h_lists_every_key_with_what_it_does_and_the_mouse() {
@@ -306,7 +293,6 @@ mod tests {
 
 #[cfg(test)]
 mod keyed {
-    use crate::lesson::Lesson;
 
     crate::switches! {
         /// A lesson with one keyed switch.
@@ -318,18 +304,5 @@ mod keyed {
         }
     }
 
-    impl Lesson for Keyed {
-        const NAME: &'static str = "keyed";
-        const TITLE: &'static str = "a lesson with a key";
-        type Lab = crate::lesson::NoLab;
-
-        fn trace(
-            &self,
-            _: &crate::scene::Scene,
-            _: &crate::ray::Ray,
-            _: &mut crate::stats::RayStats,
-        ) -> glam::Vec3 {
-            glam::Vec3::ZERO
-        }
-    }
+    crate::lesson::dark_lesson!(Keyed, "keyed");
 }

@@ -94,21 +94,7 @@ mod tests {
         }
     }
 
-    impl Lesson for Late {
-        const NAME: &'static str = "late";
-        const TITLE: &'static str = "a lesson whose concept comes last";
-        const CONCEPT: &'static [Field] = &[Field::max_depth];
-        type Lab = crate::lesson::NoLab;
-
-        fn trace(
-            &self,
-            _: &crate::scene::Scene,
-            _: &crate::ray::Ray,
-            _: &mut crate::stats::RayStats,
-        ) -> glam::Vec3 {
-            glam::Vec3::ZERO
-        }
-    }
+    crate::lesson::dark_lesson!(Late, "late", concept: [max_depth]);
 
     #[test]
     fn the_concept_comes_first_and_the_rest_keep_their_order() {
