@@ -308,7 +308,7 @@ fn a_depth_limit_shows_as_rays_not_cast() {
             let prepared = lesson.prepare_scene(&scene);
             assert!(close(entering(&prepared, &why.tree), why.value), "{x},{y}");
             let text = printed_lines_fit(&why, &format!("{x},{y}"));
-            let lines = text.matches(": not cast: depth limit; w ").count();
+            let lines = text.matches(": not cast (depth); w ").count();
             let nodes = why.tree.walk();
             let uncast = nodes
                 .iter()
@@ -317,6 +317,27 @@ fn a_depth_limit_shows_as_rays_not_cast() {
         }
     }
     assert!(not_cast > 10, "{not_cast}");
+}
+
+/// A tree twenty bounces deep (a diamond's, in magenta where the limit bites) still fits the
+/// terminal: past six levels the rays line up and their `dN` says how deep they are.
+#[test]
+fn a_deep_tree_fits_100_columns() {
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let lesson = Depth {
+        max_depth: 20,
+        on_depth_exhausted: lesson06_ray_depth::OnDepthExhausted::Magenta,
+        ..Depth::default()
+    };
+    let settings = RenderSettings {
+        width: 960,
+        height: 540,
+        spp: 1,
+    };
+    let why = explain(&lesson, &scene, settings, (420, 330)).unwrap();
+    let deepest = why.tree.walk().iter().map(|n| n.depth).max().unwrap_or(0);
+    assert!(deepest > 15, "the tree is {deepest} deep");
+    printed_lines_fit(&why, "420,330 at max-depth 20");
 }
 
 #[test]

@@ -707,7 +707,7 @@ mod tests {
         let line = text.lines().nth(3).unwrap();
         assert_eq!(
             line,
-            "  reflection d1: not cast: depth limit; w 0.5; brought [0.25 0.5 1]; \
+            "  reflection d1: not cast (depth); w 0.5; brought [0.25 0.5 1]; \
              adds [0.12 0.25 0.5]"
         );
         let json = why.to_json();

@@ -144,7 +144,10 @@ impl fmt::Display for Explanation {
 }
 
 fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Result {
-    let mut line = format!("{:indent$}{} d{}: ", "", node.kind.name(), node.depth);
+    // Deeper than [`MAX_INDENT`] allows, rays line up and their `dN` says the depth: a tree
+    // of 63 bounces still fits a terminal of 100 columns.
+    let shown = indent.min(MAX_INDENT);
+    let mut line = format!("{:shown$}{} d{}: ", "", node.kind.name(), node.depth);
     match &node.reached {
         Reached::Surface(s) => {
             let matte = if s.material_kind == "diffuse" {
@@ -174,8 +177,8 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
             };
             let _ = write!(line, "{light}, {through}");
         }
-        Reached::NotCast(NotCast::OutOfDepth) => line.push_str("not cast: depth limit"),
-        Reached::NotCast(NotCast::BelowMinWeight) => line.push_str("not cast: below --min-weight"),
+        Reached::NotCast(NotCast::OutOfDepth) => line.push_str("not cast (depth)"),
+        Reached::NotCast(NotCast::BelowMinWeight) => line.push_str("not cast (min weight)"),
     }
     match &node.fresnel {
         Some(fresnel) if fresnel.model == "total internal reflection" => {
@@ -213,6 +216,10 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
     }
     Ok(())
 }
+
+/// The deepest indentation of the printed tree, in columns: six levels of two, so that a
+/// ray as deep as lesson 06 goes, with its three channels, fits 100 columns.
+pub const MAX_INDENT: usize = 12;
 
 /// An index of refraction: three decimals, less any trailing zeros (`1`, `1.52`, `1.333`).
 fn ior(n: f32) -> String {
