@@ -4,7 +4,7 @@
 
 use image::{RgbImage, imageops};
 
-use super::compare::{Composed, View, Words, draw_words};
+use super::compare::{Composed, HeatMax, View, Words, draw_words};
 use super::hud::{self, Hud, exposure_words};
 use super::job::Job;
 use super::keys::help_panel_lines;
@@ -23,6 +23,8 @@ pub(super) struct Screen {
     pub(super) picture: Option<RgbImage>,
     /// The same picture at the frames' size, without words (what the magnifier blows up).
     source: Option<RgbImage>,
+    /// What the strip says of it: why a view asked for is not shown, the heat-map's maximum.
+    note_and_max: (Option<String>, Option<HeatMax>),
     /// A click's value and ray tree, until a key or a new frame makes it stale.
     pub(super) inspected: Option<Vec<String>>,
     /// The magnifier follows the cursor (Z).
@@ -51,10 +53,12 @@ impl<L: Lesson> Class<'_, L> {
         let layout = self.layout;
         let (width, height) = layout.window;
         let mut canvas = RgbImage::from_pixel(width, height, hud::BACKGROUND);
-        if self.screen.picture.is_none() {
-            let (source, picture) = self.scaled_picture(job).unzip();
-            self.screen.source = source;
-            self.screen.picture = picture;
+        if self.screen.picture.is_none()
+            && let Some(composed) = self.composed()
+        {
+            self.screen.picture = Some(self.scaled_picture(&composed, job));
+            self.screen.note_and_max = (composed.note, composed.heat_max);
+            self.screen.source = Some(composed.image);
         }
         if let Some(picture) = &self.screen.picture {
             let mut picture = picture.clone();
@@ -86,15 +90,13 @@ impl<L: Lesson> Class<'_, L> {
         )
     }
 
-    /// The picture at the frames' size, and scaled into the window with the words of its
-    /// view.
-    fn scaled_picture(&self, job: Option<&Job<'_, L>>) -> Option<(RgbImage, RgbImage)> {
-        let composed = self.composed()?;
+    /// `composed` scaled into the window with the words of its view.
+    fn scaled_picture(&self, composed: &Composed, job: Option<&Job<'_, L>>) -> RgbImage {
         let mut picture = self.layout.scale(&composed.image);
         let (_, _, w, _) = self.layout.picture;
         let divider = (self.ab.divider as u64 * w as u64 / self.settings.width as u64) as u32;
-        self.write_words(&mut picture, &composed, divider, self.layout.px, job);
-        Some((composed.image, picture))
+        self.write_words(&mut picture, composed, divider, self.layout.px, job);
+        picture
     }
 
     /// The picture shown, at the frames' size and without words, as last drawn.
@@ -224,18 +226,18 @@ impl<L: Lesson> Class<'_, L> {
             (View::B, None) => details.push(cost_of(frame)),
             _ => details.push(format!("B {}", cost_of(frame))),
         }
-        if let Some(composed) = self.composed() {
-            details.extend(composed.note);
-            if view == View::Heat {
-                details.push(match composed.heat_max {
-                    Some(max) => format!(
-                        "{} ({:.3} in linear radiance)",
-                        crate::compare::heat_legend_words(max.levels),
-                        max.linear
-                    ),
-                    None => "|A-B| max: once both frames are final".to_string(),
-                });
-            }
+        // As the picture was last composed (the strip is drawn again more often than it).
+        let (note, heat_max) = &self.screen.note_and_max;
+        details.extend(note.clone());
+        if view == View::Heat {
+            details.push(match heat_max {
+                Some(max) => format!(
+                    "{} ({:.3} in linear radiance)",
+                    crate::compare::heat_legend_words(max.levels),
+                    max.linear
+                ),
+                None => "|A-B| max: once both frames are final".to_string(),
+            });
         }
         if view == View::Split {
             details.push(format!("divider at x {}", self.ab.divider));
