@@ -873,14 +873,16 @@ fn cancel_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.shoot_matching("1-preview", &headless_at(&magenta, one_sample)?)?;
         let title = w.title()?;
         ensure!(
-            title.contains("(preview 1 spp, full frame ") && title.contains(" %)"),
+            title.contains(" (preview, ")
+                && title.contains(" %)")
+                && title.contains("| preview 1 spp, full frame "),
             "{title}"
         );
         Ok(())
     };
     let key = |w: &mut LessonWindow| {
         w.press_until_title("x", |t| {
-            t.contains(", on-depth-exhausted black |") && t.contains("(preview 1 spp")
+            t.contains(", on-depth-exhausted black |") && t.contains("(preview, ")
         })?;
         // Only a render given up lets the new one start: otherwise this waits for 4096 spp.
         w.shoot_matching("2-new-preview", &headless_at(&black, one_sample)?)?;
@@ -1070,10 +1072,11 @@ fn preview_heat_map_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.first_render()?;
         w.find_window()?;
         w.press_until_title("space", |t| t.contains("| showing B: "))?;
-        w.press_until_title("2", |t| t.contains("showing B: max-depth 2 (preview "))?;
+        w.press_until_title("2", |t| t.contains("showing B: max-depth 2 (preview, "))?;
         let title = w.press_until_title("m", |t| t.contains("|A-B| of A: "))?;
         ensure!(
-            title.contains("B: max-depth 2 (preview ") && title.contains(" %)"),
+            title.contains("B: max-depth 2 (preview, ")
+                && title.contains("| B preview 1 spp, full frame "),
             "B is a preview, and says so: {title}"
         );
         ensure!(

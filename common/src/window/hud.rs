@@ -37,8 +37,8 @@ impl Hud {
     }
 }
 
-/// `parts` joined by `separator`, as many as fit in `width` (the first cut with "..." when it
-/// alone does not).
+/// `parts` joined by `separator`, as many as fit in `width`, the first that does not cut with
+/// "...".
 fn fit_with(parts: &[String], separator: &str, width: u32, px: u32) -> String {
     let mut line = String::new();
     for part in parts {
@@ -51,8 +51,9 @@ fn fit_with(parts: &[String], separator: &str, width: u32, px: u32) -> String {
         } else if line.is_empty() {
             return cut(part, width, px);
         } else {
-            // Said, so that no one takes the list for the whole.
-            return cut(&format!("{line}{separator}..."), width, px);
+            // Cut, not left out: the start of what follows still tells, and "..." says that
+            // it goes on.
+            return cut(&longer, width, px);
         }
     }
     line
@@ -102,7 +103,7 @@ mod tests {
         );
     }
 
-    /// In a narrow strip the first parts stay whole and a cut list says it is cut.
+    /// In a narrow strip the first parts stay whole and the next is cut, saying so.
     #[test]
     fn a_line_too_long_keeps_its_first_parts_and_says_it_is_cut() {
         let hud = Hud {
@@ -111,9 +112,9 @@ mod tests {
             cursor: None,
             details: parts(&["12 ms", "exposure 0"]),
         };
-        let width = width_of("max-depth 8, reflections on, ...", 16) + 16;
+        let width = width_of("max-depth 8, reflections on, io...", 16) + 16;
         let [first, second] = hud.lines(width, 16);
-        assert_eq!(first, "max-depth 8, reflections on, ...");
+        assert_eq!(first, "max-depth 8, reflections on, io...");
         assert_eq!(second, "12 ms | exposure 0");
     }
 

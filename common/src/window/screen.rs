@@ -165,20 +165,37 @@ impl<L: Lesson> Class<'_, L> {
         }
     }
 
-    /// " (preview 1 spp, full frame 37 %)" for a preview of the render running, "" for a
-    /// full frame.
+    /// " (preview, 37 %)" for a preview of the render running (how much of its full frame
+    /// is done), " (preview)" for one whose render was given up, "" for a full frame: short,
+    /// for a label the room reads. [`Self::pass_details`] says the rest.
     fn pass_words(&self, pass: Pass, setup: &Setup<L>, job: Option<&Job<'_, L>>) -> String {
-        let Some(preview) = pass.describe() else {
+        if pass == Pass::Full {
             return String::new();
-        };
-        let running = job.filter(|job| job.setup.label(Pass::Full) == setup.label(Pass::Full));
-        match running {
-            Some(job) => format!(
-                " ({preview}, full frame {} %)",
-                job.watch.percent_done(self.settings)
-            ),
-            None => format!(" ({preview})"),
         }
+        match self.progress(setup, job) {
+            Some(percent) => format!(" (preview, {percent} %)"),
+            None => " (preview)".to_string(),
+        }
+    }
+
+    /// "preview 1 spp, full frame 37 %": which preview, and how far the render has come.
+    fn pass_details(
+        &self,
+        pass: Pass,
+        setup: &Setup<L>,
+        job: Option<&Job<'_, L>>,
+    ) -> Option<String> {
+        let preview = pass.describe()?;
+        Some(match self.progress(setup, job) {
+            Some(percent) => format!("{preview}, full frame {percent} %"),
+            None => preview,
+        })
+    }
+
+    /// How much of `setup`'s full frame is done, in percent, while `job` renders it.
+    fn progress(&self, setup: &Setup<L>, job: Option<&Job<'_, L>>) -> Option<u32> {
+        job.filter(|job| job.setup.label(Pass::Full) == setup.label(Pass::Full))
+            .map(|job| job.watch.percent_done(self.settings))
     }
 
     /// The strip's words for what is on screen now.
@@ -211,6 +228,13 @@ impl<L: Lesson> Class<'_, L> {
         };
         let mut details = Vec::new();
         details.extend(self.screen.note.clone());
+        let b_pass = self.shown().map_or(Pass::Full, |(_, _, pass)| pass);
+        if let Some(preview) = self.pass_details(b_pass, b_setup, job) {
+            details.push(match &self.ab.a {
+                Some(_) => format!("B {preview}"),
+                None => preview,
+            });
+        }
         if let Some(why) = self.refused.as_ref().filter(|_| job.is_none()) {
             details.push(why.clone());
         }
