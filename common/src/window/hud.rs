@@ -127,6 +127,35 @@ mod tests {
         assert_eq!(exposure_words(2), "exposure +2 stops");
     }
 
+    /// Each line is drawn half a letter in from the left and a sixth of one down from the top
+    /// of its row (the font's capitals reach about that far above the point text is drawn
+    /// from, so they start at the row's top): the margins that keep it off the edges.
+    #[test]
+    fn each_line_stands_in_its_margins() {
+        let first_lit = |image: &RgbImage, from_row: u32| {
+            let lit = |x: u32, y: u32| image.get_pixel(x, y).0[0] > 128;
+            let (w, h) = image.dimensions();
+            let row = (from_row..h).find(|&y| (0..w).any(|x| lit(x, y)));
+            let column = (0..w).find(|&x| (from_row..h).any(|y| lit(x, y)));
+            (column, row)
+        };
+        for px in [20, 30, 60] {
+            // Where the font puts an H drawn from (px, px), well inside: glyphs may reach
+            // above the point they are drawn from.
+            let mut corner = RgbImage::from_pixel(400, 4 * px, BACKGROUND);
+            super::super::text::draw_text(&mut corner, "H", px, px, px);
+            let (Some(x), Some(y)) = first_lit(&corner, 0) else {
+                panic!("no H drawn at {px}");
+            };
+            let (x0, y0) = (x - px, y - px);
+            let strip = draw(400, px, &["H".to_string(), "H".to_string()]);
+            let (x1, y1) = (x0 + px / 2, y0 + px / 6);
+            assert_eq!(first_lit(&strip, 0), (Some(x1), Some(y1)), "{px}");
+            let second = first_lit(&strip, line_height(px)).1;
+            assert_eq!(second, Some(line_height(px) + y1), "{px}");
+        }
+    }
+
     /// Each line is written in its own row of the strip, light on the dark background.
     #[test]
     fn each_line_is_drawn_in_its_own_row() {

@@ -79,7 +79,7 @@ mod tests {
     }
 
     crate::switches! {
-        /// A lesson whose concept is declared last, as a lesson's newest switch is.
+        /// A lesson whose concept is declared last and first, in the other order.
         #[derive(clap::Args, Clone, Debug)]
         struct Late {
             /// On or off
@@ -94,7 +94,7 @@ mod tests {
         }
     }
 
-    crate::lesson::dark_lesson!(Late, "late", concept: [max_depth]);
+    crate::lesson::dark_lesson!(Late, "late", concept: [max_depth, reflections]);
 
     #[test]
     fn the_concept_comes_first_and_the_rest_keep_their_order() {
@@ -116,13 +116,13 @@ mod tests {
             (
                 vec![
                     "max-depth 8".to_string(),
-                    "model rough".to_string(),
-                    "reflections on".to_string()
+                    "reflections on".to_string(),
+                    "model rough".to_string()
                 ],
-                2
+                3
             )
         );
-        assert_eq!(by_interest(&start, &start).1, 1, "the concept alone");
+        assert_eq!(by_interest(&start, &start).1, 2, "the concept alone");
     }
 
     #[test]
@@ -135,6 +135,15 @@ mod tests {
         };
         assert_eq!(differing(&a, &b), ["max-depth 8", "model exact"]);
         assert_eq!(differing(&b, &a), ["max-depth 2", "model rough"]);
+        // In the concept's order, whatever the order they are declared in.
+        let c = Late {
+            reflections: Toggle::Off,
+            ..b.clone()
+        };
+        assert_eq!(
+            differing(&c, &a),
+            ["max-depth 2", "reflections off", "model rough"]
+        );
         assert!(differing(&a, &a.clone()).is_empty());
         assert_eq!(side_words(&differing(&a, &a.clone())), "same switches");
         assert_eq!(side_words(&differing(&b, &a)), "max-depth 2, model rough");

@@ -205,6 +205,35 @@ mod tests {
             cursor_words(&ab, &b, 1, 0).as_deref(),
             Some("(1, 0) A 12.50, B 0.1235")
         );
+        // Two rows: the cursor's pixel is found in the second too.
+        let mut tall = Frame::row(vec![
+            Vec3::ZERO,
+            Vec3::ONE,
+            Vec3::splat(2.0),
+            Vec3::splat(3.0),
+        ]);
+        tall.width = 2;
+        tall.height = 2;
+        let plain = Ab::new(2);
+        assert_eq!(
+            cursor_words(&plain, &tall, 1, 1).as_deref(),
+            Some("(1, 1) 3.000")
+        );
+        assert_eq!(
+            cursor_words(&plain, &tall, 0, 1).as_deref(),
+            Some("(0, 1) 2.000")
+        );
+        // One number only where all three channels agree.
+        assert_eq!(
+            short_radiance(Vec3::new(0.5, 0.5, 0.25)),
+            "0.5000 0.5000 0.2500"
+        );
+        assert_eq!(
+            short_radiance(Vec3::new(0.25, 0.5, 0.5)),
+            "0.2500 0.5000 0.5000"
+        );
+        // 1e-3 still reads as a decimal; below it, a power of ten.
+        assert_eq!(short_radiance(Vec3::splat(1e-3)), "0.0010");
         assert_eq!(short_radiance(Vec3::splat(1234.5)), "1.234e3");
         assert_eq!(short_radiance(Vec3::splat(0.0)), "0.0000");
         assert_eq!(short_radiance(Vec3::splat(2e-5)), "2.000e-5");

@@ -206,6 +206,24 @@ mod tests {
         RenderSettings { width, height, spp }
     }
 
+    /// The share of the full frame done, in whole percent, never past 100 (the count comes in
+    /// batches and may overrun a little).
+    #[test]
+    fn the_percent_done_is_of_the_full_frames_pixels() {
+        let watch = Watch::default();
+        let frame = settings(20, 10, 64);
+        assert_eq!(watch.percent_done(frame), 0);
+        watch.full_pixels_done.store(74, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 37);
+        watch.full_pixels_done.store(199, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 99, "rounded down: not done");
+        watch.full_pixels_done.store(5000, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 100);
+        watch.full_pixels_done.store(3, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(settings(3, 1, 1)), 100);
+        assert_eq!(watch.percent_done(settings(7, 3, 1)), 14, "3 of 21");
+    }
+
     #[test]
     fn an_image_one_block_across_has_no_block_preview() {
         let slow = 1e9;
