@@ -563,6 +563,40 @@ macro_rules! switches {
 mod tests {
     use super::*;
 
+    /// A depth's own key steps it as `Steps` does; the number keys set it at once (within
+    /// its range); any other key is not its.
+    #[test]
+    fn a_depth_steps_by_its_key_and_is_set_by_the_number_keys() {
+        let press = Depth { max: 15 };
+        let mut depth = 8;
+        assert!(press.press_key(&mut depth, Key::D, Key::D, false));
+        assert_eq!(depth, 9);
+        assert!(press.press_key(&mut depth, Key::D, Key::D, true));
+        assert_eq!(depth, 8);
+        for (key, set) in DIGIT_KEYS.iter().zip(0..) {
+            assert!(press.press_key(&mut depth, *key, Key::D, false));
+            assert_eq!(depth, set, "{key:?}");
+        }
+        assert!(
+            !press.press_key(&mut depth, Key::E, Key::D, false),
+            "not its key"
+        );
+        assert_eq!(depth, 9);
+        let shallow = Depth { max: 3 };
+        assert!(shallow.press_key(&mut depth, Key::Key7, Key::D, false));
+        assert_eq!(depth, 3, "no deeper than its range");
+        let mut stepped = 3;
+        shallow.press(&mut stepped, false);
+        assert_eq!(stepped, 3, "up to its range");
+        shallow.press(&mut stepped, true);
+        assert_eq!(stepped, 2);
+        assert_eq!(
+            press.action("max-depth", "D"),
+            "max-depth +1, up to 15; 0 to 9 set it at once (Shift+D: -1)"
+        );
+        assert_eq!(press.show(&12), "12");
+    }
+
     #[test]
     fn numbers_are_checked_against_their_range_in_one_kind_of_words() {
         let weight = number_in(0.0f32, 1.0);

@@ -534,14 +534,12 @@ mod tests {
             b: "B: tir off",
             heat_max: None,
         };
-        for view in [View::A, View::B] {
+        for (view, label) in [(View::A, words.a), (View::B, words.b)] {
             let mut image = RgbImage::from_pixel(300, 60, Rgb([255; 3]));
             draw_words(&mut image, view, 0, &words, 16);
-            assert!(
-                (6..100).any(|x| image.get_pixel(x, 14).0[0] < 128),
-                "{view:?}"
-            );
-            assert_eq!(image.get_pixel(290, 55).0, [255; 3]);
+            let mut expected = RgbImage::from_pixel(300, 60, Rgb([255; 3]));
+            label_sized(&mut expected, label, margin(16), margin(16), 16);
+            assert!(image == expected, "{view:?} is labelled {label:?}");
         }
     }
 }

@@ -200,20 +200,42 @@ impl<L: Lesson> Class<'_, L> {
 
     /// The strip's words for what is on screen now.
     fn hud(&self, job: Option<&Job<'_, L>>) -> Hud {
-        let Some((frame, b_setup, _)) = self.shown() else {
+        let Some((frame, b_setup, b_pass)) = self.shown() else {
             return Hud {
                 shown: vec!["no frame yet".to_string()],
                 separator: " | ",
                 ..Hud::default()
             };
         };
-        let sides = self.sides(job);
         let view = self.ab.effective_view(frame);
-        let (shown, separator) = match (&self.ab.a, view) {
+        let (shown, separator) = self.first_line(view, b_setup, b_pass, job);
+        let details = self.details(view, frame, b_setup, b_pass, job);
+        let cursor = self
+            .screen
+            .cursor
+            .and_then(|(x, y)| cursor_words(&self.ab, frame, x, y));
+        Hud {
+            shown,
+            separator,
+            cursor,
+            details,
+        }
+    }
+
+    /// The strip's first line, as parts and how they are joined: what the picture shows.
+    fn first_line(
+        &self,
+        view: View,
+        b_setup: &Setup<L>,
+        b_pass: Pass,
+        job: Option<&Job<'_, L>>,
+    ) -> (Vec<String>, &'static str) {
+        let sides = self.sides(job);
+        match (&self.ab.a, view) {
             (None, _) => {
                 let (mut settings, _) = by_interest(&b_setup.switches, &self.opened_with);
-                let state = self.pass_words(self.shown().map_or(Pass::Full, |s| s.2), b_setup, job);
-                if let (Some(first), false) = (settings.first_mut(), state.is_empty()) {
+                let state = self.pass_words(b_pass, b_setup, job);
+                if let Some(first) = settings.first_mut() {
                     first.push_str(&state);
                 }
                 (settings, ", ")
@@ -225,10 +247,22 @@ impl<L: Lesson> Class<'_, L> {
                 " | ",
             ),
             (Some(_), View::Heat) => (vec![format!("|A-B| of {}", sides.a), sides.b], " | "),
-        };
+        }
+    }
+
+    /// The strip's second line but for the cursor: notes, the preview's progress, the cost
+    /// of the frame shown, the heat-map's maximum, the divider, camera, exposure, what is
+    /// rendering next, and the help key.
+    fn details(
+        &self,
+        view: View,
+        frame: &Frame,
+        b_setup: &Setup<L>,
+        b_pass: Pass,
+        job: Option<&Job<'_, L>>,
+    ) -> Vec<String> {
         let mut details = Vec::new();
         details.extend(self.screen.note.clone());
-        let b_pass = self.shown().map_or(Pass::Full, |(_, _, pass)| pass);
         if let Some(preview) = self.pass_details(b_pass, b_setup, job) {
             details.push(match &self.ab.a {
                 Some(_) => format!("B {preview}"),
@@ -288,16 +322,7 @@ impl<L: Lesson> Class<'_, L> {
             }
             .to_string(),
         );
-        let cursor = self
-            .screen
-            .cursor
-            .and_then(|(x, y)| cursor_words(&self.ab, frame, x, y));
-        Hud {
-            shown,
-            separator,
-            cursor,
-            details,
-        }
+        details
     }
 
     /// The title: the lesson, what the picture shows in short, and the strip's details
