@@ -411,6 +411,39 @@ mod tests {
         assert!((100..200).all(|y| narrow.get_pixel(m, y).0 == [0; 3]));
     }
 
+    /// With a maximum, the legend is its line, then the scale: 8 letters wide, half a letter
+    /// high, half a margin under the words; drawn only where the picture holds it whole, to
+    /// the row.
+    #[test]
+    fn the_heat_legend_puts_its_scale_just_under_its_words() {
+        let px = 20;
+        let m = margin(px);
+        let words = Words {
+            a: "A: on",
+            b: "B: off",
+            heat_max: Some(HeatMax {
+                levels: 87,
+                linear: 0.3,
+            }),
+        };
+        let line = heat_legend_words(87);
+        let (_, h) = label_sized(&mut RgbImage::new(400, 100), &line, 0, 0, px);
+        let (top, bar) = (m + h + m / 2, (px / 2).max(6));
+        let needed = m + h + m + bar;
+        let mut image = RgbImage::new(400, needed);
+        draw_words(&mut image, View::Heat, 0, &words, px);
+        let scale = heat_scale(8 * px, bar);
+        let mut expected = RgbImage::new(400, needed);
+        label_sized(&mut expected, &line, m, m, px);
+        imageops::replace(&mut expected, &scale, m as i64, top as i64);
+        assert!(image == expected, "the words, then the scale at row {top}");
+        let mut short = RgbImage::new(400, needed - 1);
+        draw_words(&mut short, View::Heat, 0, &words, px);
+        let mut words_only = RgbImage::new(400, needed - 1);
+        label_sized(&mut words_only, &line, m, m, px);
+        assert!(short == words_only, "a row short: no scale");
+    }
+
     /// While a side is a preview, the legend names it (with how far it has come) under its
     /// first line, and the scale comes after: no maximum is drawn.
     #[test]
