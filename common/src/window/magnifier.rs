@@ -45,26 +45,37 @@ pub fn magnified(source: &RgbImage, (x, y): (u32, u32), cell: u32) -> RgbImage {
 }
 
 /// Draws the magnifier on `picture` (as scaled to the window) for the cursor on pixel
-/// `(x, y)` of `frame`: in the top corner away from the cursor, a quarter of the picture's
-/// height across, its words under it.
+/// `(x, y)` of `frame`, with the pixel's words as the strip says them.
 pub(super) fn draw<L: Lesson>(
     class: &Class<'_, L>,
     picture: &mut RgbImage,
     frame: &Frame,
     (x, y): (u32, u32),
 ) {
-    let Some(composed) = class.composed_image() else {
-        return;
-    };
-    let px = class.layout.px;
+    if let Some(source) = class.composed_image() {
+        let words = cursor_words(&class.ab, frame, x, y).unwrap_or_default();
+        draw_at(picture, source, (x, y), &words, class.layout.px);
+    }
+}
+
+/// The magnifier of pixel `(x, y)` of `source` (the picture at the frames' size) drawn on
+/// `picture` (the same, scaled to the window): in the top corner away from the cursor, two
+/// letters down, a third of the picture's height across, and `words` under it in letters of
+/// `px`.
+pub fn draw_at(
+    picture: &mut RgbImage,
+    source: &RgbImage,
+    (x, y): (u32, u32),
+    words: &str,
+    px: u32,
+) {
     let side = 2 * REACH + 1;
     let cell = (picture.height() / 3 / side).max(2);
-    let big = magnified(composed, (x, y), cell);
-    let words = cursor_words(&class.ab, frame, x, y).unwrap_or_default();
+    let big = magnified(source, (x, y), cell);
     let (pw, _) = picture.dimensions();
     let size = big.width();
     // Away from the cursor, so that it never hides what it magnifies.
-    let cursor_x = x as u64 * pw as u64 / frame.width.max(1) as u64;
+    let cursor_x = x as u64 * pw as u64 / source.width().max(1) as u64;
     let left = if cursor_x < pw as u64 / 2 {
         pw.saturating_sub(size + px / 2)
     } else {
@@ -73,7 +84,7 @@ pub(super) fn draw<L: Lesson>(
     let top = 2 * px;
     imageops::replace(picture, &big, left as i64, top as i64);
     let room = pw.saturating_sub(left + px / 2).max(size);
-    label_sized(picture, &cut(&words, room, px), left, top + size, px);
+    label_sized(picture, &cut(words, room, px), left, top + size, px);
 }
 
 #[cfg(test)]
@@ -101,6 +112,35 @@ mod tests {
             corner.get_pixel(side() - 1, 0).0,
             source.get_pixel(REACH, 0).0
         );
+    }
+
+    /// Left of the middle the magnifier stands in the top right corner, from the middle on in
+    /// the top left, half a letter from the edge and two letters down, a third of the
+    /// picture's height across; its words under it.
+    #[test]
+    fn the_magnifier_stands_away_from_the_cursor_with_its_words_under_it() {
+        let source = RgbImage::from_fn(40, 30, |x, y| Rgb([x as u8 * 5, y as u8 * 5, 7]));
+        // The picture scaled twice, as a resized window shows it.
+        let scaled = imageops::resize(&source, 80, 60, imageops::FilterType::Nearest);
+        let px = 4;
+        let cell = (60 / 3 / side()).max(2);
+        for (cursor, left) in [((19, 10), 80 - side() * cell - px / 2), ((20, 10), px / 2)] {
+            let mut picture = scaled.clone();
+            draw_at(&mut picture, &source, cursor, "(19, 10) 0.5", px);
+            let big = magnified(&source, cursor, cell);
+            let top = 2 * px;
+            let mut expected = scaled.clone();
+            imageops::replace(&mut expected, &big, left as i64, top as i64);
+            let room = (80 - left - px / 2).max(big.width());
+            label_sized(
+                &mut expected,
+                &cut("(19, 10) 0.5", room, px),
+                left,
+                top + big.height(),
+                px,
+            );
+            assert!(picture == expected, "cursor at {cursor:?}: left {left}");
+        }
     }
 
     fn side() -> u32 {

@@ -29,7 +29,8 @@ pub fn text_px(window_height: u32, ui_scale: f32) -> u32 {
     (px.ceil() as u32).max(MIN_PX)
 }
 
-/// The height of one line of the strip in letters of `px`.
+/// The height of one line of the strip in letters of `px`. (While [`LINE_PER_PX`] is 1,
+/// dividing by it is multiplying: that mutant is equivalent.)
 pub fn line_height(px: u32) -> u32 {
     (px as f32 * LINE_PER_PX).ceil() as u32
 }
@@ -258,6 +259,23 @@ mod tests {
         );
         assert_eq!(layout.to_picture((10.0, top as f32 - 1.0)), None);
         assert_eq!(layout.to_picture((10.0, (top + h) as f32)), None);
+        // Offset both ways: a wider window centres the picture sideways, a taller one down.
+        let wide = Layout::new((2000, 1200), (960, 540), 1.0);
+        assert_eq!(wide.picture, (40, 0, 1920, 1080));
+        assert_eq!(
+            wide.to_picture((40.0, 0.0)),
+            Some((0.0, 0.0)),
+            "its first pixel"
+        );
+        assert_eq!(wide.to_picture((39.9, 10.0)), None, "left of it");
+        assert_eq!(wide.to_picture((1960.0, 10.0)), None, "right of it");
+        assert_eq!(wide.to_picture((1959.0, 1079.0)), Some((959.5, 539.5)));
+        let low = Layout::new((1920, 1400), (960, 540), 1.0);
+        let (_, top, _, h) = low.picture;
+        assert!(top > 0);
+        assert_eq!(low.to_picture((0.0, top as f32)), Some((0.0, 0.0)));
+        assert_eq!(low.to_picture((0.0, top as f32 - 0.5)), None);
+        assert_eq!(low.to_picture((0.0, (top + h) as f32)), None);
         let tall = Layout::new((400, 1000), (960, 540), 1.0);
         assert_eq!(tall.picture.2, 400, "as wide as the window");
         assert_eq!(tall.picture.0, 0);
