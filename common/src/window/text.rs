@@ -305,6 +305,45 @@ mod tests {
         assert_eq!(cut("short", 0, px), "...");
     }
 
+    /// The panel's box: as wide as its widest line and a letter, as high as its lines and
+    /// half a letter; each line half a letter in and a quarter down; clipped at the picture's
+    /// edge, and a line that would cross the bottom left out.
+    #[test]
+    fn a_panel_is_its_lines_with_a_margin_round_them() {
+        let grey = Rgb([200, 200, 200]);
+        let lines = ["ab".to_string(), "abcd".to_string()];
+        let mut image = RgbImage::from_pixel(300, 120, grey);
+        panel(&mut image, &lines, 10, 20, 16);
+        let mut expected = RgbImage::from_pixel(300, 120, grey);
+        let (w, h) = (width_of("abcd", 16) + 16, 2 * 16 + 8);
+        for y in 20..20 + h {
+            for x in 10..10 + w {
+                expected.put_pixel(x, y, Rgb([40, 40, 40]));
+            }
+        }
+        draw_text(&mut expected, "ab", 18, 24, 16);
+        draw_text(&mut expected, "abcd", 18, 40, 16);
+        assert!(image == expected, "the panel's box and lines");
+        // At the bottom: the box is clipped, and the line that would cross it is left out.
+        let mut low = RgbImage::from_pixel(300, 50, grey);
+        panel(&mut low, &lines, 10, 20, 16);
+        let mut expected = RgbImage::from_pixel(300, 50, grey);
+        for y in 20..50 {
+            for x in 10..10 + w {
+                expected.put_pixel(x, y, Rgb([40, 40, 40]));
+            }
+        }
+        draw_text(&mut expected, "ab", 18, 24, 16);
+        assert!(low == expected, "clipped at the bottom");
+        let mut exact = RgbImage::from_pixel(300, 52, grey);
+        panel(&mut exact, &lines, 10, 20, 16);
+        assert_ne!(
+            exact.get_pixel(18 + 2, 40 + 8).0,
+            [40; 3],
+            "the second line just fits"
+        );
+    }
+
     #[test]
     fn a_panel_darkens_what_is_under_it_and_writes_each_line() {
         let mut image = RgbImage::from_pixel(300, 120, Rgb([200, 200, 200]));
