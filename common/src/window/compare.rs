@@ -467,6 +467,7 @@ mod tests {
         };
         let (one, two) = (first_scale_row(&final_words), first_scale_row(&preview));
         let line = label_sized(&mut RgbImage::new(400, 100), "B: off (preview", 0, 0, px).1;
+        assert_eq!(one, Some(m + line + m / 2), "under the one line");
         assert_eq!(two, one.map(|y| y + line), "one line more: {one:?} {two:?}");
     }
 
