@@ -120,25 +120,25 @@ mod tests {
     #[test]
     fn the_magnifier_stands_away_from_the_cursor_with_its_words_under_it() {
         let source = RgbImage::from_fn(40, 30, |x, y| Rgb([x as u8 * 5, y as u8 * 5, 7]));
-        // The picture scaled twice, as a resized window shows it.
-        let scaled = imageops::resize(&source, 80, 60, imageops::FilterType::Nearest);
-        let px = 4;
-        let cell = (60 / 3 / side()).max(2);
-        for (cursor, left) in [((19, 10), 80 - side() * cell - px / 2), ((20, 10), px / 2)] {
+        // The picture scaled four times, as a resized window shows it: cells of 3.
+        let scaled = imageops::resize(&source, 160, 120, imageops::FilterType::Nearest);
+        let px = 8;
+        let cell = 120 / 3 / side();
+        assert_eq!(cell, 3);
+        let words = "(19, 10) 0.1234 0.5678 0.9012, and more than fits";
+        for (cursor, left) in [((19, 10), 160 - side() * cell - px / 2), ((20, 10), px / 2)] {
             let mut picture = scaled.clone();
-            draw_at(&mut picture, &source, cursor, "(19, 10) 0.5", px);
+            draw_at(&mut picture, &source, cursor, words, px);
             let big = magnified(&source, cursor, cell);
             let top = 2 * px;
             let mut expected = scaled.clone();
             imageops::replace(&mut expected, &big, left as i64, top as i64);
-            let room = (80 - left - px / 2).max(big.width());
-            label_sized(
-                &mut expected,
-                &cut("(19, 10) 0.5", room, px),
-                left,
-                top + big.height(),
-                px,
-            );
+            // The words are cut at the picture's edge, half a letter in, or at the magnifier's
+            // own width where that is wider.
+            let room = (160 - left - px / 2).max(big.width());
+            let cut_words = cut(words, room, px);
+            assert!(cut_words.ends_with("..."), "{cut_words}");
+            label_sized(&mut expected, &cut_words, left, top + big.height(), px);
             assert!(picture == expected, "cursor at {cursor:?}: left {left}");
         }
     }
