@@ -3,17 +3,12 @@
 
 use crate::lesson::Lesson;
 
-/// Every keyed setting of `lesson`, its concept's first, the rest in the order declared.
-pub fn concept_first<L: Lesson>(lesson: &L) -> Vec<String> {
-    let mut settings = lesson.settings();
-    // A stable sort: within each group the declared order stays.
-    settings.sort_by_key(|(field, _)| {
-        L::CONCEPT
-            .iter()
-            .position(|c| c == field)
-            .unwrap_or(L::CONCEPT.len())
-    });
-    settings.into_iter().map(|(_, words)| words).collect()
+/// Where `field` stands in the lesson's concept: its place there, or after all of it.
+fn concept_place<L: Lesson>(field: &L::Field) -> usize {
+    L::CONCEPT
+        .iter()
+        .position(|c| c == field)
+        .unwrap_or(L::CONCEPT.len())
 }
 
 /// Every keyed setting of `lesson` in the order the room reads them: its concept's, then
@@ -31,10 +26,8 @@ pub fn by_interest<L: Lesson>(lesson: &L, start: &L) -> (Vec<String>, usize) {
             2
         }
     };
-    settings.sort_by_key(|setting| {
-        let concept = L::CONCEPT.iter().position(|c| *c == setting.0);
-        (rank(setting), concept.unwrap_or(usize::MAX))
-    });
+    // A stable sort: within each group the declared order stays.
+    settings.sort_by_key(|setting| (rank(setting), concept_place::<L>(&setting.0)));
     let named = settings.iter().filter(|s| rank(s) < 2).count();
     (
         settings.into_iter().map(|(_, words)| words).collect(),
@@ -47,13 +40,7 @@ pub fn differing<L: Lesson>(this: &L, other: &L) -> Vec<String> {
     let theirs = other.settings();
     let mut mine = this.settings();
     mine.retain(|setting| !theirs.contains(setting));
-    let order = |field: &L::Field| {
-        L::CONCEPT
-            .iter()
-            .position(|c| c == field)
-            .unwrap_or(L::CONCEPT.len())
-    };
-    mine.sort_by_key(|(field, _)| order(field));
+    mine.sort_by_key(|(field, _)| concept_place::<L>(field));
     mine.into_iter().map(|(_, words)| words).collect()
 }
 
@@ -99,7 +86,7 @@ mod tests {
     #[test]
     fn the_concept_comes_first_and_the_rest_keep_their_order() {
         assert_eq!(
-            concept_first(&Late::default()),
+            by_interest(&Late::default(), &Late::default()).0,
             ["max-depth 8", "reflections on", "model exact"]
         );
     }

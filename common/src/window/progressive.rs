@@ -152,7 +152,7 @@ pub enum Update {
 }
 
 /// Renders `lesson` pass by pass ([`schedule`]), handing each finished pass to `show`, until
-/// the full render is done or `cancel` is set. A render estimated past `max_rays` is refused
+/// the full render is done or `watch.cancel` is set. A render estimated past `max_rays` is refused
 /// before any pass, as [`crate::lesson::render_lesson_within`] refuses it.
 pub fn render<L: Lesson>(
     lesson: &L,
