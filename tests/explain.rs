@@ -6,7 +6,8 @@
 //! fits a terminal of [`COLUMNS`].
 
 use common::Vec3;
-use common::explain::{CannotExplain, Explanation, Node, Reached, explain};
+use common::cli::{exit_code, run};
+use common::explain::{CannotExplain, Explanation, MAX_QUERIES, Node, Reached, explain};
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::material::Material;
 use common::ray::RayKind;
@@ -134,6 +135,16 @@ fn every_pixel_adds_up_with<L: Lesson>(lesson: L) -> Vec<Explanation> {
                 }
             }
             printed_lines_fit(&why, &at);
+            let measuring = why.measuring;
+            assert_eq!(
+                measuring.queries,
+                root.walk().len(),
+                "{at}: one query a ray"
+            );
+            assert_eq!(
+                measuring.rays_cast, measuring.estimated_rays,
+                "{at}: the replays cast exactly the rays estimated before they started"
+            );
             explanations.push(why);
         }
     }
@@ -575,4 +586,186 @@ fn glass_that_no_light_reaches_the_pixel_through_names_no_reflectance() {
         assert_eq!(node.weight, Vec3::ZERO);
         assert!(node.fresnel.is_none(), "{:?}", node.fresnel);
     }
+}
+
+/// Lesson 06 at its deepest on a small image: the diamond's tree at pixel 12,12 would double
+/// with nearly every bounce.
+const DEEPEST: [&str; 8] = [
+    "--width",
+    "32",
+    "--height",
+    "18",
+    "--max-depth",
+    "63",
+    "--explain",
+    "12,12",
+];
+
+#[test]
+fn a_tree_past_the_bound_is_refused_as_soon_as_its_record_reaches_it() {
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let lesson = Depth {
+        max_depth: 63,
+        ..Depth::default()
+    };
+    let settings = RenderSettings {
+        width: 32,
+        height: 18,
+        spp: 1,
+    };
+    let refused = explain(&lesson, &scene, settings, (12, 12)).unwrap_err();
+    let CannotExplain::TooManyRays { most, asked } = refused else {
+        panic!("{refused:?}");
+    };
+    assert_eq!(most, MAX_QUERIES);
+    // What the record held and all the trace asked past it: the branches open when it filled
+    // (at most 64 deep, each asking a few more queries), each ended at once.
+    assert!(
+        (MAX_QUERIES + 1..MAX_QUERIES + 64 * 8).contains(&asked),
+        "{asked} queries asked"
+    );
+    let err = run(testkit::cli::<Depth>(&DEEPEST)).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    let message = format!("{err:#}");
+    assert!(
+        message.starts_with(&format!(
+            "--explain: the pixel's tree is too large to explain: more than {MAX_QUERIES} rays"
+        )),
+        "{message}"
+    );
+    assert!(message.contains("lower the depth"), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+}
+
+#[test]
+fn a_measuring_past_max_rays_is_refused_saying_what_to_lower() {
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let settings = RenderSettings {
+        width: 32,
+        height: 18,
+        spp: 1,
+    };
+    let lesson = Depth {
+        max_depth: 12,
+        ..Depth::default()
+    };
+    let why = explain(&lesson, &scene, settings, (12, 12)).unwrap();
+    let rays = why.measuring.estimated_rays;
+    assert!(rays > 1_000, "{rays} rays: a tree worth refusing");
+    let explain_within = |max_rays: u64| {
+        let max_rays = max_rays.to_string();
+        let mut args = DEEPEST.to_vec();
+        args[5] = "12";
+        args.extend(["--max-rays", &max_rays]);
+        run(testkit::cli::<Depth>(&args))
+    };
+    let err = explain_within(rays - 1).unwrap_err();
+    assert_eq!(exit_code(&err), 2);
+    let message = format!("{err:#}");
+    assert!(
+        message.starts_with(&format!(
+            "--explain: measuring the pixel's tree of {} rays would cast {:.1e} rays",
+            why.measuring.queries, rays as f64
+        )),
+        "{message}"
+    );
+    assert!(
+        message.contains("lower the depth, or raise --max-rays"),
+        "{message}"
+    );
+    assert!(
+        explain_within(rays).is_ok(),
+        "at --max-rays {rays} it goes ahead"
+    );
+}
+
+/// Replays answer every query off the way of the light they measure without looking at the
+/// scene: they cast, for each ray, its ancestors four times and its subtree once (which
+/// `every_pixel_adds_up` checks pixel by pixel); so far fewer rays than four replays of the
+/// whole tree would, on a tree of many branches.
+#[test]
+fn replays_cast_only_the_rays_on_the_way_of_the_light_they_measure() {
+    let scene = common::cli::load_scene(&default_scene::<Depth>()).unwrap();
+    let lesson = Depth {
+        max_depth: 12,
+        ..Depth::default()
+    };
+    let settings = RenderSettings {
+        width: 32,
+        height: 18,
+        spp: 1,
+    };
+    let why = explain(&lesson, &scene, settings, (12, 12)).unwrap();
+    let measuring = why.measuring;
+    let depths: u64 = why.tree.walk().iter().map(|n| u64::from(n.depth)).sum();
+    let queries = measuring.queries as u64;
+    assert_eq!(measuring.rays_cast, measuring.estimated_rays);
+    // Each ray's ancestors are its depth; its subtree holds at most every ray, and on this
+    // tree of many branches much less: a tenth of four replays of every ray.
+    assert!(measuring.rays_cast <= 4 * depths + queries * queries);
+    assert!(
+        measuring.rays_cast * 10 < 4 * queries * queries,
+        "{} rays cast for {queries} rays",
+        measuring.rays_cast
+    );
+}
+
+/// A scene whose one material's name holds a terminal's commands: retitle (OSC 0), clear the
+/// screen (CSI 2J, as ESC [ and as the one character U+009B), a carriage return, DEL.
+const HOSTILE: &str = r"evil\u001b]0;PWNED\u0007\u001b[2J\r\u009b2J\u007f";
+
+fn hostile_scene() -> Scene {
+    let source = format!(
+        r#"
+        [camera]
+        position = [0.0, 0.0, 0.0]
+        look_at  = [0.0, 0.0, -1.0]
+        vfov     = 60.0
+        [background]
+        kind  = "constant"
+        color = [0.2, 0.3, 0.4]
+        [[light]]
+        position  = [0.0, 10.0, 0.0]
+        intensity = [1.0, 1.0, 1.0]
+        [[sphere]]
+        center   = [0.0, 0.0, -5.0]
+        radius   = 3.0
+        material = "{HOSTILE}"
+        [materials."{HOSTILE}"]
+        kind  = "diffuse"
+        color = [0.8, 0.8, 0.8]
+        "#
+    );
+    testkit::scene_from(&source)
+}
+
+#[test]
+fn a_material_name_reaches_the_terminal_escaped_in_text_and_json() {
+    let scene = hostile_scene();
+    let name = &scene.material_names[0];
+    assert!(
+        name.contains('\u{9b}') && name.contains('\u{1b}'),
+        "{name:?}"
+    );
+    let settings = RenderSettings {
+        width: 16,
+        height: 9,
+        spp: 1,
+    };
+    let why = explain(&Mirror::default(), &scene, settings, (8, 4)).unwrap();
+    let text = why.to_string();
+    assert!(
+        !text.chars().any(|c| c.is_control() && c != '\n'),
+        "{text:?}"
+    );
+    assert!(
+        text.contains(r#""evil\u{1b}]0;PWNED\u{7}\u{1b}[2J\r\u{9b}2J\u{7f}" (matte)"#),
+        "{text}"
+    );
+    let line = why.to_json_line();
+    assert!(!line.chars().any(char::is_control), "{line:?}");
+    assert!(line.contains(r#""evil\u001b]0;PWNED\u0007\u001b[2J\r\u009b2J\u007f""#));
+    let parsed: serde_json::Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(parsed["pixel"], serde_json::json!([8, 4]));
+    assert_eq!(parsed["tree"]["hit"]["material"], name.as_str());
 }

@@ -336,10 +336,18 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
                 settings.spp
             );
         }
-        let explanation = crate::explain::explain(&lesson, scene, settings, pixel)
-            .map_err(|err| BadInput(format!("--explain: {err}")))?;
+        let report = (!common.quiet).then_some(L::NAME);
+        let explanation = crate::explain::explain_reporting(
+            &lesson,
+            scene,
+            settings,
+            pixel,
+            common.max_rays,
+            report,
+        )
+        .map_err(|err| BadInput(format!("--explain: {err}")))?;
         if common.json {
-            return print_lines([explanation.to_json().to_string()]);
+            return print_lines([explanation.to_json_line()]);
         }
         return print_lines([explanation.to_string().trim_end()]);
     }

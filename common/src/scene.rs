@@ -334,16 +334,21 @@ impl Scene {
     }
 
     /// [`Scene::cast`] while `--explain` watches ([`RayStats::observed`]): the same query,
-    /// told to [`crate::watch`], which records its answer or replaces it. Out of the way of
-    /// renders: a watched [`RayStats::count`] refuses every ray, on the path a cost estimate's
-    /// budget already takes, so a render pays nothing for it.
+    /// asked of [`crate::watch`] first, which may answer it itself (then nothing is
+    /// intersected: a replay's replaced query costs no look at the scene), and else told what
+    /// it found, to record it. Out of the way of renders: a watched [`RayStats::count`]
+    /// refuses every ray, on the path a cost estimate's budget already takes, so a render pays
+    /// nothing for it.
     #[cold]
     #[inline(never)]
     fn cast_watched(&self, ray: &Ray, t_max: f32, stats: &mut RayStats) -> Option<Hit> {
+        if let Some(answer) = crate::watch::ask_cast(ray) {
+            return answer;
+        }
         stats.observed = false;
-        let mut hit = self.cast(ray, t_max, stats);
+        let hit = self.cast(ray, t_max, stats);
         stats.observed = true;
-        crate::watch::watch_cast(ray, &mut hit, stats.total_internal_reflections);
+        crate::watch::tell_cast(ray, &hit, stats.total_internal_reflections);
         hit
     }
 
@@ -351,11 +356,15 @@ impl Scene {
     #[cold]
     #[inline(never)]
     fn occluded_watched(&self, ray: &Ray, distance: f32, stats: &mut RayStats) -> bool {
+        if let Some(through) = crate::watch::ask_shadow(ray) {
+            return through == Vec3::ZERO;
+        }
         stats.observed = false;
         let blocked = self.occluded(ray, distance, stats);
         stats.observed = true;
         let through = if blocked { Vec3::ZERO } else { Vec3::ONE };
-        crate::watch::watch_shadow(ray, through, stats.total_internal_reflections) == Vec3::ZERO
+        crate::watch::tell_shadow(ray, through, stats.total_internal_reflections);
+        blocked
     }
 
     /// [`Scene::transmittance`] while `--explain` watches, as [`Scene::cast_watched`].
@@ -368,10 +377,14 @@ impl Scene {
         stats: &mut RayStats,
         weight: impl Fn(&Dielectric, f32, f32) -> Vec3,
     ) -> Vec3 {
+        if let Some(through) = crate::watch::ask_shadow(ray) {
+            return through;
+        }
         stats.observed = false;
         let through = self.transmittance(ray, distance, stats, weight);
         stats.observed = true;
-        crate::watch::watch_shadow(ray, through, stats.total_internal_reflections)
+        crate::watch::tell_shadow(ray, through, stats.total_internal_reflections);
+        through
     }
 
     /// True when a hit of `object` at `t` is `ray` finding again, by rounding error, the surface it leaves.

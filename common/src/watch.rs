@@ -2,9 +2,13 @@
 //! while it watches one pixel: [`crate::scene::Scene`]'s nearest-hit and shadow queries, and
 //! [`crate::stats::RayStats::not_cast`], call in here when
 //! [`crate::stats::RayStats::observed`] is set (never in a render). Each thread has its own
-//! watch: it either records every query, as asked and as answered, or replays the pixel with
-//! one query's answer replaced and the light through every other ray cut off. A ray not cast
-//! counts as a query here: its answer is the light the lesson gives it instead.
+//! watch: it either records every query, as asked and as answered (up to a bound, past which
+//! every branch ends at once), or replays the pixel with one query's answer replaced and the
+//! light through every other ray cut off. The scene asks the watch before it casts a query
+//! ([`ask_cast`], [`ask_shadow`]), so that a query the watch answers itself is never
+//! intersected, and tells it afterwards what the others found ([`tell_cast`],
+//! [`tell_shadow`]). A ray not cast counts as a query here: its answer is the light the
+//! lesson gives it instead.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -60,11 +64,17 @@ pub(crate) enum Watch {
     },
 }
 
-#[derive(Default)]
 pub(crate) struct Record {
     pub(crate) entries: Vec<Entry>,
     /// Total internal reflections counted so far, to tell which ray met one.
     tir_seen: u64,
+    /// The most entries it holds. Past them it grows no more: every further query is only
+    /// counted, in `cut`, and answered at once with no light (a miss, a blocked light), so
+    /// that its branch ends there and the trace soon after. A tree whose rays grow as 2 to
+    /// the power of the depth is thus refused in about the time of its first `most` rays.
+    most: usize,
+    /// The queries (and rays not cast) asked past `most`.
+    pub(crate) cut: usize,
 }
 
 /// One query, or a ray a bounce spawned but did not cast.
@@ -93,20 +103,16 @@ thread_local! {
 /// mistakes a later ray for one leaving it.
 pub(crate) const NO_OBJECT: ObjectId = ObjectId::Sphere(u32::MAX);
 
-/// Told by [`crate::scene::Scene::cast`], with the total internal reflections counted so far:
-/// records or replaces its answer, `hit`.
+/// Asked by [`crate::scene::Scene::cast`] before it casts `ray`: `Some(answer)` when the
+/// watch answers the query itself, so that nothing is intersected (a replay's replaced
+/// query, a recording already full); `None` when the scene is to cast it and then tell
+/// [`tell_cast`] what it found.
 #[cold]
 #[inline(never)]
-pub(crate) fn watch_cast(ray: &Ray, hit: &mut Option<Hit>, tir_count: u64) {
-    let answer = WATCH.with_borrow_mut(|watch| match watch {
-        Some(Watch::Record(record)) => {
-            record.notice_tir(tir_count);
-            let found = hit
-                .clone()
-                .map_or(Found::Nothing, |h| Found::Hit(Box::new(h)));
-            record.push(ray, found);
-            None
-        }
+pub(crate) fn ask_cast(ray: &Ray) -> Option<Option<Hit>> {
+    WATCH.with_borrow_mut(|watch| match watch {
+        // Past its bound a recording ends every branch at once: a miss, which asks nothing on.
+        Some(Watch::Record(record)) => record.cut_off().then_some(None),
         Some(Watch::Replace {
             query,
             answer,
@@ -145,24 +151,34 @@ pub(crate) fn watch_cast(ray: &Ray, hit: &mut Option<Hit>, tir_count: u64) {
             }
         }
         None => None,
-    });
-    // `Some(answer)` replaces the hit; `None` keeps it.
-    if let Some(answer) = answer {
-        *hit = answer;
-    }
+    })
 }
 
-/// Told by [`crate::scene::Scene::occluded`] and [`crate::scene::Scene::transmittance`]:
-/// records or replaces the fraction of the light let through.
+/// Told by [`crate::scene::Scene::cast`], with the total internal reflections counted so far,
+/// what a query [`ask_cast`] let through found: a recording writes it down.
 #[cold]
 #[inline(never)]
-pub(crate) fn watch_shadow(ray: &Ray, through: Vec3, tir_count: u64) -> Vec3 {
-    WATCH.with_borrow_mut(|watch| match watch {
-        Some(Watch::Record(record)) => {
+pub(crate) fn tell_cast(ray: &Ray, hit: &Option<Hit>, tir_count: u64) {
+    WATCH.with_borrow_mut(|watch| {
+        if let Some(Watch::Record(record)) = watch {
             record.notice_tir(tir_count);
-            record.push(ray, Found::Light(through));
-            through
+            let found = hit
+                .clone()
+                .map_or(Found::Nothing, |h| Found::Hit(Box::new(h)));
+            record.push(ray, found);
         }
+    });
+}
+
+/// Asked by [`crate::scene::Scene::occluded`] and [`crate::scene::Scene::transmittance`]
+/// before they cast `ray`: `Some(through)`, the fraction of the light let through, when the
+/// watch answers the query itself; `None` when the scene is to cast it and then tell
+/// [`tell_shadow`] what it let through.
+#[cold]
+#[inline(never)]
+pub(crate) fn ask_shadow(ray: &Ray) -> Option<Vec3> {
+    WATCH.with_borrow_mut(|watch| match watch {
+        Some(Watch::Record(record)) => record.cut_off().then_some(Vec3::ZERO),
         Some(Watch::Replace {
             query,
             answer,
@@ -171,7 +187,7 @@ pub(crate) fn watch_shadow(ray: &Ray, through: Vec3, tir_count: u64) -> Vec3 {
             ..
         }) => {
             if ray.from == Some(NO_OBJECT) {
-                return Vec3::ZERO;
+                return Some(Vec3::ZERO);
             }
             let index = *seen;
             *seen += 1;
@@ -184,15 +200,29 @@ pub(crate) fn watch_shadow(ray: &Ray, through: Vec3, tir_count: u64) -> Vec3 {
             // in or out of the way. The second guard is reached by no other shadow ray on the
             // way (shadow rays are leaves, never ancestors): `false` for it is equivalent.
             match answer {
-                _ if index != *query && !passes_light(index, *query, ends) => Vec3::ZERO,
-                _ if index != *query => through,
-                Answer::Keep => through,
-                Answer::Block => Vec3::ZERO,
-                _ => Vec3::ONE,
+                _ if index != *query && !passes_light(index, *query, ends) => Some(Vec3::ZERO),
+                _ if index != *query => None,
+                Answer::Keep => None,
+                Answer::Block => Some(Vec3::ZERO),
+                _ => Some(Vec3::ONE),
             }
         }
-        None => through,
+        None => None,
     })
+}
+
+/// Told by [`crate::scene::Scene::occluded`] and [`crate::scene::Scene::transmittance`] what
+/// a query [`ask_shadow`] let through found, the fraction of the light let through: a
+/// recording writes it down.
+#[cold]
+#[inline(never)]
+pub(crate) fn tell_shadow(ray: &Ray, through: Vec3, tir_count: u64) {
+    WATCH.with_borrow_mut(|watch| {
+        if let Some(Watch::Record(record)) = watch {
+            record.notice_tir(tir_count);
+            record.push(ray, Found::Light(through));
+        }
+    });
 }
 
 /// Whether query `index` lies on the way of the light through `query`: it is `query`'s
@@ -211,8 +241,11 @@ pub(crate) fn passes_light(index: usize, query: usize, ends: &[usize]) -> bool {
 pub(crate) fn watch_not_cast(ray: &Ray, why: NotCast, light: Vec3, tir_count: u64) -> Vec3 {
     WATCH.with_borrow_mut(|watch| match watch {
         Some(Watch::Record(record)) => {
-            record.notice_tir(tir_count);
-            record.push(ray, Found::NotCast(why));
+            // Past the bound, a ray not cast is only counted: it ends its branch anyway.
+            if !record.cut_off() {
+                record.notice_tir(tir_count);
+                record.push(ray, Found::NotCast(why));
+            }
             light
         }
         Some(Watch::Replace {
@@ -239,6 +272,28 @@ pub(crate) fn watch_not_cast(ray: &Ray, why: NotCast, light: Vec3, tir_count: u6
 }
 
 impl Record {
+    /// An empty record of at most `most` entries.
+    pub(crate) fn within(most: usize) -> Record {
+        Record {
+            entries: Vec::new(),
+            tir_seen: 0,
+            most,
+            cut: 0,
+        }
+    }
+
+    /// True, counting the query as cut, once the record holds its `most` entries.
+    fn cut_off(&mut self) -> bool {
+        let full = self.entries.len() >= self.most;
+        self.cut += usize::from(full);
+        full
+    }
+
+    /// True when some query came past the bound: the tree has more than `most` entries.
+    pub(crate) fn overflowed(&self) -> bool {
+        self.cut > 0
+    }
+
     fn push(&mut self, ray: &Ray, found: Found) {
         self.entries.push(Entry {
             ray: *ray,
@@ -297,5 +352,29 @@ mod tests {
         );
         assert!(!passes_light(4, 1, &ends) && !passes_light(1, 4, &ends));
         assert!(!passes_light(5, 0, &ends), "past the end of the subtree");
+    }
+
+    #[test]
+    fn a_full_record_grows_no_more_and_ends_every_branch_at_once() {
+        let ray = Ray::camera(Vec3::ZERO, Vec3::Z);
+        start(Watch::Record(Record::within(2)));
+        assert!(ask_cast(&ray).is_none(), "cast it");
+        tell_cast(&ray, &None, 0);
+        assert_eq!(ask_shadow(&ray), None, "cast it");
+        tell_shadow(&ray, Vec3::ONE, 0);
+        assert!(matches!(ask_cast(&ray), Some(None)), "full: a miss");
+        assert_eq!(
+            ask_shadow(&ray),
+            Some(Vec3::ZERO),
+            "full: the light blocked"
+        );
+        let light = Vec3::splat(0.5);
+        assert_eq!(watch_not_cast(&ray, NotCast::OutOfDepth, light, 0), light);
+        let Some(Watch::Record(record)) = stop() else {
+            panic!("a record");
+        };
+        assert_eq!((record.entries.len(), record.cut), (2, 3));
+        assert!(record.overflowed());
+        assert!(!Record::within(2).overflowed());
     }
 }

@@ -34,6 +34,7 @@
 
 use std::fmt;
 use std::rc::Rc;
+use std::time::Instant;
 
 use glam::Vec3;
 
@@ -44,16 +45,19 @@ use crate::material::{Diffuse, Material, MaterialId};
 use crate::object::ObjectId;
 use crate::optics::{fresnel, schlick, schlick_naive, thin_wall_fresnel, thin_wall_reflectance};
 use crate::ray::{Ray, RayKind};
-use crate::render::{RenderSettings, camera_ray};
+use crate::render::{MAX_RAYS, RenderSettings, camera_ray};
 use crate::scene::{Background, Scene};
 use crate::stats::RayStats;
 use crate::watch::{self, Answer, Entry, Found, NotCast, Record, Watch};
 
+mod cost;
 mod print;
 
-/// The most queries a pixel's tree may make for `--explain`: each is measured by tracing the
-/// pixel again four times, so the cost grows as their square (measured: 2 535 queries, lesson
-/// 06 at `--max-depth 22`, 0.36 s; 20 000 would take about 20 s).
+pub use cost::Measuring;
+
+/// The most queries a pixel's tree may make for `--explain` (rays cast or not): each is
+/// measured by tracing the pixel again four times. The recording stops as it reaches them,
+/// so a larger tree is refused in about the time its first `MAX_QUERIES` rays take.
 pub const MAX_QUERIES: usize = 20_000;
 
 /// One pixel's ray tree, measured.
@@ -65,6 +69,8 @@ pub struct Explanation {
     pub value: Vec3,
     /// The camera ray and everything it spawned.
     pub tree: Node,
+    /// What measuring it cost.
+    pub measuring: Measuring,
 }
 
 /// One ray of the tree.
@@ -160,8 +166,17 @@ fn traced<L: Lesson>(
 pub enum CannotExplain {
     /// The pixel is not in the image.
     OutsideImage { pixel: (u32, u32), size: (u32, u32) },
-    /// Its tree has more rays (cast or not) than `--explain` measures ([`MAX_QUERIES`]).
-    TooManyRays { rays: usize, most: usize },
+    /// Its tree has more than `most` rays (cast or not): the recording stopped there, so how
+    /// many more is not known. `asked` is every query the trace made, the `most` recorded and
+    /// those past them, each answered at once with no light so that its branch ended there.
+    TooManyRays { most: usize, asked: usize },
+    /// Measuring its tree of `queries` rays would cast `rays` rays, past `max_rays`
+    /// (`--max-rays`).
+    TooCostly {
+        queries: usize,
+        rays: u64,
+        max_rays: f64,
+    },
 }
 
 impl fmt::Display for CannotExplain {
@@ -177,10 +192,22 @@ impl fmt::Display for CannotExplain {
                 size.0 - 1,
                 size.1 - 1
             ),
-            CannotExplain::TooManyRays { rays, most } => write!(
+            CannotExplain::TooManyRays { most, .. } => write!(
                 f,
-                "the pixel's tree has {rays} rays, more than --explain measures ({most}: \
-                 each is measured by tracing the pixel again); lower the depth"
+                "the pixel's tree is too large to explain: more than {most} rays (each is \
+                 measured by tracing the pixel again; the trace stopped at {most}, so how many \
+                 more is not known); lower the depth"
+            ),
+            CannotExplain::TooCostly {
+                queries,
+                rays,
+                max_rays,
+            } => write!(
+                f,
+                "measuring the pixel's tree of {queries} rays would cast {:.1e} rays (each ray is \
+                 traced again four times, with the rays before it), past --max-rays {max_rays:.0e}: \
+                 lower the depth, or raise --max-rays to go ahead",
+                *rays as f64
             ),
         }
     }
@@ -189,7 +216,8 @@ impl fmt::Display for CannotExplain {
 impl std::error::Error for CannotExplain {}
 
 /// Traces pixel `pixel` of the image `settings` describe (one sample, at its centre) with
-/// `lesson` on `scene` (as the lesson prepares it), and measures every ray of its tree.
+/// `lesson` on `scene` (as the lesson prepares it), and measures every ray of its tree: of at
+/// most [`MAX_QUERIES`] rays, whose measuring casts at most [`MAX_RAYS`] rays.
 pub fn explain<L: Lesson>(
     lesson: &L,
     scene: &Scene,
@@ -206,6 +234,50 @@ pub fn explain_within<L: Lesson>(
     settings: RenderSettings,
     pixel: (u32, u32),
     max_queries: usize,
+) -> Result<Explanation, CannotExplain> {
+    let bounds = Bounds {
+        queries: max_queries,
+        rays: MAX_RAYS,
+        report: None,
+    };
+    explain_bounded(lesson, scene, settings, pixel, bounds)
+}
+
+/// [`explain`] as `--explain` runs it: refusing a measuring estimated to cast more than
+/// `max_rays` rays (`--max-rays`), and, if `report` names the lesson, saying on stderr before
+/// it starts one estimated to take more than a second, and how far it has got while it runs.
+pub fn explain_reporting<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    pixel: (u32, u32),
+    max_rays: f64,
+    report: Option<&'static str>,
+) -> Result<Explanation, CannotExplain> {
+    let bounds = Bounds {
+        queries: MAX_QUERIES,
+        rays: max_rays,
+        report,
+    };
+    explain_bounded(lesson, scene, settings, pixel, bounds)
+}
+
+/// How far one explanation may go.
+struct Bounds {
+    /// The most rays of the tree (cast or not).
+    queries: usize,
+    /// The most rays its measuring may cast.
+    rays: f64,
+    /// The lesson's name to report a long measuring under; `None`: silent.
+    report: Option<&'static str>,
+}
+
+fn explain_bounded<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    pixel: (u32, u32),
+    bounds: Bounds,
 ) -> Result<Explanation, CannotExplain> {
     let (x, y) = pixel;
     if x >= settings.width || y >= settings.height {
@@ -226,18 +298,40 @@ pub fn explain_within<L: Lesson>(
         0,
     );
 
-    let (value, watch, stats) = traced(lesson, &scene, &ray, Watch::Record(Record::default()));
+    let recording = Instant::now();
+    let (value, watch, stats) = traced(
+        lesson,
+        &scene,
+        &ray,
+        Watch::Record(Record::within(bounds.queries)),
+    );
+    let record_seconds = recording.elapsed().as_secs_f64();
     let Watch::Record(mut record) = watch else {
         unreachable!("a recording stays one");
     };
-    record.notice_tir(stats.total_internal_reflections);
-    let entries = record.entries;
-    if entries.len() > max_queries {
+    if record.overflowed() {
         return Err(CannotExplain::TooManyRays {
-            rays: entries.len(),
-            most: max_queries,
+            most: bounds.queries,
+            asked: record.entries.len() + record.cut,
         });
     }
+    record.notice_tir(stats.total_internal_reflections);
+    let entries = record.entries;
+
+    // Depth first, a ray's subtree is the queries after it until one no deeper than itself.
+    let ends: Rc<[usize]> = cost::subtree_ends(&entries).into();
+    let rays = cost::replay_rays(&entries, &ends);
+    let estimated_rays: u64 = rays.iter().sum();
+    if estimated_rays as f64 > bounds.rays {
+        return Err(CannotExplain::TooCostly {
+            queries: entries.len(),
+            rays: estimated_rays,
+            max_rays: bounds.rays,
+        });
+    }
+    // The record's own time per ray it cast, for the replays' rays.
+    let seconds = record_seconds * estimated_rays as f64 / stats.total().max(1) as f64;
+    let mut reporter = cost::Reporter::new(bounds.report, pixel, estimated_rays, seconds);
 
     // The scene with a black matte material to replace hits with, and the same with the sky
     // and every light of radiance 1 and no ambient light: there the light through one ray,
@@ -249,16 +343,8 @@ pub fn explain_within<L: Lesson>(
     for light in &mut dark.lights {
         light.intensity = Vec3::ONE;
     }
-    // Depth first, a ray's subtree is the queries after it until one no deeper than itself.
-    let depths: Vec<u32> = entries.iter().map(|e| e.ray.depth).collect();
-    let ends: Rc<[usize]> = (0..depths.len())
-        .map(|k| {
-            (k + 1..depths.len())
-                .find(|&j| depths[j] <= depths[k])
-                .unwrap_or(depths.len())
-        })
-        .collect();
-    let replay = |scene: &Scene, query: usize, answer: Answer| {
+    let mut rays_cast = 0;
+    let mut replay = |scene: &Scene, query: usize, answer: Answer| {
         let watch = Watch::Replace {
             query,
             answer,
@@ -266,9 +352,12 @@ pub fn explain_within<L: Lesson>(
             ends: ends.clone(),
             seen: 0,
         };
-        traced(lesson, scene, &ray, watch).0
+        let (value, _, stats) = traced(lesson, scene, &ray, watch);
+        rays_cast += stats.total();
+        value
     };
     let mut measured = Vec::with_capacity(entries.len());
+    let mut done = 0;
     for (query, entry) in entries.iter().enumerate() {
         let (gone, clear, blocked) = match entry.found {
             Found::Light(_) => (Answer::Block, Answer::Unblock, Answer::Block),
@@ -279,9 +368,21 @@ pub fn explain_within<L: Lesson>(
         let contribution = replay(&real, query, Answer::Keep) - replay(&real, query, gone);
         let weight = replay(&dark, query, clear) - replay(&dark, query, blocked);
         measured.push((weight, contribution));
+        done += rays[query];
+        reporter.set(done);
     }
     let tree = build_tree(&scene, &entries, &measured);
-    Ok(Explanation { pixel, value, tree })
+    let measuring = Measuring {
+        queries: entries.len(),
+        estimated_rays,
+        rays_cast,
+    };
+    Ok(Explanation {
+        pixel,
+        value,
+        tree,
+        measuring,
+    })
 }
 
 /// `scene` with one more material, black and matte, and its id.
@@ -308,20 +409,18 @@ fn build_tree(scene: &Scene, entries: &[Entry], measured: &[(Vec3, Vec3)]) -> No
         .zip(measured)
         .map(|(entry, measured)| node(scene, entry, *measured))
         .collect();
-    let mut parents: Vec<Option<usize>> = vec![None; entries.len()];
-    for (i, entry) in entries.iter().enumerate().skip(1) {
-        parents[i] = (0..i).rev().find(|&j| {
-            entries[j].ray.depth + 1 == entry.ray.depth && matches!(entries[j].found, Found::Hit(_))
-        });
-    }
-    // Children are attached deepest first, so that each node is complete when it moves.
+    let parents = cost::parents(entries);
+    // Children are attached deepest first, so that each node is complete when it moves; each
+    // node's come last first, and are put in order as it moves.
     for i in (1..nodes.len()).rev() {
-        let child = std::mem::replace(&mut nodes[i], placeholder());
+        let mut child = std::mem::replace(&mut nodes[i], placeholder());
+        child.children.reverse();
         match parents[i] {
-            Some(parent) => nodes[parent].children.insert(0, child),
-            None => nodes[0].children.insert(0, child), // cannot happen: every ray has a parent
+            Some(parent) => nodes[parent].children.push(child),
+            None => nodes[0].children.push(child), // cannot happen: every ray has a parent
         }
     }
+    nodes[0].children.reverse();
     let mut root = nodes.swap_remove(0);
     finish(scene, &mut root);
     root
@@ -759,15 +858,47 @@ mod tests {
     }
 
     #[test]
-    fn a_tree_too_big_to_measure_is_refused() {
+    fn a_tree_too_big_to_measure_is_refused_as_its_record_reaches_the_bound() {
         let toy = Toy::default();
+        // The centre: the camera ray and the one it reflects.
         let refused = explain_within(&toy, &scene(), SETTINGS, (10, 10), 1).unwrap_err();
-        assert_eq!(refused, CannotExplain::TooManyRays { rays: 2, most: 1 });
+        assert_eq!(refused, CannotExplain::TooManyRays { most: 1, asked: 2 });
         assert!(
             refused
                 .to_string()
-                .starts_with("the pixel's tree has 2 rays, more than")
+                .starts_with("the pixel's tree is too large to explain: more than 1 rays")
         );
         assert!(explain_within(&toy, &scene(), SETTINGS, (10, 10), 2).is_ok());
+    }
+
+    #[test]
+    fn a_measuring_past_max_rays_is_refused_before_it_starts() {
+        let toy = Toy::default();
+        let why = centre();
+        // The camera ray: cast by the one replay that keeps it, with the ray it reflects;
+        // the reflected ray: its ancestor by all four, itself by one.
+        assert_eq!(why.measuring.estimated_rays, 2 + 4 + 1);
+        assert_eq!(why.measuring.rays_cast, why.measuring.estimated_rays);
+        let most = why.measuring.estimated_rays as f64;
+        let bounds = |rays| Bounds {
+            queries: MAX_QUERIES,
+            rays,
+            report: None,
+        };
+        let at_most = explain_bounded(&toy, &scene(), SETTINGS, (10, 10), bounds(most));
+        assert!(at_most.is_ok());
+        let refused =
+            explain_bounded(&toy, &scene(), SETTINGS, (10, 10), bounds(most - 1.0)).unwrap_err();
+        assert_eq!(
+            refused,
+            CannotExplain::TooCostly {
+                queries: 2,
+                rays: 7,
+                max_rays: most - 1.0
+            }
+        );
+        let message = refused.to_string();
+        assert!(message.contains("would cast 7.0e0 rays"), "{message}");
+        assert!(message.contains("past --max-rays 6e0"), "{message}");
     }
 }

@@ -7,19 +7,47 @@ use glam::Vec3;
 use serde_json::{Value, json};
 
 use super::{Explanation, Node, Reached};
+use crate::console::printable;
 use crate::object::ObjectId;
 use crate::watch::NotCast;
 
 impl Explanation {
     /// The tree as one JSON object: `pixel`, `value` and `tree`, each node with `kind`,
     /// `depth`, `radiance`, `weight`, `contribution`, `own`, `children` and what it met.
+    /// Material names are the scene's own text, kept as they are.
     pub fn to_json(&self) -> Value {
-        json!({
+        let mut object = json!({
             "pixel": [self.pixel.0, self.pixel.1],
             "value": vector(self.value),
-            "tree": self.tree.to_json(),
-        })
+        });
+        object
+            .as_object_mut()
+            .expect("built as an object")
+            .insert("tree".into(), self.tree.to_json());
+        object
     }
+
+    /// [`Explanation::to_json`] as one line of JSON text for a terminal (`--explain X,Y
+    /// --json`): every control character in it escaped, `\u009b` as `\u001b` is, so that
+    /// none reaches the terminal raw and the text parses back to the same names.
+    pub fn to_json_line(&self) -> String {
+        escape_controls(&self.to_json().to_string())
+    }
+}
+
+/// `json`, JSON text, with DEL and the C1 controls written as `\uXXXX` escapes: serde_json
+/// escapes the C0 controls only. They are not ASCII punctuation, so they stand only inside
+/// strings, where the escape means the same character.
+fn escape_controls(json: &str) -> String {
+    let mut escaped = String::with_capacity(json.len());
+    for c in json.chars() {
+        if c.is_control() {
+            let _ = write!(escaped, "\\u{:04x}", u32::from(c));
+        } else {
+            escaped.push(c);
+        }
+    }
+    escaped
 }
 
 impl Node {
@@ -32,9 +60,11 @@ impl Node {
 
     /// Every node of the subtree, this one first.
     pub fn walk(&self) -> Vec<&Node> {
-        let mut nodes = vec![self];
-        for child in &self.children {
-            nodes.extend(child.walk());
+        let mut nodes = Vec::new();
+        let mut to_visit = vec![self];
+        while let Some(node) = to_visit.pop() {
+            nodes.push(node);
+            to_visit.extend(node.children.iter().rev());
         }
         nodes
     }
@@ -51,9 +81,11 @@ impl Node {
             "own": vector(self.own),
             "total_internal_reflection": self.total_internal_reflection,
             "ended": self.ended(),
-            "children": self.children.iter().map(Node::to_json).collect::<Vec<_>>(),
         });
         let fields = object.as_object_mut().expect("built as an object");
+        // Put in as built: `json!` would copy each subtree again at every level above it.
+        let children = self.children.iter().map(Node::to_json).collect();
+        fields.insert("children".into(), Value::Array(children));
         match &self.reached {
             Reached::Surface(s) => {
                 fields.insert(
@@ -156,10 +188,12 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
                 ""
             };
             let face = if s.front_face { "front" } else { "back" };
+            // The scene's own text: no control character in it reaches the terminal raw.
             let _ = write!(
                 line,
                 "\"{}\"{matte} {face} {:.1}°",
-                s.material, s.angle_degrees
+                printable(&s.material),
+                s.angle_degrees
             );
             if s.ior_before != s.ior_after {
                 let _ = write!(line, ", n {} -> {}", ior(s.ior_before), ior(s.ior_after));
@@ -321,6 +355,11 @@ mod tests {
             pixel: (0, 0),
             value: Vec3::ZERO,
             tree: node.clone(),
+            measuring: crate::explain::Measuring {
+                queries: 1,
+                estimated_rays: 1,
+                rays_cast: 1,
+            },
         };
         why.to_string().lines().nth(2).unwrap().to_string()
     }

@@ -8,10 +8,12 @@ use super::compare::{Source, View};
 use super::pointer::Gesture;
 use super::pointer::cursor_words;
 use super::{Class, DRAG_DEGREES, Pass, Pressed, Setup, pixel_report};
+use crate::explain::CannotExplain;
 use crate::lesson::Lesson;
 use crate::scene::Scene;
 
-/// The most rays of a tree a click explains: about 0.2 s of measuring (2 535 rays took 0.36 s).
+/// The most rays of a tree a click explains: a tenth of what `--explain` takes, so that a click
+/// answers at once. The recording stops there, so a larger tree is refused as quickly.
 const CLICK_RAYS: usize = 2_000;
 
 impl<L: Lesson> Class<'_, L> {
@@ -135,7 +137,14 @@ impl<L: Lesson> Class<'_, L> {
                     crate::explain::MAX_QUERIES
                 );
                 crate::note!("{}: {why}", L::NAME);
-                vec![format!("{name}: {err}")]
+                let shown = match err {
+                    CannotExplain::TooManyRays { most, .. } => format!(
+                        "{name}: the pixel's tree is too large to explain here \
+                         (more than {most} rays)"
+                    ),
+                    err => format!("{name}: {err}"),
+                };
+                vec![shown]
             }
         }
     }
