@@ -635,6 +635,14 @@ fn a_tree_past_the_bound_is_refused_as_soon_as_its_record_reaches_it() {
     );
     assert!(message.contains("lower the depth"), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
+    // The README says the bound, with a space between thousands.
+    let readme = common::lesson::workspace_dir().join("README.md");
+    let readme = std::fs::read_to_string(readme).unwrap();
+    let bound = format!("{} {:03}", MAX_QUERIES / 1000, MAX_QUERIES % 1000);
+    assert!(
+        readme.contains(&format!("more than {bound} rays (cast or not")),
+        "the README's bound is {MAX_QUERIES}"
+    );
 }
 
 #[test]

@@ -77,6 +77,7 @@ fn main() -> ExitCode {
             lesson05_scenario(&mut report, &xvfb.display, &dir);
             lesson06_scenario(&mut report, &xvfb.display, &dir);
             lesson06_too_deep_scenario(&mut report, &xvfb.display, &dir);
+            lesson06_click_too_large_scenario(&mut report, &xvfb.display, &dir);
             classroom_scenario(&mut report, &xvfb.display, &dir);
             cancel_scenario(&mut report, &xvfb.display, &dir);
             orbit_scenario(&mut report, &xvfb.display, &dir);
@@ -571,6 +572,53 @@ fn lesson06_too_deep_scenario(report: &mut Report, display: &str, dir: &Path) {
         }),
     ];
     let args = [&SIZE_ARGS[..], &["--max-rays", "3e5"]].concat();
+    run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
+}
+
+/// Lesson 06 deep enough that a pixel on the diamond has a tree of more rays than a click
+/// explains, fewer than `--explain` does: the click says so at once, and the window goes on.
+fn lesson06_click_too_large_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let args = [&SIZE_ARGS[..], &["--max-depth", "24"]].concat();
+    let click = |w: &mut LessonWindow| {
+        w.first_render()?;
+        w.find_window()?;
+        let mut line = None;
+        for _ in 0..3 {
+            w.click(70, 55)?;
+            line = w.next_line_containing("too large to explain", Duration::from_secs(5))?;
+            if line.is_some() {
+                break;
+            }
+        }
+        let line = line.context("no line saying the tree is too large, in three clicks")?;
+        ensure!(
+            line.contains("more than 2000 rays") && line.contains("--explain 70,55 up to 20000"),
+            "{line}"
+        );
+        // And --explain itself explains that pixel.
+        let scene = common::cli::load_scene(&default_scene::<Depth>())?;
+        let lesson = Depth {
+            max_depth: 24,
+            ..Depth::default()
+        };
+        let why = common::explain::explain(&lesson, &scene, SETTINGS, (70, 55))
+            .map_err(|err| anyhow!("{err}"))?;
+        ensure!(
+            why.measuring.queries > 2000,
+            "{} rays",
+            why.measuring.queries
+        );
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "a click on a tree too large for a click says so at once",
+            &click,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
     run_scenario(report, display, dir, "lesson06_ray_depth", &args, &steps);
 }
 

@@ -336,14 +336,14 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
                 settings.spp
             );
         }
-        let report = (!common.quiet).then_some(L::NAME);
         let explanation = crate::explain::explain_reporting(
             &lesson,
             scene,
             settings,
             pixel,
             common.max_rays,
-            report,
+            L::NAME,
+            !common.quiet,
         )
         .map_err(|err| BadInput(format!("--explain: {err}")))?;
         if common.json {

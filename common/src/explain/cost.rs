@@ -94,7 +94,7 @@ pub(crate) fn replay_rays(entries: &[Entry], ends: &[usize]) -> Vec<u64> {
 
 /// Says how far a long measuring has got: a bar on a terminal, else a line every
 /// [`PROGRESS_EVERY`] once it has run [`PROGRESS_AFTER`], as a render does; nothing for one
-/// not reported (a click, a test).
+/// not reported (a click, a test) or without progress (`--quiet`).
 pub(crate) struct Reporter {
     name: Option<&'static str>,
     total: u64,
@@ -104,24 +104,27 @@ pub(crate) struct Reporter {
 }
 
 impl Reporter {
-    /// For a measuring of `total` rays estimated at `seconds`, reported under `name` (none:
-    /// silent). One estimated past [`SHOW_AFTER`] is said on stderr before it starts.
+    /// For a measuring of `total` rays estimated at `seconds`, reported under a lesson's name
+    /// (`None`: silent), with its progress or not. One estimated past [`SHOW_AFTER`] is said
+    /// on stderr before it starts.
     pub(crate) fn new(
-        name: Option<&'static str>,
+        report: Option<(&'static str, bool)>,
         pixel: (u32, u32),
         total: u64,
         seconds: f64,
     ) -> Reporter {
-        let name = name.filter(|_| seconds > SHOW_AFTER.as_secs_f64());
-        if let Some(name) = name {
+        let report = report.filter(|_| seconds > SHOW_AFTER.as_secs_f64());
+        if let Some((name, _)) = report {
             crate::note!(
-                "{name}: --explain {},{}: measuring the pixel's tree will cast about {total:.1e} \
+                "{name}: --explain {},{}: measuring the pixel's tree will cast about {:.1e} \
                  rays, about {}",
                 pixel.0,
                 pixel.1,
+                total as f64,
                 duration_words(seconds)
             );
         }
+        let name = report.and_then(|(name, progress)| progress.then_some(name));
         let bar = name
             .filter(|_| crate::progress::enabled())
             .map(|_| Progress::new("measuring", total));

@@ -244,20 +244,22 @@ pub fn explain_within<L: Lesson>(
 }
 
 /// [`explain`] as `--explain` runs it: refusing a measuring estimated to cast more than
-/// `max_rays` rays (`--max-rays`), and, if `report` names the lesson, saying on stderr before
-/// it starts one estimated to take more than a second, and how far it has got while it runs.
+/// `max_rays` rays (`--max-rays`), and saying on stderr, under the lesson's `name`, one
+/// estimated to take more than a second before it starts; with `progress` (no `--quiet`), how
+/// far it has got while it runs.
 pub fn explain_reporting<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,
     pixel: (u32, u32),
     max_rays: f64,
-    report: Option<&'static str>,
+    name: &'static str,
+    progress: bool,
 ) -> Result<Explanation, CannotExplain> {
     let bounds = Bounds {
         queries: MAX_QUERIES,
         rays: max_rays,
-        report,
+        report: Some((name, progress)),
     };
     explain_bounded(lesson, scene, settings, pixel, bounds)
 }
@@ -268,8 +270,9 @@ struct Bounds {
     queries: usize,
     /// The most rays its measuring may cast.
     rays: f64,
-    /// The lesson's name to report a long measuring under; `None`: silent.
-    report: Option<&'static str>,
+    /// The lesson's name to say a long measuring under, and whether to show its progress;
+    /// `None`: silent.
+    report: Option<(&'static str, bool)>,
 }
 
 fn explain_bounded<L: Lesson>(
