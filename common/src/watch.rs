@@ -258,7 +258,9 @@ pub(crate) fn watch_not_cast(ray: &Ray, why: NotCast, light: Vec3, tir_count: u6
             let index = *seen;
             *seen += 1;
             // A ray not cast is a leaf, never an ancestor: off the way of `query`'s light
-            // unless it is `query`.
+            // unless it is `query`. As for shadow rays, darkening those off the way (the
+            // first guard) changes no difference but for rounding, and the second guard is
+            // reached by none on the way but `query`: `false` for either is equivalent.
             match answer {
                 _ if index != *query && !passes_light(index, *query, ends) => Vec3::ZERO,
                 _ if index != *query => light,

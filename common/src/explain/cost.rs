@@ -137,24 +137,28 @@ impl Reporter {
         }
     }
 
-    /// `done` of the rays are cast.
+    /// `done` of the rays are cast. (What it says is seen only on stderr, and when, only in
+    /// time: [`Reporter::line_at`] is the part a test can see.)
     pub(crate) fn set(&mut self, done: u64) {
-        let Some(name) = self.name else {
-            return;
-        };
         if let Some(bar) = &mut self.bar {
             bar.set(done);
             return;
         }
-        let seconds = self.start.elapsed();
-        if seconds < self.next_line {
-            return;
+        if let Some(line) = self.line_at(done, self.start.elapsed()) {
+            crate::note!("{line}");
         }
-        self.next_line = seconds + PROGRESS_EVERY;
-        crate::note!(
-            "{name}: {}",
-            progress_line(done, self.total, seconds.as_secs_f64())
-        );
+    }
+
+    /// The progress line due `elapsed` after the start with `done` of the rays cast, if one
+    /// is: the first after [`PROGRESS_AFTER`], then one every [`PROGRESS_EVERY`].
+    fn line_at(&mut self, done: u64, elapsed: Duration) -> Option<String> {
+        let name = self.name?;
+        if elapsed < self.next_line {
+            return None;
+        }
+        self.next_line = elapsed + PROGRESS_EVERY;
+        let line = progress_line(done, self.total, elapsed.as_secs_f64());
+        Some(format!("{name}: {line}"))
     }
 }
 
@@ -273,6 +277,36 @@ mod tests {
         assert_eq!(
             progress_line(120, 100, 3.0),
             "measuring: 120 % of the rays after 3.0 s, about 0.0 s to go"
+        );
+    }
+
+    #[test]
+    fn a_long_measuring_says_how_far_it_has_got_after_a_while_then_every_few_seconds() {
+        let mut reporter = Reporter {
+            name: Some("lesson"),
+            total: 100,
+            start: Instant::now(),
+            next_line: PROGRESS_AFTER,
+            bar: None,
+        };
+        let at = |seconds: f32| PROGRESS_AFTER.mul_f32(seconds / 3.0);
+        assert_eq!(reporter.line_at(10, at(2.9)), None, "not yet");
+        let first = reporter.line_at(40, PROGRESS_AFTER).unwrap();
+        assert!(
+            first.starts_with("lesson: measuring: 40 % of the rays"),
+            "{first}"
+        );
+        let every = PROGRESS_AFTER + PROGRESS_EVERY;
+        assert_eq!(reporter.line_at(50, every - Duration::from_millis(1)), None);
+        assert!(reporter.line_at(60, every).unwrap().contains("60 %"));
+        let mut silent = Reporter {
+            name: None,
+            ..reporter
+        };
+        assert_eq!(
+            silent.line_at(90, every + PROGRESS_EVERY),
+            None,
+            "a click's"
         );
     }
 }

@@ -332,7 +332,8 @@ fn explain_bounded<L: Lesson>(
             max_rays: bounds.rays,
         });
     }
-    // The record's own time per ray it cast, for the replays' rays.
+    // The record's own time per ray it cast, for the replays' rays. (Only said on stderr,
+    // past a second: no test measures time, so a mutant of this arithmetic is seen by none.)
     let seconds = record_seconds * estimated_rays as f64 / stats.total().max(1) as f64;
     let mut reporter = cost::Reporter::new(bounds.report, pixel, estimated_rays, seconds);
 
@@ -369,8 +370,12 @@ fn explain_bounded<L: Lesson>(
         // Each a difference of two traces in which only light through this ray reaches the
         // pixel: of two small numbers, not of two pixel values.
         let contribution = replay(&real, query, Answer::Keep) - replay(&real, query, gone);
+        // (In the dark world the trace with the ray blocked is black wherever the lesson adds
+        // no light of its own on the ray's way, as on every lesson's default scene: there `+`
+        // for this `-` changes nothing a test sees.)
         let weight = replay(&dark, query, clear) - replay(&dark, query, blocked);
         measured.push((weight, contribution));
+        // (Progress, seen only on a terminal or stderr in time.)
         done += rays[query];
         reporter.set(done);
     }
