@@ -33,7 +33,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 12] = [
+    let checks: [(&str, Check); 14] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -75,6 +75,14 @@ fn main() -> ExitCode {
         (
             "every lesson's --explain: one ray a line, its JSON the EXR's own value",
             explain_prints_the_tree_the_exr_agrees_with,
+        ),
+        (
+            "a flag error quotes the value it refused escaped",
+            a_flag_error_escapes_the_value_it_quotes,
+        ),
+        (
+            "--stats with no standard output at all (>&-) is an error",
+            stats_with_stdout_shut_is_an_error,
         ),
     ];
     let (mut passed, mut failed) = (0, 0);
@@ -136,6 +144,8 @@ enum Stdout {
     Full,
     /// A pipe whose reading end is closed before the lesson writes: EPIPE.
     Closed,
+    /// No standard output at all: descriptor 1 closed before the lesson starts (`>&-`).
+    Shut,
 }
 
 /// Runs `lesson` with `args`, stdout as `stdout` and stderr `/dev/full` when `stderr_full`.
@@ -157,6 +167,16 @@ fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) ->
             Stdio::from(writer)
         }
         Stdout::Full => Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full")),
+        Stdout::Shut => {
+            // SAFETY: between fork and exec, `close` is async-signal-safe.
+            unsafe {
+                std::os::unix::process::CommandExt::pre_exec(&mut command, || {
+                    libc::close(1);
+                    Ok(())
+                });
+            }
+            Stdio::inherit()
+        }
     });
     command.stderr(if stderr_full {
         Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full"))
@@ -170,7 +190,7 @@ fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) ->
         Stdout::Captured => {
             let _ = child.stdout.take().expect("piped").read_to_end(&mut out);
         }
-        Stdout::Closed | Stdout::Full => {}
+        Stdout::Closed | Stdout::Full | Stdout::Shut => {}
     }
     let mut stderr = String::new();
     if let Some(mut pipe) = child.stderr.take() {
@@ -308,6 +328,46 @@ fn explain_prints_the_tree_the_exr_agrees_with() -> Result<(), String> {
             &run_lesson(lesson, &args, Stdout::Closed, false),
         )?;
     }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// clap quotes a refused value as given: a title-setting OSC, a carriage return and a CSI
+/// (U+009B) reach stderr escaped, with stderr a pipe and not a terminal, and the exit code is
+/// clap's 2.
+fn a_flag_error_escapes_the_value_it_quotes() -> Result<(), String> {
+    for value in ["\u{1b}]0;X\u{7}1", "1\r2", "\u{9b}2J3"] {
+        let outcome = run_lesson(
+            "lesson01_mirror",
+            &["--width", value],
+            Stdout::Captured,
+            false,
+        );
+        let said = format!("--width {value:?}: exit {:?}, stderr {:?}", outcome.code, outcome.stderr);
+        if outcome.code != Some(2) || !outcome.stderr.contains("--width") {
+            return Err(said);
+        }
+        if has_control(&outcome.stderr) || !outcome.stderr.contains("\\u{") && !outcome.stderr.contains("\\r") {
+            return Err(format!("not escaped: {said}"));
+        }
+    }
+    Ok(())
+}
+
+/// Started with descriptor 1 closed (`lesson01_mirror --stats >&-`), a lesson writes its image
+/// and exits 1 saying the statistics could not be written, as into a full disk; a note on a
+/// closed stderr is lost and nothing else.
+fn stats_with_stdout_shut_is_an_error() -> Result<(), String> {
+    let dir = scratch("shut");
+    let out = dir.join("shut.png");
+    let args = ["--width", "16", "--height", "9", "--stats", "--out"];
+    let mut args = args.to_vec();
+    args.push(out.to_str().expect("a UTF-8 path"));
+    let outcome = run_lesson("lesson01_mirror", &args, Stdout::Shut, false);
+    refused_write("--stats >&-", &outcome)?;
+    if !outcome.stderr.contains("started with it closed") {
+        return Err(format!("does not say stdout was closed: {}", outcome.stderr));
+    }
+    image::open(&out).map_err(|err| format!(">&-: no image: {err}"))?;
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }
 

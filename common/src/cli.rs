@@ -252,9 +252,10 @@ fn run_compare<L: Lesson>(
 /// A lesson's `main`: parse, run, and report an error as `error: ...` with the right exit
 /// code (no backtrace, whatever `RUST_BACKTRACE` says).
 pub fn main<L: Lesson>() -> ExitCode {
+    crate::console::hold_standard_streams();
     let cli = match parse::<L, _, _>(std::env::args_os()) {
         Ok(cli) => cli,
-        Err(err) => err.exit(),
+        Err(err) => crate::console::exit_on_flag_error(err),
     };
     // Interrupted (Ctrl-C, `kill`), a run leaves no `.partial` file behind.
     if let Err(err) = remove_temporary_files_on_signals() {

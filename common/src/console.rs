@@ -8,6 +8,7 @@
 
 use std::borrow::Cow;
 use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::{Context, Result};
 
@@ -43,12 +44,95 @@ pub fn note(line: std::fmt::Arguments<'_>) {
     });
 }
 
+/// Ends the program on an error in its flags, as `clap` would (its message on stderr, exit
+/// code 2), but with the message escaped by [`printable`]: clap quotes the value it refused as
+/// it was given, so `--width $'\e]0;X\a1'` would otherwise retitle the terminal, and a carriage
+/// return or a U+009B would pass to a log. Help and `--version` (the program's own text, on
+/// stdout, exit code 0) are printed as clap prints them.
+pub fn exit_on_flag_error(err: clap::Error) -> ! {
+    if !err.use_stderr() {
+        err.exit()
+    }
+    let _ = write!(
+        std::io::stderr().lock(),
+        "{}",
+        printable(&flag_error_text(&err))
+    );
+    std::process::exit(err.exit_code())
+}
+
+/// A flag error's message with the value it quotes as given, escape codes and all, but without
+/// clap's own colours (which would be escaped too, and shown as text). clap's plain text is no
+/// use: it drops whatever looks like an escape sequence, so the message would quote a value
+/// that was not given.
+fn flag_error_text(err: &clap::Error) -> String {
+    let styles = clap::builder::Styles::styled();
+    let mut text = err.render().ansi().to_string();
+    for style in [
+        styles.get_header(),
+        styles.get_error(),
+        styles.get_usage(),
+        styles.get_literal(),
+        styles.get_placeholder(),
+        styles.get_valid(),
+        styles.get_invalid(),
+        styles.get_context(),
+    ] {
+        for code in [style.render().to_string(), style.render_reset().to_string()] {
+            if !code.is_empty() {
+                text = text.replace(&code, "");
+            }
+        }
+    }
+    text
+}
+
 /// [`note`] with `format!` arguments: the workbook's `eprintln!`.
 #[macro_export]
 macro_rules! note {
     ($($arg:tt)*) => {
         $crate::console::note(format_args!($($arg)*))
     };
+}
+
+/// Set when the program started with no standard output at all (`>&-`).
+static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
+
+/// Called first thing in `main`: a standard stream the program was started without (`>&-`,
+/// `2>&-`) is held open, stdin and stderr on `/dev/null`, stdout on `/dev/full`, so that every
+/// write to it fails as a full disk's would; and a missing standard output is remembered, so
+/// that [`print_lines`] says what happened.
+///
+/// Rust's standard library takes writes to a closed descriptor for successes, so `--stats
+/// >&-` would exit 0 with the statistics gone; and the first file the program opens would be
+/// given the free descriptor, so that a note meant for stderr could land in an image.
+pub fn hold_standard_streams() {
+    for fd in 0..=2 {
+        // SAFETY: `fcntl(F_GETFD)` only asks whether `fd` is open.
+        if unsafe { libc::fcntl(fd, libc::F_GETFD) } != -1 {
+            continue;
+        }
+        if fd == libc::STDOUT_FILENO {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+        }
+        // SAFETY: a NUL-terminated path, and descriptors this function owns; `open` gives the
+        // lowest free descriptor, `fd` itself when the ones below are open, and `dup2` makes
+        // sure of it.
+        let path = match fd {
+            libc::STDOUT_FILENO => c"/dev/full",
+            _ => c"/dev/null",
+        };
+        unsafe {
+            let mut null = libc::open(path.as_ptr(), libc::O_RDWR);
+            if null < 0 {
+                null = libc::open(c"/dev/null".as_ptr(), libc::O_RDWR);
+            }
+            if null >= 0 && null != fd {
+                libc::dup2(null, fd);
+                libc::close(null);
+            }
+        }
+    }
 }
 
 /// Writes `lines` on stdout and flushes them. Unlike a note, a result that cannot be written
@@ -60,6 +144,10 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<str>,
 {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Err(std::io::Error::other("the program was started with it closed"))
+            .context("cannot write to standard output");
+    }
     let mut stdout = std::io::stdout().lock();
     write_lines(&mut stdout, lines).context("cannot write to standard output")
 }
@@ -87,6 +175,29 @@ mod tests {
         assert!(matches!(printable("plain"), Cow::Borrowed(_)));
         assert_eq!(printable("a\u{1b}]0;x\u{7}b"), "a\\u{1b}]0;x\\u{7}b");
         assert_eq!(printable("\u{9b}2J\t\r\u{7f}"), "\\u{9b}2J\\t\\r\\u{7f}");
+    }
+
+    #[test]
+    fn a_flag_error_is_plain_text_and_escapes_the_value_it_quotes() {
+        let command = clap::Command::new("lesson").arg(
+            clap::Arg::new("width")
+                .long("width")
+                .value_parser(clap::value_parser!(u32)),
+        );
+        let err = command
+            .try_get_matches_from(["lesson", "--width", "\u{1b}]0;X\u{7}1\r\u{9b}2J"])
+            .unwrap_err();
+        let text = flag_error_text(&err);
+        assert!(
+            text.starts_with("error: invalid value '\u{1b}]0;X\u{7}1\r\u{9b}2J' for '--width"),
+            "{text:?}"
+        );
+        let shown = printable(&text);
+        assert!(
+            !shown.chars().any(|c| c.is_control() && c != '\n'),
+            "{shown:?}"
+        );
+        assert!(shown.contains("\\u{1b}]0;X\\u{7}1\\r\\u{9b}2J"), "{shown}");
     }
 
     #[test]

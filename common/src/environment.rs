@@ -259,8 +259,12 @@ static SRGB16: LazyLock<Vec<f32>> = LazyLock::new(|| {
         .collect()
 });
 
-/// Refuses images over [`MAX_TEXELS`] before they are decoded.
+/// Refuses images with no texel (a header may say `-Y 0 +X 0`: nothing to look up) or over
+/// [`MAX_TEXELS`], before they are decoded.
 fn check_size(width: u32, height: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        bail!("it is {width} x {height} texels; a map needs at least 1 x 1");
+    }
     if width as u64 * height as u64 > MAX_TEXELS {
         bail!("it is {width} x {height} texels; at most {MAX_TEXELS} (16384 x 8192)");
     }
@@ -483,6 +487,14 @@ mod tests {
     #[test]
     fn wrong_sizes_are_refused() {
         assert!(EnvironmentMap::new(0, 1, vec![]).is_err());
+        assert!(EnvironmentMap::new(1, 0, vec![]).is_err());
+        for (width, height) in [(0, 0), (0, 3), (3, 0)] {
+            let refused = check_size(width, height).unwrap_err().to_string();
+            assert!(refused.contains("at least 1 x 1"), "{refused}");
+        }
+        assert!(check_size(1, 1).is_ok());
+        assert!(check_size(16384, 8192).is_ok());
+        assert!(check_size(16384, 8193).is_err());
         assert!(EnvironmentMap::new(2, 2, vec![Vec3::ONE; 3]).is_err());
     }
 

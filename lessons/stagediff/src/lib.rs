@@ -243,9 +243,10 @@ pub fn same_picture_line(later: &Stage) -> String {
 /// The program: parse, run, and report an error as `error: ...` with the exit code of every
 /// lesson (2 for bad input, which clap's own errors are too; 1 for anything else).
 pub fn main() -> ExitCode {
+    common::console::hold_standard_streams();
     let args = match <Args as clap::Parser>::try_parse() {
         Ok(args) => args,
-        Err(err) => err.exit(),
+        Err(err) => common::console::exit_on_flag_error(err),
     };
     // Interrupted, a run leaves no `.partial` file behind.
     if let Err(err) = remove_temporary_files_on_signals() {
