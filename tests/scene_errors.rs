@@ -868,11 +868,21 @@ fn priorities_are_whole_numbers_of_dielectrics() {
         ],
     );
     rejects(&glass("priority = -1001"), 24, &["found -1001"]);
+    // Quoted as written, every digit: not as the f64 it was read into.
+    rejects(&glass("priority = 99999999999"), 24, &["found 99999999999"]);
     rejects(
-        &glass("priority = 99999999999"),
+        &glass("priority = 123456789012345678901.5"),
         24,
-        &["found 9.9999999999e10"],
+        &["found 123456789012345678901.5"],
     );
+    // Not whole as written, though it reads as the f64 1000.
+    rejects(
+        &glass("priority = 1000.0000000000001"),
+        24,
+        &["whole number", "found 1000.0000000000001"],
+    );
+    assert_eq!(priority_of(&glass("priority = 1.5e1")), 15, "whole as written");
+    assert_eq!(priority_of(&glass("priority = -2.000")), -2);
     rejects(&glass("priority = 1.5"), 24, &["whole number", "found 1.5"]);
     rejects(&glass("priority = nan"), 24, &["priority"]);
     rejects(
@@ -880,4 +890,73 @@ fn priorities_are_whole_numbers_of_dielectrics() {
         25,
         &["`priority` is not a field of kind \"mirror\""],
     );
+}
+
+/// A scene of `count` dielectric balls of glass, nested round the origin (radius 9, 8, ...), the
+/// camera at `camera`.
+fn nested_glass(count: usize, camera: [f64; 3]) -> String {
+    let mut scene = format!(
+        "[camera]\nposition = [{}, {}, {}]\nlook_at = [0.0, 0.0, -20.0]\nvfov = 40.0\n\n\
+         [materials.glass]\nkind = \"dielectric\"\nior = 1.5\n",
+        camera[0], camera[1], camera[2]
+    );
+    for i in 0..count {
+        scene += &format!(
+            "\n[[sphere]]\ncenter = [0.0, 0.0, {}]\nradius = {}\nmaterial = \"glass\"\n",
+            0.1 * i as f64,
+            9 - i
+        );
+    }
+    scene
+}
+
+/// A ray keeps at most eight media: a glass ball holding eight inner balls (nine deep) is
+/// refused at the ninth ball, naming the point and all nine; eight deep renders.
+#[test]
+fn more_than_eight_nested_media_are_refused() {
+    let outside = [0.0, 0.0, 40.0];
+    assert!(Scene::from_toml(&nested_glass(8, outside), "eight.toml").is_ok());
+    // The ninth [[sphere]] table: 8 lines of header, 5 a sphere, its center the 3rd line.
+    rejects(
+        &nested_glass(9, outside),
+        8 + 5 * 8 + 3,
+        &[
+            "sphere #9: the point [0, 0, 0]",
+            "lies inside 9 transparent objects at once (spheres #1, #2, #3, #4, #5, #6, #7, \
+             #8, #9)",
+            "at most 8 transparent objects may contain one point",
+        ],
+    );
+}
+
+/// Overlapping, not nested: nine balls each of whose centres lies outside the others, all
+/// overlapping round the origin.
+#[test]
+fn more_than_eight_overlapping_media_are_refused() {
+    let mut scene = nested_glass(0, [0.0, 0.0, 40.0]);
+    for i in 0..9 {
+        let side = if i % 2 == 0 { 1.0 } else { -1.0 };
+        scene += &format!(
+            "\n[[sphere]]\ncenter = [{}, 0.0, 0.0]\nradius = 1.5\nmaterial = \"glass\"\n",
+            side * (1.0 + 0.01 * i as f64)
+        );
+    }
+    rejects(&scene, 8 + 5 * 8 + 3, &["sphere #9", "inside 9 transparent objects"]);
+}
+
+/// A camera inside nine media would start every ray with the outermost forgotten: refused at
+/// the camera's position, which names the nine.
+#[test]
+fn a_camera_inside_more_than_eight_media_is_refused() {
+    let inside = [0.0, 0.0, 0.85];
+    rejects(
+        &nested_glass(9, inside),
+        2,
+        &[
+            "camera: position [0, 0, 0.85] lies inside 9 transparent objects (spheres #1",
+            "#9)",
+            "at most 8",
+        ],
+    );
+    assert!(Scene::from_toml(&nested_glass(8, inside), "eight.toml").is_ok());
 }

@@ -21,8 +21,9 @@
 
 use crate::object::ObjectId;
 
-/// How deeply transparent objects may nest. A ray that would enter a ninth forgets the
-/// outermost one it is in (documented, never reached by the workbook's scenes).
+/// How deeply transparent objects may nest. A scene where a point is inside more is refused at
+/// load where the loader can see it (`scene_file::nesting`, documented in `scenes/README.md`);
+/// a ray that enters a ninth elsewhere forgets the outermost one it is in.
 pub const MAX_NESTING: usize = 8;
 
 /// The index of refraction outside every object.

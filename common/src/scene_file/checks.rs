@@ -88,6 +88,38 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// True when `written`, a TOML number as the file writes it, is exactly a whole number: no
+/// digit but 0 after the point once the exponent has moved it (`12.0`, `1.5e1`, `-3`, `1_000`),
+/// whatever the `f64` it reads as (`1000.0000000000001` reads as 1000). Hex, octal and binary
+/// integers are whole.
+pub fn written_whole(written: &str) -> bool {
+    let text: String = written
+        .trim_start_matches(['+', '-'])
+        .chars()
+        .filter(|&c| c != '_')
+        .collect();
+    if text.starts_with("0x") || text.starts_with("0o") || text.starts_with("0b") {
+        return true;
+    }
+    let (mantissa, exponent) = match text.split_once(['e', 'E']) {
+        Some((mantissa, exponent)) => match exponent.parse::<i64>() {
+            Ok(exponent) => (mantissa, exponent),
+            Err(_) => return false,
+        },
+        None => (text.as_str(), 0),
+    };
+    let (whole_part, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let digits: Vec<char> = whole_part.chars().chain(fraction.chars()).collect();
+    if digits.is_empty() || !digits.iter().all(char::is_ascii_digit) {
+        return false;
+    }
+    // Where the point stands among the digits once the exponent has moved it: every digit
+    // after it must be 0.
+    let point = (whole_part.len() as i64).saturating_add(exponent).max(0);
+    let after = usize::try_from(point).unwrap_or(usize::MAX).min(digits.len());
+    digits[after..].iter().all(|&c| c == '0')
+}
+
 /// Three numbers as written in a scene file.
 pub fn triple(v: [f64; 3]) -> String {
     format!("[{}, {}, {}]", number(v[0]), number(v[1]), number(v[2]))
@@ -179,5 +211,15 @@ mod tests {
         assert_eq!(number(1.0e39), "1e39");
         assert_eq!(number(1.0e-50), "1e-50");
         assert_eq!(triple([1.0, f64::NAN, f64::INFINITY]), "[1, NaN, inf]");
+    }
+
+    #[test]
+    fn a_number_is_whole_as_written_not_as_rounded() {
+        for whole in ["0", "-3", "+12", "12.0", "1_000", "1.5e1", "15E0", "1e3", "0x10", "0.0e-5", "150e-1"] {
+            assert!(written_whole(whole), "{whole}");
+        }
+        for not in ["1.5", "1000.0000000000001", "1.25e1", "15e-1", "5e-1", "nan", "inf", "1e"] {
+            assert!(!written_whole(not), "{not}");
+        }
     }
 }

@@ -7,12 +7,15 @@
 
 mod checks;
 mod error;
+mod nesting;
 
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
 use std::sync::Arc;
 
+#[cfg(test)]
+use glam::DVec3;
 use glam::Vec3;
 use serde::Deserialize;
 use toml::Spanned;
@@ -24,6 +27,8 @@ use crate::camera::CameraSpec;
 use crate::environment::EnvironmentMap;
 use crate::geometry::{Plane, Sphere, SphereIntersection};
 use crate::material::{Checker, Dielectric, Diffuse, MAX_PRIORITY, Material, MaterialId, Mirror};
+use crate::medium::MAX_NESTING;
+use crate::object::ObjectId;
 use crate::optics::{check_ior, parse_ior};
 use crate::scene::{Background, PointLight, Scene};
 use checks::{Checked, Triple, color, direction, invalid, length, number, point, triple};
@@ -66,7 +71,7 @@ impl Scene {
                 None => SceneError::whole_file(name, message),
             }
         })?;
-        file.validate(folder)
+        file.validate(folder, source)
             .map_err(|invalid| SceneError::at(name, source, invalid.span, invalid.message))
     }
 }
@@ -232,7 +237,8 @@ const MATERIAL_KINDS: &str = "\"diffuse\", \"mirror\" or \"dielectric\"";
 const BACKGROUND_KINDS: &str = "\"constant\", \"gradient\" or \"envmap\"";
 
 impl SceneFile {
-    fn validate(self, folder: &Path) -> Checked<Scene> {
+    fn validate(self, folder: &Path, source: &str) -> Checked<Scene> {
+        let camera_span = self.camera.get_ref().position.span();
         let camera = self.camera.into_inner().validate()?;
         let background = match self.background {
             Some(background) => background.validate(folder)?,
@@ -249,7 +255,7 @@ impl SceneFile {
         let mut material_names = Vec::new();
         let mut materials = Vec::new();
         for (name, material) in self.materials {
-            materials.push(material.validate(&name)?);
+            materials.push(material.validate(&name, source)?);
             material_names.push(name);
         }
         let material_id = |name: &Spanned<String>, owner: &str| -> Checked<MaterialId> {
@@ -300,7 +306,7 @@ impl SceneFile {
             });
         }
 
-        Ok(Scene {
+        let scene = Scene {
             camera,
             background,
             ambient,
@@ -310,8 +316,93 @@ impl SceneFile {
             materials,
             material_names,
             sphere_intersection: SphereIntersection::default(),
-        })
+        };
+        refuse_too_deep_media(&scene, camera_span, &self.spheres, &self.planes)?;
+        Ok(scene)
     }
+}
+
+/// Refuses a scene where the camera, or a point where transparent objects nest or overlap,
+    /// lies inside more than [`MAX_NESTING`] of them at once: a ray carries only that many
+    /// media, and would forget the outermost.
+fn refuse_too_deep_media(
+    scene: &Scene,
+    camera_span: Range<usize>,
+    spheres: &[SphereFile],
+    planes: &[PlaneFile],
+) -> Checked<()> {
+        let most = format!(
+            "at most {MAX_NESTING} transparent objects may contain one point (nested or \
+             overlapping): a ray keeps track of no more media than that"
+        );
+        let camera = nesting::containing(scene, scene.camera.position);
+        if camera.len() > MAX_NESTING {
+            return invalid(
+                camera_span,
+                format!(
+                    "camera: position {} lies inside {} transparent objects ({}); {most}",
+                    nesting::place(scene.camera.position),
+                    camera.len(),
+                    nesting::named(&camera)
+                ),
+            );
+        }
+        let Some((point, inside)) = nesting::too_deep(scene) else {
+            return Ok(());
+        };
+        let (owner, span) = match inside.last() {
+            Some(ObjectId::Sphere(i)) => (
+                format!("sphere #{}", i + 1),
+                spheres[*i as usize].center.span(),
+            ),
+            Some(ObjectId::Plane(i)) => (
+                format!("plane #{}", i + 1),
+                planes[*i as usize].point.span(),
+            ),
+            None => return Ok(()),
+        };
+        invalid(
+            span,
+            format!(
+                "{owner}: the point {} lies inside {} transparent objects at once ({}); {most}",
+                nesting::place(point),
+                inside.len(),
+                nesting::named(&inside)
+            ),
+        )
+}
+
+/// A scene read from `source` without the check of how deeply its media nest, for that
+/// check's own tests.
+#[cfg(test)]
+fn unchecked_scene(source: &str) -> Scene {
+    let file: SceneFile = toml::from_str(source).expect("a scene");
+    let mut no_objects: SceneFile = toml::from_str(source).expect("a scene");
+    no_objects.spheres.clear();
+    no_objects.planes.clear();
+    let mut scene = no_objects
+        .validate(Path::new(""), source)
+        .ok()
+        .expect("valid");
+    let materials = scene.material_names.clone();
+    let id = |name: &Spanned<String>| {
+        MaterialId(materials.iter().position(|m| m == name.get_ref()).expect("a material") as u32)
+    };
+    for sphere in &file.spheres {
+        scene.spheres.push(Sphere {
+            center: DVec3::from(sphere.center.get_ref().0).as_vec3(),
+            radius: *sphere.radius.get_ref() as f32,
+            material: id(&sphere.material),
+        });
+    }
+    for plane in &file.planes {
+        scene.planes.push(Plane {
+            point: DVec3::from(plane.point.get_ref().0).as_vec3(),
+            normal: DVec3::from(plane.normal.get_ref().0).normalize().as_vec3(),
+            material: id(&plane.material),
+        });
+    }
+    scene
 }
 
 impl CameraFile {
@@ -512,7 +603,7 @@ impl BackgroundFile {
 }
 
 impl MaterialFile {
-    fn validate(self, name: &str) -> Checked<Material> {
+    fn validate(self, name: &str, source: &str) -> Checked<Material> {
         let owner = format!("materials.{name}");
         let missing = |field: &str| {
             invalid(
@@ -589,26 +680,31 @@ impl MaterialFile {
                 };
                 let thin_walled = self.thin_walled.as_ref().is_some_and(|t| *t.get_ref());
                 let priority = match &self.priority {
-                    Some(value) => match *value.get_ref() {
-                        // Read as a number, so that 1.5 gets this message too.
-                        priority
-                            if priority.fract() == 0.0
-                                && priority.abs() <= f64::from(MAX_PRIORITY) =>
-                        {
-                            priority as i16
+                    Some(value) => {
+                        // Quoted as written: the f64 it became may be rounded (to a whole
+                        // number, even: 1000.0000000000001 reads as 1000).
+                        let written = source.get(value.span()).unwrap_or_default().trim();
+                        match *value.get_ref() {
+                            // Read as a number, so that 1.5 gets this message too.
+                            priority
+                                if priority.fract() == 0.0
+                                    && priority.abs() <= f64::from(MAX_PRIORITY)
+                                    && checks::written_whole(written) =>
+                            {
+                                priority as i16
+                            }
+                            _ => {
+                                return invalid(
+                                    value.span(),
+                                    format!(
+                                        "{owner}: priority must be a whole number from \
+                                         -{MAX_PRIORITY} to {MAX_PRIORITY} (where media \
+                                         overlap, the higher wins), found {written}"
+                                    ),
+                                );
+                            }
                         }
-                        _ => {
-                            return invalid(
-                                value.span(),
-                                format!(
-                                    "{owner}: priority must be a whole number from \
-                                     -{MAX_PRIORITY} to {MAX_PRIORITY} (where media overlap, \
-                                     the higher wins), found {}",
-                                    number(*value.get_ref())
-                                ),
-                            );
-                        }
-                    },
+                    }
                     None => 0,
                 };
                 (
