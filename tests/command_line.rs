@@ -225,6 +225,26 @@ fn flag_values_out_of_range_are_usage_errors_with_exit_code_2() {
     }
 }
 
+/// `--json` shapes `--explain`'s output and nothing else: beside `--out`, `--stats` or
+/// `--compare` without `--explain` it would be ignored, so it is refused.
+#[test]
+fn json_without_explain_is_refused() {
+    for args in [
+        vec!["--json", "--out", "x.png"],
+        vec!["--json", "--stats"],
+        vec!["--json", "--compare", "--reflections off"],
+        vec!["--json"],
+    ] {
+        let mut argv = vec!["lesson01_mirror"];
+        argv.extend(&args);
+        let err = parse::<Mirror, _, _>(argv).unwrap_err();
+        assert_eq!(err.exit_code(), 2, "{args:?}");
+        assert!(err.to_string().contains("--explain"), "{args:?}: {err}");
+    }
+    let explained = parse::<Mirror, _, _>(["lesson01_mirror", "--json", "--explain", "1,2"]);
+    assert!(explained.unwrap().common.json);
+}
+
 #[test]
 fn lesson_switches_parse() {
     let c = cli::<Epsilon>(&["--epsilon", "0", "--offset", "scaled", "--scale", "1e4"]);

@@ -33,7 +33,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 14] = [
+    let checks: [(&str, Check); 15] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -83,6 +83,10 @@ fn main() -> ExitCode {
         (
             "--stats with no standard output at all (>&-) is an error",
             stats_with_stdout_shut_is_an_error,
+        ),
+        (
+            "--json without --explain is refused",
+            json_without_explain_is_refused,
         ),
     ];
     let (mut passed, mut failed) = (0, 0);
@@ -167,17 +171,17 @@ fn run_lesson(lesson: &str, args: &[&str], stdout: Stdout, stderr_full: bool) ->
             Stdio::from(writer)
         }
         Stdout::Full => Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full")),
-        Stdout::Shut => {
-            // SAFETY: between fork and exec, `close` is async-signal-safe.
-            unsafe {
-                std::os::unix::process::CommandExt::pre_exec(&mut command, || {
-                    libc::close(1);
-                    Ok(())
-                });
-            }
-            Stdio::inherit()
-        }
+        Stdout::Shut => Stdio::inherit(),
     });
+    if let Stdout::Shut = stdout {
+        // SAFETY: between fork and exec, `close` is async-signal-safe.
+        unsafe {
+            std::os::unix::process::CommandExt::pre_exec(&mut command, || {
+                libc::close(1);
+                Ok(())
+            });
+        }
+    }
     command.stderr(if stderr_full {
         Stdio::from(std::fs::File::create("/dev/full").expect("/dev/full"))
     } else {
@@ -351,6 +355,36 @@ fn a_flag_error_escapes_the_value_it_quotes() -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// `--json` beside `--out`, `--stats` or `--compare` and no `--explain`: exit 2, one line
+/// saying it goes with `--explain`, nothing written.
+fn json_without_explain_is_refused() -> Result<(), String> {
+    let dir = scratch("json");
+    let out = dir.join("x.png");
+    let out = out.to_str().expect("a UTF-8 path");
+    for with in [
+        vec!["--out", out],
+        vec!["--stats", "--out", out],
+        vec!["--compare", "--reflections off", "--out", out],
+    ] {
+        let mut args = vec!["--json", "--width", "16", "--height", "9"];
+        args.extend(&with);
+        let outcome = run_lesson("lesson01_mirror", &args, Stdout::Captured, false);
+        if outcome.code != Some(2)
+            || !outcome.stderr.contains("--json goes with --explain")
+            || !outcome.stdout.is_empty()
+            || Path::new(out).exists()
+        {
+            return Err(format!(
+                "{args:?}: exit {:?}, stdout {:?}, stderr {}",
+                outcome.code,
+                String::from_utf8_lossy(&outcome.stdout),
+                outcome.stderr
+            ));
+        }
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }
 
 /// Started with descriptor 1 closed (`lesson01_mirror --stats >&-`), a lesson writes its image

@@ -83,6 +83,7 @@ fn main() -> ExitCode {
             orbit_after_freeze_scenario(&mut report, &xvfb.display, &dir);
             preview_heat_map_scenario(&mut report, &xvfb.display, &dir);
             zoom_and_overlay_scenario(&mut report, &xvfb.display, &dir);
+            far_camera_scenario(&mut report, &xvfb.display, &dir);
             labels_scenario::<Mirror>(&mut report, &xvfb.display, &dir, "r", Key::R);
             labels_scenario::<Epsilon>(&mut report, &xvfb.display, &dir, "o", Key::O);
             labels_scenario::<Snell>(&mut report, &xvfb.display, &dir, "t", Key::T);
@@ -1019,7 +1020,7 @@ fn orbit_after_freeze_scenario(report: &mut Report, display: &str, dir: &Path) {
     let both_turned = |w: &mut LessonWindow| {
         let scene = common::cli::load_scene(&default_scene::<Mirror>())?;
         let mut orbit = Orbit::default();
-        orbit.turn(-STEP_DEGREES, 0.0, &scene.camera);
+        ensure!(orbit.turn(-STEP_DEGREES, 0.0, &scene.camera), "held");
         let mut turned = scene.clone();
         turned.camera = orbit.apply(&scene.camera);
         let renderer = Renderer::new(None)?;
@@ -1172,6 +1173,70 @@ fn zoom_and_overlay_scenario(report: &mut Report, display: &str, dir: &Path) {
     run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
 }
 
+/// A camera a scene file may hold, 2e17 from its target: Page Down moves it away until the
+/// next step would take it past ±1e18, where no scene file could put it and every pixel would
+/// be NaN. There it stops, and says so on stderr and over the picture; the picture P saves
+/// then has no NaN pixel.
+fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let scene = dir.join("far-camera.toml");
+    let written = std::fs::read_to_string(default_scene::<Mirror>()).map(|text| {
+        text.replacen("position = [0.0, 1.6, 6.0]", "position = [0.0, 1.6, 2.0e17]", 1)
+    });
+    let written = written.and_then(|text| std::fs::write(&scene, text));
+    let away = |w: &mut LessonWindow| {
+        written.as_ref().map_err(|err| anyhow!("{err}"))?;
+        w.first_render()?;
+        w.find_window()?;
+        // 2e17 x 1.25^8 is 1.2e18: the eighth step out is held, and the ones after it.
+        let mut held = None;
+        for _ in 0..12 {
+            w.press("Next")?;
+            held = held.or(w.next_line_containing("the camera stops here", Duration::from_millis(400))?);
+        }
+        let held = match held {
+            Some(line) => line,
+            None => w
+                .next_line_containing("the camera stops here", Duration::from_secs(10))?
+                .context("twelve steps out and the camera never stopped")?,
+        };
+        ensure!(held.contains("within +-1e18"), "{held}");
+        // Let the renders the presses started finish, then save what is shown.
+        while w.next_render(Duration::from_secs(3))?.is_some() {}
+        let line = w.press_for_line("p", ": wrote ")?;
+        let logged = line
+            .split_once(": wrote ")
+            .map(|(_, path)| path)
+            .context("no path in the line")?;
+        let saved = image::open(w.cwd.join(logged))?.to_rgb8();
+        let nan = saved
+            .pixels()
+            .filter(|p| p.0 == common::image_io::NAN_COLOR)
+            .count();
+        ensure!(nan == 0, "{nan} NaN pixels in the picture saved at the limit");
+        let zoomed = w
+            .log
+            .iter()
+            .rev()
+            .find(|l| l.contains("] rendered "))
+            .context("no render logged")?;
+        ensure!(zoomed.contains("zoom -7]"), "held at seven steps out: {zoomed}");
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "far camera: PgDn stops the camera inside the coordinates a scene file may hold, says so, and no pixel is NaN",
+            &away,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    let scene_arg = scene.to_string_lossy().into_owned();
+    let mut args = SIZE_ARGS.to_vec();
+    args.extend(["--scene", &scene_arg]);
+    run_scenario(report, display, dir, "lesson01_mirror", &args, &steps);
+}
+
 /// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
 /// there; Page Up moves it closer; Home brings back the scene's own camera; Down and Page Down
 /// go the other way.
@@ -1191,7 +1256,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.first_render()?;
         w.find_window()?;
         let mut orbit = Orbit::default();
-        orbit.turn(-STEP_DEGREES, 0.0, &camera);
+        ensure!(orbit.turn(-STEP_DEGREES, 0.0, &camera), "held");
         let line = w.press_for_render("Left")?;
         ensure!(line.contains("camera turned -10 deg"), "{line}");
         let turned = moved(orbit)?;
@@ -1224,7 +1289,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
                 .context("the tree stops")?;
             ensure!(got == format!("  {want}"), "expected {want:?}, got {got:?}");
         }
-        orbit.zoom_by(1);
+        ensure!(orbit.zoom_by(1, &camera), "held");
         let line = w.press_for_render("Prior")?;
         ensure!(line.contains("zoom +1"), "{line}");
         w.shoot_matching("2-closer", &moved(orbit)?)?;

@@ -103,6 +103,15 @@ where
     let argv: Vec<OsString> = args.into_iter().map(Into::into).collect();
     let matches = command::<L>().try_get_matches_from(&argv)?;
     let mut cli = Cli::<L>::from_arg_matches(&matches)?;
+    // clap's `requires` lets `--json` pass beside a flag that `--explain` conflicts with
+    // (`--out`, `--stats`, `--compare`), where it would be ignored.
+    if cli.common.json && cli.common.explain.is_none() {
+        return Err(command::<L>().error(
+            clap::error::ErrorKind::MissingRequiredArgument,
+            "--json goes with --explain X,Y (it prints the ray tree as JSON); \
+             it changes nothing else",
+        ));
+    }
     cli.given = matches
         .ids()
         .filter(|id| matches.value_source(id.as_str()) == Some(ValueSource::CommandLine))

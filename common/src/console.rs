@@ -98,38 +98,51 @@ macro_rules! note {
 /// Set when the program started with no standard output at all (`>&-`).
 static STDOUT_CLOSED: AtomicBool = AtomicBool::new(false);
 
-/// Called first thing in `main`: a standard stream the program was started without (`>&-`,
-/// `2>&-`) is held open, stdin and stderr on `/dev/null`, stdout on `/dev/full`, so that every
-/// write to it fails as a full disk's would; and a missing standard output is remembered, so
-/// that [`print_lines`] says what happened.
-///
-/// Rust's standard library takes writes to a closed descriptor for successes, so `--stats
-/// >&-` would exit 0 with the statistics gone; and the first file the program opens would be
-/// given the free descriptor, so that a note meant for stderr could land in an image.
+/// Rust's runtime, before `main`, opens `/dev/null` on a standard descriptor the program was
+/// started without, so that `--stats >&-` would write its line into nothing and exit 0. This
+/// runs earlier, among the program's constructors (`.init_array`), and only looks.
+#[cfg(target_os = "linux")]
+#[used]
+#[unsafe(link_section = ".init_array")]
+static LOOK_AT_STDOUT_BEFORE_MAIN: extern "C" fn() = look_at_stdout;
+
+#[cfg(target_os = "linux")]
+extern "C" fn look_at_stdout() {
+    if !is_open(libc::STDOUT_FILENO) {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+    }
+}
+
+fn is_open(fd: libc::c_int) -> bool {
+    // SAFETY: `fcntl(F_GETFD)` only asks whether `fd` is open.
+    unsafe { libc::fcntl(fd, libc::F_GETFD) != -1 }
+}
+
+/// Called first thing in `main`: a standard output the program was started without (`>&-`)
+/// is held open on `/dev/full`, so that every write to it fails as a full disk's would, and
+/// [`print_lines`] says what happened; a missing stdin or stderr on `/dev/null` (a note on it
+/// is lost, and nothing else). The first file the program opens would otherwise be given the
+/// free descriptor, so that a note meant for stderr could land in an image.
 pub fn hold_standard_streams() {
+    if !is_open(libc::STDOUT_FILENO) {
+        STDOUT_CLOSED.store(true, Ordering::Relaxed);
+    }
     for fd in 0..=2 {
-        // SAFETY: `fcntl(F_GETFD)` only asks whether `fd` is open.
-        if unsafe { libc::fcntl(fd, libc::F_GETFD) } != -1 {
+        let stdout_lost = fd == libc::STDOUT_FILENO && STDOUT_CLOSED.load(Ordering::Relaxed);
+        if is_open(fd) && !stdout_lost {
             continue;
         }
-        if fd == libc::STDOUT_FILENO {
-            STDOUT_CLOSED.store(true, Ordering::Relaxed);
-        }
-        // SAFETY: a NUL-terminated path, and descriptors this function owns; `open` gives the
-        // lowest free descriptor, `fd` itself when the ones below are open, and `dup2` makes
-        // sure of it.
-        let path = match fd {
-            libc::STDOUT_FILENO => c"/dev/full",
-            _ => c"/dev/null",
-        };
+        let path = if stdout_lost { c"/dev/full" } else { c"/dev/null" };
+        // SAFETY: NUL-terminated paths, and a descriptor this function opens and closes;
+        // `dup2` puts it on `fd`, replacing the `/dev/null` Rust's runtime may have put there.
         unsafe {
-            let mut null = libc::open(path.as_ptr(), libc::O_RDWR);
-            if null < 0 {
-                null = libc::open(c"/dev/null".as_ptr(), libc::O_RDWR);
+            let mut held = libc::open(path.as_ptr(), libc::O_RDWR);
+            if held < 0 {
+                held = libc::open(c"/dev/null".as_ptr(), libc::O_RDWR);
             }
-            if null >= 0 && null != fd {
-                libc::dup2(null, fd);
-                libc::close(null);
+            if held >= 0 && held != fd {
+                libc::dup2(held, fd);
+                libc::close(held);
             }
         }
     }

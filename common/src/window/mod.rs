@@ -439,12 +439,12 @@ impl<'a, L: Lesson> Class<'a, L> {
             Key::Period => self.ab.move_divider(step, self.settings.width),
             Key::Minus => self.exposure = (self.exposure - 1).max(-MAX_STOPS),
             Key::Equal => self.exposure = (self.exposure + 1).min(MAX_STOPS),
-            Key::Left => self.orbit.turn(-STEP_DEGREES, 0.0, &self.scene_camera),
-            Key::Right => self.orbit.turn(STEP_DEGREES, 0.0, &self.scene_camera),
-            Key::Up => self.orbit.turn(0.0, STEP_DEGREES, &self.scene_camera),
-            Key::Down => self.orbit.turn(0.0, -STEP_DEGREES, &self.scene_camera),
-            Key::PageUp => self.orbit.zoom_by(1),
-            Key::PageDown => self.orbit.zoom_by(-1),
+            Key::Left => self.held(|o, c| o.turn(-STEP_DEGREES, 0.0, c)),
+            Key::Right => self.held(|o, c| o.turn(STEP_DEGREES, 0.0, c)),
+            Key::Up => self.held(|o, c| o.turn(0.0, STEP_DEGREES, c)),
+            Key::Down => self.held(|o, c| o.turn(0.0, -STEP_DEGREES, c)),
+            Key::PageUp => self.held(|o, c| o.zoom_by(1, c)),
+            Key::PageDown => self.held(|o, c| o.zoom_by(-1, c)),
             Key::Home => self.orbit = Orbit::default(),
             Key::Z => self.screen.magnifier = !self.screen.magnifier,
             Key::H => {
@@ -476,6 +476,18 @@ impl<'a, L: Lesson> Class<'a, L> {
     fn camera_moved(&mut self) {
         if self.ab.a.is_some() {
             self.a_moved = true;
+        }
+    }
+
+    /// Moves the camera by `step`; says so, on stderr and over the picture, when the move is
+    /// not made because it would leave what a scene file may hold ([`orbit::HELD`]).
+    fn held(&mut self, step: impl FnOnce(&mut Orbit, &CameraSpec) -> bool) {
+        // Once while it is shown: a drag against the limit would say it every frame.
+        if !step(&mut self.orbit, &self.scene_camera)
+            && self.screen.note.as_deref() != Some(orbit::HELD)
+        {
+            crate::note!("{}: {}", L::NAME, orbit::HELD);
+            self.screen.note = Some(orbit::HELD.to_string());
         }
     }
 

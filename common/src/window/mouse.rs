@@ -48,7 +48,7 @@ impl<L: Lesson> Class<'_, L> {
                 match last_drag {
                     Some((x0, y0)) if (x, y) != (x0, y0) => {
                         let (yaw, pitch) = ((x0 - x) * DRAG_DEGREES, (y - y0) * DRAG_DEGREES);
-                        self.orbit.turn(yaw, pitch, &self.scene_camera);
+                        self.held(|o, c| o.turn(yaw, pitch, c));
                         self.camera_moved();
                         Pressed::Switch
                     }
@@ -63,7 +63,7 @@ impl<L: Lesson> Class<'_, L> {
             && wheel != 0.0
         {
             // (`>=` for `>` would be the same: the wheel is not 0 here.)
-            self.orbit.zoom_by(if wheel > 0.0 { 1 } else { -1 });
+            self.held(|o, c| o.zoom_by(if wheel > 0.0 { 1 } else { -1 }, c));
             self.camera_moved();
             pressed = Pressed::Switch;
         }
