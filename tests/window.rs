@@ -1173,21 +1173,35 @@ fn zoom_and_overlay_scenario(report: &mut Report, display: &str, dir: &Path) {
     run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
 }
 
-/// A camera a scene file may hold, 2e17 from its target: Page Down moves it away until the
-/// next step would take it past ±1e18, where no scene file could put it and every pixel would
-/// be NaN. There it stops, and says so on stderr and over the picture; the picture P saves
-/// then has no NaN pixel.
+/// A camera a scene file may hold, at 1e18 and looking at -1e18: ten steps of Page Down would
+/// take it to 1.8e19 (where the distances squared overflow `f32` and every pixel is NaN), the
+/// first one already past ±1e18, where no scene file could put it. It stops there, and says so
+/// on stderr and over the picture; the picture P saves then has no NaN pixel.
 fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
     let scene = dir.join("far-camera.toml");
     let written = std::fs::read_to_string(default_scene::<Mirror>()).map(|text| {
-        text.replacen("position = [0.0, 1.6, 6.0]", "position = [0.0, 1.6, 2.0e17]", 1)
+        text.replacen("position = [0.0, 1.6, 6.0]", "position = [0.0, 0.0, 1.0e18]", 1)
+            .replacen("look_at  = [0.0, 0.8, 0.0]", "look_at  = [0.0, 0.0, -1.0e18]", 1)
     });
     let written = written.and_then(|text| std::fs::write(&scene, text));
+    // Ten steps out unchecked, as the window went before: NaN, which the window must not show.
+    let unchecked_nan = || -> Result<usize> {
+        let mut far = common::cli::load_scene(&scene)?;
+        let orbit = common::window::orbit::Orbit {
+            zoom: -10,
+            ..Default::default()
+        };
+        far.camera = orbit.apply(&far.camera);
+        let frame = render_lesson(&Mirror::default(), &far, SETTINGS, &Renderer::new(None)?);
+        Ok(frame.nan_pixels())
+    };
     let away = |w: &mut LessonWindow| {
         written.as_ref().map_err(|err| anyhow!("{err}"))?;
+        let nan = unchecked_nan()?;
+        ensure!(nan > 0, "ten steps out unchecked would show no NaN: the test tests nothing");
         w.first_render()?;
         w.find_window()?;
-        // 2e17 x 1.25^8 is 1.2e18: the eighth step out is held, and the ones after it.
+        // Every step out is held: 1e18 - (-1e18) x 1.25 is 1.5e18.
         let mut held = None;
         for _ in 0..12 {
             w.press("Next")?;
@@ -1219,7 +1233,10 @@ fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
             .rev()
             .find(|l| l.contains("] rendered "))
             .context("no render logged")?;
-        ensure!(zoomed.contains("zoom -7]"), "held at seven steps out: {zoomed}");
+        ensure!(
+            zoomed.contains("[reflections on] rendered"),
+            "the camera has not moved: {zoomed}"
+        );
         Ok(())
     };
     let steps: [Step; 2] = [
