@@ -346,11 +346,16 @@ fn a_flag_error_escapes_the_value_it_quotes() -> Result<(), String> {
             Stdout::Captured,
             false,
         );
-        let said = format!("--width {value:?}: exit {:?}, stderr {:?}", outcome.code, outcome.stderr);
+        let said = format!(
+            "--width {value:?}: exit {:?}, stderr {:?}",
+            outcome.code, outcome.stderr
+        );
         if outcome.code != Some(2) || !outcome.stderr.contains("--width") {
             return Err(said);
         }
-        if has_control(&outcome.stderr) || !outcome.stderr.contains("\\u{") && !outcome.stderr.contains("\\r") {
+        if has_control(&outcome.stderr)
+            || !outcome.stderr.contains("\\u{") && !outcome.stderr.contains("\\r")
+        {
             return Err(format!("not escaped: {said}"));
         }
     }
@@ -399,7 +404,10 @@ fn stats_with_stdout_shut_is_an_error() -> Result<(), String> {
     let outcome = run_lesson("lesson01_mirror", &args, Stdout::Shut, false);
     refused_write("--stats >&-", &outcome)?;
     if !outcome.stderr.contains("started with it closed") {
-        return Err(format!("does not say stdout was closed: {}", outcome.stderr));
+        return Err(format!(
+            "does not say stdout was closed: {}",
+            outcome.stderr
+        ));
     }
     image::open(&out).map_err(|err| format!(">&-: no image: {err}"))?;
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())

@@ -881,7 +881,11 @@ fn priorities_are_whole_numbers_of_dielectrics() {
         24,
         &["whole number", "found 1000.0000000000001"],
     );
-    assert_eq!(priority_of(&glass("priority = 1.5e1")), 15, "whole as written");
+    assert_eq!(
+        priority_of(&glass("priority = 1.5e1")),
+        15,
+        "whole as written"
+    );
     assert_eq!(priority_of(&glass("priority = -2.000")), -2);
     rejects(&glass("priority = 1.5"), 24, &["whole number", "found 1.5"]);
     rejects(&glass("priority = nan"), 24, &["priority"]);
@@ -941,7 +945,11 @@ fn more_than_eight_overlapping_media_are_refused() {
             side * (1.0 + 0.01 * i as f64)
         );
     }
-    rejects(&scene, 8 + 5 * 8 + 3, &["sphere #9", "inside 9 transparent objects"]);
+    rejects(
+        &scene,
+        8 + 5 * 8 + 3,
+        &["sphere #9", "inside 9 transparent objects"],
+    );
 }
 
 /// A camera inside nine media would start every ray with the outermost forgotten: refused at

@@ -1180,8 +1180,16 @@ fn zoom_and_overlay_scenario(report: &mut Report, display: &str, dir: &Path) {
 fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
     let scene = dir.join("far-camera.toml");
     let written = std::fs::read_to_string(default_scene::<Mirror>()).map(|text| {
-        text.replacen("position = [0.0, 1.6, 6.0]", "position = [0.0, 0.0, 1.0e18]", 1)
-            .replacen("look_at  = [0.0, 0.8, 0.0]", "look_at  = [0.0, 0.0, -1.0e18]", 1)
+        text.replacen(
+            "position = [0.0, 1.6, 6.0]",
+            "position = [0.0, 0.0, 1.0e18]",
+            1,
+        )
+        .replacen(
+            "look_at  = [0.0, 0.8, 0.0]",
+            "look_at  = [0.0, 0.0, -1.0e18]",
+            1,
+        )
     });
     let written = written.and_then(|text| std::fs::write(&scene, text));
     // Ten steps out unchecked, as the window went before: NaN, which the window must not show.
@@ -1198,14 +1206,18 @@ fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
     let away = |w: &mut LessonWindow| {
         written.as_ref().map_err(|err| anyhow!("{err}"))?;
         let nan = unchecked_nan()?;
-        ensure!(nan > 0, "ten steps out unchecked would show no NaN: the test tests nothing");
+        ensure!(
+            nan > 0,
+            "ten steps out unchecked would show no NaN: the test tests nothing"
+        );
         w.first_render()?;
         w.find_window()?;
         // Every step out is held: 1e18 - (-1e18) x 1.25 is 1.5e18.
         let mut held = None;
         for _ in 0..12 {
             w.press("Next")?;
-            held = held.or(w.next_line_containing("the camera stops here", Duration::from_millis(400))?);
+            held = held
+                .or(w.next_line_containing("the camera stops here", Duration::from_millis(400))?);
         }
         let held = match held {
             Some(line) => line,
@@ -1226,7 +1238,10 @@ fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
             .pixels()
             .filter(|p| p.0 == common::image_io::NAN_COLOR)
             .count();
-        ensure!(nan == 0, "{nan} NaN pixels in the picture saved at the limit");
+        ensure!(
+            nan == 0,
+            "{nan} NaN pixels in the picture saved at the limit"
+        );
         let zoomed = w
             .log
             .iter()

@@ -132,7 +132,11 @@ pub fn hold_standard_streams() {
         if is_open(fd) && !stdout_lost {
             continue;
         }
-        let path = if stdout_lost { c"/dev/full" } else { c"/dev/null" };
+        let path = if stdout_lost {
+            c"/dev/full"
+        } else {
+            c"/dev/null"
+        };
         // SAFETY: NUL-terminated paths, and a descriptor this function opens and closes;
         // `dup2` puts it on `fd`, replacing the `/dev/null` Rust's runtime may have put there.
         unsafe {
@@ -158,8 +162,10 @@ where
     S: AsRef<str>,
 {
     if STDOUT_CLOSED.load(Ordering::Relaxed) {
-        return Err(std::io::Error::other("the program was started with it closed"))
-            .context("cannot write to standard output");
+        return Err(std::io::Error::other(
+            "the program was started with it closed",
+        ))
+        .context("cannot write to standard output");
     }
     let mut stdout = std::io::stdout().lock();
     write_lines(&mut stdout, lines).context("cannot write to standard output")

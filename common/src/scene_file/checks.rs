@@ -116,7 +116,9 @@ pub fn written_whole(written: &str) -> bool {
     // Where the point stands among the digits once the exponent has moved it: every digit
     // after it must be 0.
     let point = (whole_part.len() as i64).saturating_add(exponent).max(0);
-    let after = usize::try_from(point).unwrap_or(usize::MAX).min(digits.len());
+    let after = usize::try_from(point)
+        .unwrap_or(usize::MAX)
+        .min(digits.len());
     digits[after..].iter().all(|&c| c == '0')
 }
 
@@ -215,10 +217,21 @@ mod tests {
 
     #[test]
     fn a_number_is_whole_as_written_not_as_rounded() {
-        for whole in ["0", "-3", "+12", "12.0", "1_000", "1.5e1", "15E0", "1e3", "0x10", "0.0e-5", "150e-1"] {
+        for whole in [
+            "0", "-3", "+12", "12.0", "1_000", "1.5e1", "15E0", "1e3", "0x10", "0.0e-5", "150e-1",
+        ] {
             assert!(written_whole(whole), "{whole}");
         }
-        for not in ["1.5", "1000.0000000000001", "1.25e1", "15e-1", "5e-1", "nan", "inf", "1e"] {
+        for not in [
+            "1.5",
+            "1000.0000000000001",
+            "1.25e1",
+            "15e-1",
+            "5e-1",
+            "nan",
+            "inf",
+            "1e",
+        ] {
             assert!(!written_whole(not), "{not}");
         }
     }

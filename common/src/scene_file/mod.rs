@@ -323,53 +323,53 @@ impl SceneFile {
 }
 
 /// Refuses a scene where the camera, or a point where transparent objects nest or overlap,
-    /// lies inside more than [`MAX_NESTING`] of them at once: a ray carries only that many
-    /// media, and would forget the outermost.
+/// lies inside more than [`MAX_NESTING`] of them at once: a ray carries only that many
+/// media, and would forget the outermost.
 fn refuse_too_deep_media(
     scene: &Scene,
     camera_span: Range<usize>,
     spheres: &[SphereFile],
     planes: &[PlaneFile],
 ) -> Checked<()> {
-        let most = format!(
-            "at most {MAX_NESTING} transparent objects may contain one point (nested or \
+    let most = format!(
+        "at most {MAX_NESTING} transparent objects may contain one point (nested or \
              overlapping): a ray keeps track of no more media than that"
-        );
-        let camera = nesting::containing(scene, scene.camera.position);
-        if camera.len() > MAX_NESTING {
-            return invalid(
-                camera_span,
-                format!(
-                    "camera: position {} lies inside {} transparent objects ({}); {most}",
-                    nesting::place(scene.camera.position),
-                    camera.len(),
-                    nesting::named(&camera)
-                ),
-            );
-        }
-        let Some((point, inside)) = nesting::too_deep(scene) else {
-            return Ok(());
-        };
-        let (owner, span) = match inside.last() {
-            Some(ObjectId::Sphere(i)) => (
-                format!("sphere #{}", i + 1),
-                spheres[*i as usize].center.span(),
-            ),
-            Some(ObjectId::Plane(i)) => (
-                format!("plane #{}", i + 1),
-                planes[*i as usize].point.span(),
-            ),
-            None => return Ok(()),
-        };
-        invalid(
-            span,
+    );
+    let camera = nesting::containing(scene, scene.camera.position);
+    if camera.len() > MAX_NESTING {
+        return invalid(
+            camera_span,
             format!(
-                "{owner}: the point {} lies inside {} transparent objects at once ({}); {most}",
-                nesting::place(point),
-                inside.len(),
-                nesting::named(&inside)
+                "camera: position {} lies inside {} transparent objects ({}); {most}",
+                nesting::place(scene.camera.position),
+                camera.len(),
+                nesting::named(&camera)
             ),
-        )
+        );
+    }
+    let Some((point, inside)) = nesting::too_deep(scene) else {
+        return Ok(());
+    };
+    let (owner, span) = match inside.last() {
+        Some(ObjectId::Sphere(i)) => (
+            format!("sphere #{}", i + 1),
+            spheres[*i as usize].center.span(),
+        ),
+        Some(ObjectId::Plane(i)) => (
+            format!("plane #{}", i + 1),
+            planes[*i as usize].point.span(),
+        ),
+        None => return Ok(()),
+    };
+    invalid(
+        span,
+        format!(
+            "{owner}: the point {} lies inside {} transparent objects at once ({}); {most}",
+            nesting::place(point),
+            inside.len(),
+            nesting::named(&inside)
+        ),
+    )
 }
 
 /// A scene read from `source` without the check of how deeply its media nest, for that
@@ -386,7 +386,12 @@ fn unchecked_scene(source: &str) -> Scene {
         .expect("valid");
     let materials = scene.material_names.clone();
     let id = |name: &Spanned<String>| {
-        MaterialId(materials.iter().position(|m| m == name.get_ref()).expect("a material") as u32)
+        MaterialId(
+            materials
+                .iter()
+                .position(|m| m == name.get_ref())
+                .expect("a material") as u32,
+        )
     };
     for sphere in &file.spheres {
         scene.spheres.push(Sphere {

@@ -141,7 +141,11 @@ pub fn named(inside: &[ObjectId]) -> String {
             continue;
         }
         let word = if numbers.len() == 1 { one } else { many };
-        let shown: Vec<String> = numbers.iter().take(SHOWN).map(|n| format!("#{n}")).collect();
+        let shown: Vec<String> = numbers
+            .iter()
+            .take(SHOWN)
+            .map(|n| format!("#{n}"))
+            .collect();
         let rest = numbers.len().saturating_sub(SHOWN);
         let more = if rest > 0 {
             format!(" and {rest} more")
@@ -174,7 +178,9 @@ mod tests {
 
     #[test]
     fn nested_balls_are_deepest_at_the_innermost_centre() {
-        let nine: Vec<_> = (0..9).map(|i| ([0.1 * i as f32, 0.0, 0.0], 10.0 - i as f32)).collect();
+        let nine: Vec<_> = (0..9)
+            .map(|i| ([0.1 * i as f32, 0.0, 0.0], 10.0 - i as f32))
+            .collect();
         let (point, inside) = too_deep(&balls(&nine)).expect("nine deep");
         assert_eq!(inside.len(), 9);
         assert!(containing(&balls(&nine), point).len() == 9);
@@ -185,7 +191,16 @@ mod tests {
     fn overlapping_balls_are_found_where_their_overlap_is_deepest() {
         // Nine balls along x, each centre outside the others, all overlapping round x = 0.
         let nine: Vec<_> = (0..9)
-            .map(|i| ([if i % 2 == 0 { 1.0 } else { -1.0 } * (1.0 + i as f32 * 0.01), 0.0, 0.0], 1.5))
+            .map(|i| {
+                (
+                    [
+                        if i % 2 == 0 { 1.0 } else { -1.0 } * (1.0 + i as f32 * 0.01),
+                        0.0,
+                        0.0,
+                    ],
+                    1.5,
+                )
+            })
             .collect();
         assert!(too_deep(&balls(&nine)).is_some());
         // Touching is not overlapping: nine balls in a row, each touching the next.

@@ -75,7 +75,12 @@ fn gnu_diff(old: &str, new: &str) -> Option<Vec<String>> {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     std::fs::write(&a, old).ok()?;
     std::fs::write(&b, new).ok()?;
-    let output = Command::new("diff").arg("-u").arg(&a).arg(&b).output().ok()?;
+    let output = Command::new("diff")
+        .arg("-u")
+        .arg(&a)
+        .arg(&b)
+        .output()
+        .ok()?;
     let text = String::from_utf8(output.stdout).ok()?;
     Some(text.lines().skip(2).map(String::from).collect())
 }
@@ -89,7 +94,10 @@ fn a_diff_of_two_large_files_takes_linear_memory_and_is_diff_u() {
     let peak = PEAK.load(Ordering::Relaxed) - before;
     let text_bytes = old.len() + new.len();
     let changes = diff.iter().filter(|l| l.starts_with(['+', '-'])).count();
-    assert!(changes > 1000, "the files differ in many places: {changes} lines");
+    assert!(
+        changes > 1000,
+        "the files differ in many places: {changes} lines"
+    );
     // Linear: a few dozen bytes a line for the lines' slices, their marks and the diff's own
     // strings; a table of pairs would need LINES * LINES cells, 625 million.
     let bound = 40 * text_bytes;
