@@ -245,6 +245,49 @@ fn json_without_explain_is_refused() {
     assert!(explained.unwrap().common.json);
 }
 
+/// Nine balls of glass of radii 1.1 to 1.18 centred round the unit circle all hold the origin, but
+/// none holds another's centre, the middle of two's overlap, or the camera: the loader's check
+/// of how deeply media nest does not see it, and a ray through the middle forgets the
+/// outermost of nine media. (Of radii all equal, a ray would meet the nine at one point and
+/// enter only one.) That is counted, never silent: `--stats`' `forgotten_media`.
+#[test]
+fn a_nesting_the_loader_cannot_see_is_counted() {
+    let mut text = String::from(
+        "[camera]\nposition = [0, 0, 10]\nlook_at = [0, 0, 0]\nvfov = 30\n\n\
+         [materials.glass]\nkind = \"dielectric\"\nior = 1.001\n",
+    );
+    for i in 0..9 {
+        let angle = (i as f64 * 40.0).to_radians();
+        text += &format!(
+            "\n[[sphere]]\ncenter = [{}, {}, 0]\nradius = {}\nmaterial = \"glass\"\n",
+            angle.cos(),
+            angle.sin(),
+            1.1 + 0.01 * i as f64
+        );
+    }
+    let scene = common::scene::Scene::from_toml(&text, "ring.toml").expect("loads");
+    // Deep enough to refract into all nine; glass of index 1.001 barely bends the rays that
+    // go down through the middle.
+    let lesson = lesson06_ray_depth::Switches {
+        max_depth: 16,
+        ..Default::default()
+    };
+    let renderer = Renderer::new(Some(2)).unwrap();
+    let frame = render_lesson(&lesson, &scene, testkit::settings(32, 18), &renderer);
+    assert!(
+        frame.stats.forgotten_media > 0,
+        "rays through the middle are inside nine balls"
+    );
+    let report = StatsReport::new(&lesson, &frame, Path::new("ring.toml"), &renderer);
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["forgotten_media"], frame.stats.forgotten_media);
+    // One ball fewer: eight at most hold any point, and nothing is forgotten.
+    let eight = text.rsplit_once("\n[[sphere]]").unwrap().0;
+    let scene = common::scene::Scene::from_toml(eight, "ring.toml").expect("loads");
+    let frame = render_lesson(&lesson, &scene, testkit::settings(32, 18), &renderer);
+    assert_eq!(frame.stats.forgotten_media, 0);
+}
+
 #[test]
 fn lesson_switches_parse() {
     let c = cli::<Epsilon>(&["--epsilon", "0", "--offset", "scaled", "--scale", "1e4"]);
@@ -307,6 +350,7 @@ fn stats_report_has_the_documented_fields() {
     assert_eq!(json["spp"], 2);
     assert_eq!(json["threads"], 2);
     assert_eq!(json["rays"]["camera"], 48 * 27 * 2);
+    assert_eq!(json["forgotten_media"], 0, "nothing nests here");
     // The exact counts are checked on a scene counted by hand (tests/seams.rs); here, that the
     // two tallies the report carries agree: rays by kind and rays by depth are counted apart,
     // so a ray counted in one and not the other shows.

@@ -49,6 +49,10 @@ impl Medium {
 pub struct Media {
     inside: [Entry; MAX_NESTING],
     len: u8,
+    /// True once an object was entered with [`MAX_NESTING`] already held, and the outermost
+    /// forgotten: each ray that carries such media is counted ([`Media::forgot_one`]). (In
+    /// the struct's padding: a `Media` is no larger for it.)
+    forgot: bool,
 }
 
 /// One object a ray is inside, packed into 12 bytes: every ray carries eight of them.
@@ -107,7 +111,15 @@ impl Media {
     pub const VACUUM: Media = Media {
         inside: [Entry::new(ObjectId::Plane(0), Medium::of_index(VACUUM_IOR)); MAX_NESTING],
         len: 0,
+        forgot: false,
     };
+
+    /// True when these media have forgotten one: the ray entered a ninth object while inside
+    /// [`MAX_NESTING`], in a place the scene loader's check could not see
+    /// (`scene_file::nesting`). `--stats` counts the rays cast so (`forgotten_media`).
+    pub fn forgot_one(&self) -> bool {
+        self.forgot
+    }
 
     /// True when inside no object. (A shortcut: [`Media::is_interface`] says the same of every
     /// boundary met from vacuum, so a caller that skipped it would get the same answers.)
@@ -175,6 +187,7 @@ impl Media {
         if media.len as usize == MAX_NESTING {
             media.inside.copy_within(1.., 0);
             media.len -= 1;
+            media.forgot = true;
         }
         media.inside[media.len as usize] = Entry::new(object, medium);
         media.len += 1;
@@ -272,6 +285,15 @@ mod tests {
             media = media.entering(ObjectId::Sphere(i), Medium::of_index(1.0 + i as f32 / 10.0));
         }
         assert_eq!(media.objects().count(), MAX_NESTING);
+        assert!(media.forgot_one(), "and says so");
+        // Leaving the innermost does not bring the outermost back: still wrong, still said.
+        assert!(media.leaving(ObjectId::Sphere(8)).forgot_one());
+        let eight = (0..MAX_NESTING as u32).fold(Media::VACUUM, |media, i| {
+            media.entering(ObjectId::Sphere(i), Medium::of_index(1.5))
+        });
+        assert!(!eight.forgot_one(), "eight deep forgets nothing");
+        assert!(!Media::VACUUM.forgot_one());
+        assert_eq!(std::mem::size_of::<Media>(), 100, "no larger for the flag");
         assert!(!media.is_inside(ObjectId::Sphere(0)));
         assert!(media.is_inside(ObjectId::Sphere(MAX_NESTING as u32)));
         assert_eq!(media.ior(), 1.8);

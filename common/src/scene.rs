@@ -191,6 +191,9 @@ impl Scene {
             }
             return None; // past a cost estimate's budget: the tree ends here
         }
+        if ray.media.forgot_one() {
+            stats.forgotten_media += 1;
+        }
         // The media after the boundaries passed so far, once there are any (most rays pass
         // none, and copy nothing).
         let mut passed: Option<Box<Media>> = None;

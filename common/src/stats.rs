@@ -35,6 +35,10 @@ pub struct RayStats {
     /// Rays a bounce would have spawned carrying less than the minimum weight of a branch
     /// (lesson 06's `--min-weight`), so never cast.
     pub below_min_weight: u64,
+    /// Rays cast inside more than [`crate::medium::MAX_NESTING`] media at once, which have
+    /// forgotten the outermost ([`crate::medium::Media::forgot_one`]): the scene nests or
+    /// overlaps more media than the loader's check could see.
+    pub forgotten_media: u64,
     /// The most rays these counts may take: past it, [`RayStats::count`] refuses every ray and
     /// the scene answers as if nothing were there, so that any tree ends at once. A cost
     /// estimate's budget ([`crate::render::Renderer::estimate`]); `u64::MAX` in a render.
@@ -58,6 +62,7 @@ impl Default for RayStats {
             total_internal_reflections: 0,
             out_of_depth: 0,
             below_min_weight: 0,
+            forgotten_media: 0,
             ray_limit: u64::MAX,
             observed: false,
         }
@@ -144,6 +149,7 @@ impl RayStats {
         self.total_internal_reflections += other.total_internal_reflections;
         self.out_of_depth += other.out_of_depth;
         self.below_min_weight += other.below_min_weight;
+        self.forgotten_media += other.forgotten_media;
         self.ray_limit = self.ray_limit.min(other.ray_limit);
         self.observed |= other.observed;
         self

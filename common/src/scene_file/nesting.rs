@@ -7,8 +7,9 @@
 //! camera, each transparent sphere's centre (inside every sphere that contains the sphere),
 //! the middle of the overlap of each two overlapping spheres along the line through their
 //! centres, and a point just inside each transparent plane's half-space. A point inside more
-//! objects than these (three spheres overlapping only away from every centre line) is not
-//! looked for; a ray that gets there is counted in `--stats`' `forgotten_media`.
+//! objects than these (nine spheres round a circle, all holding its centre and none of those
+//! points) is not looked for; a ray that gets there is counted in `--stats`'
+//! `forgotten_media` (`tests/command_line.rs`).
 
 use glam::{DVec3, Vec3};
 
