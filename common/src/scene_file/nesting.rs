@@ -42,6 +42,8 @@ pub fn too_deep(scene: &Scene) -> Option<(Vec3, Vec<ObjectId>)> {
         .collect();
     // A point inside more than MAX_NESTING objects is inside that many spheres, every one of
     // them overlapping all the others: only spheres that overlap enough others can hold it.
+    // (Only the time this saves shows: a centre or an overlap's middle left out here is inside
+    // the sphere or the two it belongs to, so it could not be inside enough objects anyway.)
     let enough = MAX_NESTING.saturating_sub(planes.len());
     let spheres: Vec<usize> = (0..scene.spheres.len())
         .filter(|&i| is_transparent(scene, Shape::Sphere(&scene.spheres[i])))
@@ -207,6 +209,42 @@ mod tests {
         // Touching is not overlapping: nine balls in a row, each touching the next.
         let row: Vec<_> = (0..9).map(|i| ([2.0 * i as f32, 0.0, 0.0], 1.0)).collect();
         assert!(too_deep(&balls(&row)).is_none());
+    }
+
+    #[test]
+    fn concentric_balls_are_found_at_their_centre() {
+        // No two centres apart: no overlap has a middle on a line between them.
+        let nine: Vec<_> = (0..9).map(|i| ([0.0, 0.0, 0.0], 10.0 - i as f32)).collect();
+        let (point, inside) = too_deep(&balls(&nine)).expect("nine deep");
+        assert_eq!((point, inside.len()), (Vec3::ZERO, 9));
+    }
+
+    /// A plane of glass (its inside below y = 0) and small balls centred just above it: no
+    /// ball's centre is inside the plane, and only the point just inside the plane's own point
+    /// (1e-3 below it) is inside every ball too.
+    #[test]
+    fn a_plane_counts_where_it_is_entered() {
+        let scene = |count: usize| {
+            let mut text = String::from(
+                "[camera]\nposition = [0, 5, 100]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+                 [materials.glass]\nkind = \"dielectric\"\nior = 1.5\n\
+                 [[plane]]\npoint = [0, 0, 0]\nnormal = [0, 1, 0]\nmaterial = \"glass\"\n",
+            );
+            for i in 0..count {
+                text += &format!(
+                    "[[sphere]]\ncenter = [0, 0.005, 0]\nradius = {}\nmaterial = \"glass\"\n",
+                    0.0065 + 0.001 * i as f64
+                );
+            }
+            crate::scene_file::unchecked_scene(&text)
+        };
+        let (point, inside) = too_deep(&scene(8)).expect("eight balls and the plane");
+        assert_eq!(inside.len(), 9);
+        assert!(
+            (point - Vec3::new(0.0, -1e-3, 0.0)).length() < 1e-9,
+            "{point}"
+        );
+        assert!(too_deep(&scene(7)).is_none(), "eight objects are allowed");
     }
 
     #[test]

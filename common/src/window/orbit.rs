@@ -279,5 +279,18 @@ mod tests {
             ..far
         };
         assert!(!fits_a_scene_file(&same));
+        // Away from the origin too: what counts is the view, look_at less position.
+        let same_away = CameraSpec {
+            look_at: Vec3::splat(3.0),
+            position: Vec3::splat(3.0),
+            ..far
+        };
+        assert!(!fits_a_scene_file(&same_away));
+        let along_up_away = CameraSpec {
+            look_at: Vec3::new(1.0, 5.0, 0.0),
+            position: Vec3::new(1.0, 0.0, 0.0),
+            ..far
+        };
+        assert!(!fits_a_scene_file(&along_up_away));
     }
 }
