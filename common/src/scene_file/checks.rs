@@ -218,7 +218,8 @@ mod tests {
     #[test]
     fn a_number_is_whole_as_written_not_as_rounded() {
         for whole in [
-            "0", "-3", "+12", "12.0", "1_000", "1.5e1", "15E0", "1e3", "0x10", "0.0e-5", "150e-1",
+            "0", "-3", "+12", "12.0", "1_000", "1.5e1", "15E0", "1e3", "0x10", "0o17", "0b101",
+            "0.0e-5", "150e-1",
         ] {
             assert!(written_whole(whole), "{whole}");
         }

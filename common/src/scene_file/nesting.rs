@@ -247,6 +247,24 @@ mod tests {
         assert!(too_deep(&scene(7)).is_none(), "eight objects are allowed");
     }
 
+    /// Far from the origin the step inside a plane grows with its coordinates: 1e-3 of 1e6
+    /// is 1000, where a fixed 1e-3 would round back onto the plane in `f32` and be inside none.
+    #[test]
+    fn the_point_inside_a_far_plane_is_inside_it_in_f32() {
+        let mut text = String::from(
+            "[camera]\nposition = [0, 0, 100]\nlook_at = [0, 0, 0]\nvfov = 40\n\
+             [materials.glass]\nkind = \"dielectric\"\nior = 1.5\n",
+        );
+        for k in 0..9 {
+            text += &format!(
+                "[[plane]]\npoint = [0, {}, 0]\nnormal = [0, 1, 0]\nmaterial = \"glass\"\n",
+                1.0e6 + k as f64
+            );
+        }
+        let (point, inside) = too_deep(&crate::scene_file::unchecked_scene(&text)).expect("9");
+        assert_eq!((point.y, inside.len()), (999_000.0, 9));
+    }
+
     #[test]
     fn objects_are_named_as_the_file_numbers_them() {
         let inside = [ObjectId::Sphere(0), ObjectId::Sphere(8), ObjectId::Plane(1)];
