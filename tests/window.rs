@@ -84,6 +84,7 @@ fn main() -> ExitCode {
             orbit_after_freeze_scenario(&mut report, &xvfb.display, &dir);
             preview_heat_map_scenario(&mut report, &xvfb.display, &dir);
             zoom_and_overlay_scenario(&mut report, &xvfb.display, &dir);
+            far_camera_scenario(&mut report, &xvfb.display, &dir);
             labels_scenario::<Mirror>(&mut report, &xvfb.display, &dir, "r", Key::R);
             labels_scenario::<Epsilon>(&mut report, &xvfb.display, &dir, "o", Key::O);
             labels_scenario::<Snell>(&mut report, &xvfb.display, &dir, "t", Key::T);
@@ -1067,7 +1068,7 @@ fn orbit_after_freeze_scenario(report: &mut Report, display: &str, dir: &Path) {
     let both_turned = |w: &mut LessonWindow| {
         let scene = common::cli::load_scene(&default_scene::<Mirror>())?;
         let mut orbit = Orbit::default();
-        orbit.turn(-STEP_DEGREES, 0.0, &scene.camera);
+        ensure!(orbit.turn(-STEP_DEGREES, 0.0, &scene.camera), "held");
         let mut turned = scene.clone();
         turned.camera = orbit.apply(&scene.camera);
         let renderer = Renderer::new(None)?;
@@ -1220,6 +1221,102 @@ fn zoom_and_overlay_scenario(report: &mut Report, display: &str, dir: &Path) {
     run_scenario(report, display, dir, "lesson04_tir", &SIZE_ARGS, &steps);
 }
 
+/// A camera a scene file may hold, at 1e18 and looking at -1e18: ten steps of Page Down would
+/// take it to 1.8e19 (where the distances squared overflow `f32` and every pixel is NaN), the
+/// first one already past ±1e18, where no scene file could put it. It stops there, and says so
+/// on stderr and over the picture; the picture P saves then has no NaN pixel.
+fn far_camera_scenario(report: &mut Report, display: &str, dir: &Path) {
+    let scene = dir.join("far-camera.toml");
+    let written = std::fs::read_to_string(default_scene::<Mirror>()).map(|text| {
+        text.replacen(
+            "position = [0.0, 1.6, 6.0]",
+            "position = [0.0, 0.0, 1.0e18]",
+            1,
+        )
+        .replacen(
+            "look_at  = [0.0, 0.8, 0.0]",
+            "look_at  = [0.0, 0.0, -1.0e18]",
+            1,
+        )
+    });
+    let written = written.and_then(|text| std::fs::write(&scene, text));
+    // Ten steps out unchecked, as the window went before: NaN, which the window must not show.
+    let unchecked_nan = || -> Result<usize> {
+        let mut far = common::cli::load_scene(&scene)?;
+        let orbit = common::window::orbit::Orbit {
+            zoom: -10,
+            ..Default::default()
+        };
+        far.camera = orbit.apply(&far.camera);
+        let frame = render_lesson(&Mirror::default(), &far, SETTINGS, &Renderer::new(None)?);
+        Ok(frame.nan_pixels())
+    };
+    let away = |w: &mut LessonWindow| {
+        written.as_ref().map_err(|err| anyhow!("{err}"))?;
+        let nan = unchecked_nan()?;
+        ensure!(
+            nan > 0,
+            "ten steps out unchecked would show no NaN: the test tests nothing"
+        );
+        w.first_render()?;
+        w.find_window()?;
+        // Every step out is held: 1e18 - (-1e18) x 1.25 is 1.5e18.
+        let mut held = None;
+        for _ in 0..12 {
+            w.press("Next")?;
+            held = held
+                .or(w.next_line_containing("the camera stops here", Duration::from_millis(400))?);
+        }
+        let held = match held {
+            Some(line) => line,
+            None => w
+                .next_line_containing("the camera stops here", Duration::from_secs(10))?
+                .context("twelve steps out and the camera never stopped")?,
+        };
+        ensure!(held.contains("within +-1e18"), "{held}");
+        // Let the renders the presses started finish, then save what is shown.
+        while w.next_render(Duration::from_secs(3))?.is_some() {}
+        let line = w.press_for_line("p", ": wrote ")?;
+        let logged = line
+            .split_once(": wrote ")
+            .map(|(_, path)| path)
+            .context("no path in the line")?;
+        let saved = image::open(w.cwd.join(logged))?.to_rgb8();
+        let nan = saved
+            .pixels()
+            .filter(|p| p.0 == common::image_io::NAN_COLOR)
+            .count();
+        ensure!(
+            nan == 0,
+            "{nan} NaN pixels in the picture saved at the limit"
+        );
+        let zoomed = w
+            .log
+            .iter()
+            .rev()
+            .find(|l| l.contains("] rendered "))
+            .context("no render logged")?;
+        ensure!(
+            zoomed.contains("[reflections on] rendered"),
+            "the camera has not moved: {zoomed}"
+        );
+        Ok(())
+    };
+    let steps: [Step; 2] = [
+        (
+            "far camera: PgDn stops the camera inside the coordinates a scene file may hold, says so, and no pixel is NaN",
+            &away,
+        ),
+        ("Esc closes it with exit status 0", &|w| {
+            w.close_with_escape()
+        }),
+    ];
+    let scene_arg = scene.to_string_lossy().into_owned();
+    let mut args = SIZE_ARGS.to_vec();
+    args.extend(["--scene", &scene_arg]);
+    run_scenario(report, display, dir, "lesson01_mirror", &args, &steps);
+}
+
 /// The camera keys: Left orbits the camera, rendering what the headless renderer renders from
 /// there; Page Up moves it closer; Home brings back the scene's own camera; Down and Page Down
 /// go the other way.
@@ -1239,7 +1336,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
         w.first_render()?;
         w.find_window()?;
         let mut orbit = Orbit::default();
-        orbit.turn(-STEP_DEGREES, 0.0, &camera);
+        ensure!(orbit.turn(-STEP_DEGREES, 0.0, &camera), "held");
         let line = w.press_for_render("Left")?;
         ensure!(line.contains("camera turned -10 deg"), "{line}");
         let turned = moved(orbit)?;
@@ -1272,7 +1369,7 @@ fn orbit_scenario(report: &mut Report, display: &str, dir: &Path) {
                 .context("the tree stops")?;
             ensure!(got == format!("  {want}"), "expected {want:?}, got {got:?}");
         }
-        orbit.zoom_by(1);
+        ensure!(orbit.zoom_by(1, &camera), "held");
         let line = w.press_for_render("Prior")?;
         ensure!(line.contains("zoom +1"), "{line}");
         w.shoot_matching("2-closer", &moved(orbit)?)?;

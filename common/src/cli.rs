@@ -103,6 +103,15 @@ where
     let argv: Vec<OsString> = args.into_iter().map(Into::into).collect();
     let matches = command::<L>().try_get_matches_from(&argv)?;
     let mut cli = Cli::<L>::from_arg_matches(&matches)?;
+    // clap's `requires` lets `--json` pass beside a flag that `--explain` conflicts with
+    // (`--out`, `--stats`, `--compare`), where it would be ignored.
+    if cli.common.json && cli.common.explain.is_none() {
+        return Err(command::<L>().error(
+            clap::error::ErrorKind::MissingRequiredArgument,
+            "--json goes with --explain X,Y (it prints the ray tree as JSON); \
+             it changes nothing else",
+        ));
+    }
     cli.given = matches
         .ids()
         .filter(|id| matches.value_source(id.as_str()) == Some(ValueSource::CommandLine))
@@ -252,9 +261,10 @@ fn run_compare<L: Lesson>(
 /// A lesson's `main`: parse, run, and report an error as `error: ...` with the right exit
 /// code (no backtrace, whatever `RUST_BACKTRACE` says).
 pub fn main<L: Lesson>() -> ExitCode {
+    crate::console::hold_standard_streams();
     let cli = match parse::<L, _, _>(std::env::args_os()) {
         Ok(cli) => cli,
-        Err(err) => err.exit(),
+        Err(err) => crate::console::exit_on_flag_error(err),
     };
     // Interrupted (Ctrl-C, `kill`), a run leaves no `.partial` file behind.
     if let Err(err) = remove_temporary_files_on_signals() {
@@ -445,6 +455,9 @@ pub struct StatsReport {
     pub out_of_depth: u64,
     /// Rays a bounce would have spawned below `--min-weight`, never cast (lesson 06).
     pub below_min_weight: u64,
+    /// Rays cast inside more than 8 media at once, the outermost forgotten (a nesting the
+    /// scene loader could not see).
+    pub forgotten_media: u64,
     pub acne_pixels: usize,
     pub nan_pixels: usize,
     pub mrays_per_s: f64,
@@ -468,6 +481,7 @@ impl StatsReport {
             tir_events: frame.stats.total_internal_reflections,
             out_of_depth: frame.stats.out_of_depth,
             below_min_weight: frame.stats.below_min_weight,
+            forgotten_media: frame.stats.forgotten_media,
             acne_pixels: frame.acne_pixels(),
             nan_pixels: frame.nan_pixels(),
             mrays_per_s: frame.mrays_per_second(),
