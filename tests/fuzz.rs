@@ -446,9 +446,9 @@ const STAGEDIFF_SWITCHES: &[&str] = &[
     "\u{1b}]0;x\u{7}",
 ];
 
-/// The deepest `--max-depth` an `--explain` case is given: the measuring of a tree grows as the
-/// square of its rays (lesson 06 at depth 22 measures 2,535 rays in 0.36 s), and a round must
-/// stay short.
+/// The deepest `--max-depth` an `--explain` case is given: the measuring of a tree grows with
+/// its rays and their depth, and a round must stay short. (A deeper tree is refused at the
+/// bound, quickly: `tests/explain.rs` tries lesson 06 at depth 63.)
 const EXPLAIN_DEPTH: u32 = 12;
 
 /// Runs `run` with the process's standard output on `/dev/null`: the trees, comparisons and
