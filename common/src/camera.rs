@@ -49,11 +49,60 @@ impl Camera {
         let dir = (self.top_left + u * self.across + v * self.down).normalize();
         Ray::camera(self.origin, dir)
     }
+
+    /// Where `point` lies in the picture: `(u, v)` as [`Camera::ray`] takes them (outside 0 to
+    /// 1 when out of the frame), and how much of the picture's width one unit of length at
+    /// `point`'s distance spans. `None` for a point not in front of the camera.
+    pub fn project(&self, point: Vec3) -> Option<(f32, f32, f32)> {
+        let forward = self.top_left + 0.5 * (self.across + self.down);
+        let to = point - self.origin;
+        let depth = to.dot(forward);
+        // (NaN too: a point at no distance is nowhere in the picture.)
+        if depth.is_nan() || depth <= 0.0 {
+            return None;
+        }
+        let on_plane = to / depth - forward;
+        let u = 0.5 + on_plane.dot(self.across) / self.across.length_squared();
+        let v = 0.5 + on_plane.dot(self.down) / self.down.length_squared();
+        Some((u, v, 1.0 / (depth * self.across.length())))
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A point on the ray through `(u, v)` projects back to `(u, v)`; a point behind the
+    /// camera to nothing; and a length across the view spans its share of the picture.
+    #[test]
+    fn a_point_projects_to_where_its_ray_passes() {
+        let spec = CameraSpec {
+            position: Vec3::new(1.0, 2.0, 3.0),
+            look_at: Vec3::new(0.0, 1.0, -2.0),
+            up: Vec3::Y,
+            vfov: 50.0,
+        };
+        let camera = Camera::new(&spec, 320, 180);
+        for (u, v) in [(0.5, 0.5), (0.1, 0.9), (0.75, 0.2)] {
+            let ray = camera.ray(u, v);
+            let (pu, pv, _) = camera.project(ray.origin + 7.0 * ray.dir).unwrap();
+            assert!(
+                (pu - u).abs() < 1e-5 && (pv - v).abs() < 1e-5,
+                "{u},{v}: {pu},{pv}"
+            );
+        }
+        let behind = spec.position - (spec.look_at - spec.position);
+        assert_eq!(camera.project(behind), None);
+        // 90° across at 2:1 on a 2-wide plane: at distance 1, one unit is half the width.
+        let wide = CameraSpec {
+            position: Vec3::ZERO,
+            look_at: -Vec3::Z,
+            up: Vec3::Y,
+            vfov: 2.0 * 0.5f32.atan().to_degrees(),
+        };
+        let (_, _, scale) = Camera::new(&wide, 200, 100).project(-Vec3::Z).unwrap();
+        assert!((scale - 0.5).abs() < 1e-6, "{scale}");
+    }
 
     #[test]
     fn centre_ray_looks_at_the_target_and_corners_span_the_fov() {

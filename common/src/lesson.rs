@@ -206,7 +206,8 @@ pub fn render_lesson<L: Lesson>(
 
 /// Renders `lesson` on `scene` as [`render_lesson`] does, once an estimate of its cost
 /// ([`Renderer::estimate`]) has found it within `max_rays`: past that, it is refused before
-/// it starts. A render estimated to take longer than [`PROGRESS_AFTER`] says so first.
+/// it starts. A render estimated to take longer than [`PROGRESS_AFTER`] says so first, and
+/// its progress is of the rays it casts against the estimate.
 pub fn render_lesson_within<L: Lesson>(
     lesson: &L,
     scene: &Scene,
@@ -214,14 +215,34 @@ pub fn render_lesson_within<L: Lesson>(
     renderer: &Renderer,
     max_rays: f64,
 ) -> Result<Frame, TooCostly> {
-    estimate_within(lesson, scene, settings, renderer, max_rays)?;
-    Ok(render_lesson(lesson, scene, settings, renderer))
+    let estimate = estimate_within(lesson, scene, settings, renderer, max_rays)?;
+    Ok(render_lesson_estimated(
+        lesson, scene, settings, renderer, &estimate,
+    ))
+}
+
+/// [`render_lesson`] of a render estimated to cast `estimate` ([`estimate_lesson`]): its
+/// progress is of the rays it casts against the estimate.
+pub fn render_lesson_estimated<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    estimate: &CostEstimate,
+) -> Frame {
+    let scene = lesson.prepare_scene(scene);
+    renderer.render_estimated(
+        &scene,
+        settings,
+        |scene, ray, stats| lesson.trace(scene, ray, stats),
+        estimate,
+    )
 }
 
 /// The estimate of what rendering `lesson` will cost ([`Renderer::estimate`]), or why it is
-/// refused: past `max_rays`. A render estimated to take longer than [`PROGRESS_AFTER`] says
-/// so on stderr. [`render_lesson_within`] checks this before it renders; the window, before
-/// it plans its previews.
+/// refused: past `max_rays`. A render estimated to take longer than [`PROGRESS_AFTER`], or
+/// whose estimate ran out of rays, says so on stderr ([`announce`]). [`render_lesson_within`]
+/// checks this before it renders; the window, before it plans its previews.
 pub fn estimate_within<L: Lesson>(
     lesson: &L,
     scene: &Scene,
@@ -229,18 +250,87 @@ pub fn estimate_within<L: Lesson>(
     renderer: &Renderer,
     max_rays: f64,
 ) -> Result<CostEstimate, TooCostly> {
-    let prepared = lesson.prepare_scene(scene);
-    let estimate = renderer.estimate(&prepared, settings, |scene, ray, stats| {
-        lesson.trace(scene, ray, stats)
-    });
+    let estimate = estimate_lesson(lesson, scene, settings, renderer);
     if estimate.rays > max_rays {
-        return Err(TooCostly { estimate, max_rays });
+        return Err(TooCostly::new(estimate, max_rays));
     }
-    // Only said, on stderr: how long is "long" changes what is printed, never the render.
-    if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
-        crate::note!("{}: [{}] will cast {estimate}", L::NAME, lesson.describe());
-    }
+    announce(&format!("{}: [{}]", L::NAME, lesson.describe()), &estimate);
     Ok(estimate)
+}
+
+/// What rendering `lesson` on `scene` (as the lesson prepares it) will cost
+/// ([`Renderer::estimate`]), judged and nothing else.
+pub fn estimate_lesson<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+) -> CostEstimate {
+    let prepared = lesson.prepare_scene(scene);
+    renderer.estimate(&prepared, settings, |scene, ray, stats| {
+        lesson.trace(scene, ray, stats)
+    })
+}
+
+/// Says on stderr that `what` ("lesson06_ray_depth: [max-depth 63, ...]") will cast
+/// `estimate`, when that takes longer than [`PROGRESS_AFTER`], or when the estimate ran out
+/// of rays before it had seen the whole image (its "at least" may then be far short).
+pub fn announce(what: &str, estimate: &CostEstimate) {
+    // Only said, on stderr: how long is "long" changes what is printed, never the render.
+    if estimate.at_least {
+        crate::note!(
+            "{what} will cast {estimate}: the estimate ran out of rays, so likely far more"
+        );
+    } else if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
+        crate::note!("{what} will cast {estimate}");
+    }
+}
+
+/// One render an instrument plans ([`estimate_plan`]): `lesson` on `scene` at `settings`,
+/// made `times` times (a timed render is repeated).
+#[derive(Clone, Debug)]
+pub struct Planned<'a, L> {
+    pub lesson: L,
+    pub scene: Cow<'a, Scene>,
+    pub settings: RenderSettings,
+    pub times: u64,
+}
+
+/// What all the renders of `plan` will cost, estimated as one before any starts (the sum of
+/// their estimates, on the renderer's threads), or why the instrument `what`
+/// ("lesson02_epsilon: --sweep") is refused: past `max_rays` for all of it. Said first on
+/// stderr when long ([`announce`]); the caller then starts its task with it
+/// ([`Renderer::task_estimated`]), so that its progress and time to go are of all of it.
+pub fn estimate_plan<L: Lesson>(
+    what: &str,
+    plan: &[Planned<'_, L>],
+    renderer: &Renderer,
+    max_rays: f64,
+) -> Result<CostEstimate, TooCostly> {
+    use rayon::prelude::*;
+    let estimates: Vec<CostEstimate> = renderer.in_pool(|| {
+        plan.par_iter()
+            .map(|planned| {
+                estimate_lesson(&planned.lesson, &planned.scene, planned.settings, renderer)
+            })
+            .collect()
+    });
+    let mut all = CostEstimate {
+        rays: 0.0,
+        seconds: 0.0,
+        at_least: false,
+    };
+    for (planned, estimate) in plan.iter().zip(&estimates) {
+        all.rays += estimate.rays * planned.times as f64;
+        all.seconds += estimate.seconds * planned.times as f64;
+        all.at_least |= estimate.at_least;
+    }
+    let renders: u64 = plan.iter().map(|planned| planned.times).sum();
+    if all.rays > max_rays {
+        return Err(TooCostly::new(all, max_rays).of(format!("{what} ({renders} renders)")));
+    }
+    announce(&format!("{what} ({renders} renders)"), &all);
+    Ok(all)
 }
 
 /// [`render_lesson`], given up as soon as `cancel` is set ([`Renderer::render_counting`]):

@@ -10,6 +10,7 @@ pub mod cli;
 pub mod compare;
 pub mod console;
 pub mod environment;
+pub mod estimate;
 pub mod explain;
 pub mod geometry;
 pub mod image_io;

@@ -4,7 +4,7 @@
 use std::borrow::Cow;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Mutex, mpsc};
+use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -12,8 +12,9 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::camera::Camera;
+pub use crate::estimate::Budget;
 use crate::medium::Media;
-use crate::progress::{self, Progress};
+use crate::progress::{self, Gauge, Progress, progress_line};
 use crate::ray::Ray;
 use crate::scene::Scene;
 use crate::stats::RayStats;
@@ -76,11 +77,20 @@ impl Frame {
     }
 }
 
-/// How many pixels [`Renderer::estimate`] samples (spread evenly over the image).
+/// How many cells [`Renderer::estimate`] cuts the image into and samples once each; an image
+/// of no more pixels is sampled at every pixel.
 pub const ESTIMATE_SAMPLES: u64 = 1024;
+/// How many samples more [`Renderer::estimate`] may take where the cost changes.
+pub const ESTIMATE_REFINEMENTS: u64 = 3 * ESTIMATE_SAMPLES;
 /// The most rays [`Renderer::estimate`] casts: a fraction of a second. A sample that needs
 /// more only shows that the render costs at least what was seen.
 pub const ESTIMATE_RAYS: u64 = 4_000_000;
+/// All of [`Renderer::estimate`]'s budget.
+pub const ESTIMATE_BUDGET: Budget = Budget {
+    cells: ESTIMATE_SAMPLES,
+    refinements: ESTIMATE_REFINEMENTS,
+    rays: ESTIMATE_RAYS,
+};
 /// The default `--max-rays`: a render estimated to cast more is refused. At the 15 to 30 million
 /// rays per second of two cores, ten minutes or so.
 pub const MAX_RAYS: f64 = 1.0e10;
@@ -119,15 +129,37 @@ impl fmt::Display for CostEstimate {
 pub struct TooCostly {
     pub estimate: CostEstimate,
     pub max_rays: f64,
+    /// What was refused: "this render", "B (--max-depth 63): this render", "--sweep's 197
+    /// renders".
+    pub what: String,
+}
+
+impl TooCostly {
+    /// `estimate` of "this render", past `max_rays`.
+    pub fn new(estimate: CostEstimate, max_rays: f64) -> TooCostly {
+        TooCostly {
+            estimate,
+            max_rays,
+            what: "this render".to_string(),
+        }
+    }
+
+    /// The same refusal, of `what`.
+    pub fn of(self, what: impl Into<String>) -> TooCostly {
+        TooCostly {
+            what: what.into(),
+            ..self
+        }
+    }
 }
 
 impl fmt::Display for TooCostly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "this render would cast {} on this machine, past --max-rays {:.0e}: lower the \
-             depth, the size or --spp, or raise --max-rays to go ahead",
-            self.estimate, self.max_rays
+            "{} would cast {} on this machine, past --max-rays {:.0e}: lower the depth, the \
+             size or --spp, or raise --max-rays to go ahead",
+            self.what, self.estimate, self.max_rays
         )
     }
 }
@@ -154,20 +186,25 @@ pub struct Renderer {
     task: Mutex<Option<Task>>,
 }
 
-/// A task of many renders, and how many are done.
+/// A task of many renders: how many are done and the rays they have cast (added to as they
+/// go, by every render of the task), and the thread that shows its progress.
 struct Task {
-    progress: Progress,
-    renders: u64,
+    renders: Arc<AtomicU64>,
+    rays: Arc<AtomicU64>,
+    /// Hung up, the reporter stops; then the thread is waited for.
+    reporter: Option<(mpsc::Sender<()>, std::thread::JoinHandle<()>)>,
 }
 
 /// While alive, every render of its renderer counts towards its task; dropped, the task's
-/// bar goes.
+/// bar or progress lines stop.
 pub struct TaskGuard<'a>(&'a Renderer);
 
 impl Drop for TaskGuard<'_> {
     fn drop(&mut self) {
-        if let Ok(mut task) = self.0.task.lock() {
-            task.take();
+        let task = self.0.task.lock().ok().and_then(|mut task| task.take());
+        if let Some((stop, thread)) = task.and_then(|task| task.reporter) {
+            drop(stop);
+            let _ = thread.join();
         }
     }
 }
@@ -198,10 +235,59 @@ impl Renderer {
     /// until the guard is dropped, each render finished counts towards it, and on a terminal
     /// its bar (once it has run a second) shows how many are done, instead of a bar for each.
     pub fn task(&self, what: impl Into<Cow<'static, str>>, renders: u64) -> TaskGuard<'_> {
+        self.start_task(what.into(), renders, None)
+    }
+
+    /// [`Renderer::task`] of renders estimated to cast `estimate` in all (the sum of theirs):
+    /// its progress is then of rays, with one time to go for all of it, on a bar on a
+    /// terminal, else (when reporting progress) in a line after [`PROGRESS_AFTER`] and every
+    /// [`PROGRESS_EVERY`], instead of each render's.
+    pub fn task_estimated(
+        &self,
+        what: impl Into<Cow<'static, str>>,
+        renders: u64,
+        estimate: CostEstimate,
+    ) -> TaskGuard<'_> {
+        self.start_task(what.into(), renders, Some(estimate))
+    }
+
+    fn start_task(
+        &self,
+        what: Cow<'static, str>,
+        all: u64,
+        estimate: Option<CostEstimate>,
+    ) -> TaskGuard<'_> {
+        let (renders, rays) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+        let gauge = {
+            let (renders, rays) = (renders.clone(), rays.clone());
+            move || Gauge {
+                rays: rays.load(Ordering::Relaxed),
+                expected: estimate,
+                done: renders.load(Ordering::Relaxed),
+                all,
+                parts: "renders",
+            }
+        };
+        let (stop, stopped) = mpsc::channel::<()>();
+        let reporter = if progress::enabled() {
+            Some(std::thread::spawn(move || show_bar(what, gauge, stopped)))
+        } else if self.progress.is_some() {
+            Some(std::thread::spawn(move || {
+                report_progress(
+                    (PROGRESS_AFTER, PROGRESS_EVERY),
+                    stopped,
+                    |seconds| progress_line(&what, &gauge(), seconds),
+                    |line| crate::note!("{line}"),
+                )
+            }))
+        } else {
+            None
+        };
         if let Ok(mut task) = self.task.lock() {
             *task = Some(Task {
-                progress: Progress::new(what, renders),
-                renders: 0,
+                renders,
+                rays,
+                reporter: reporter.map(|thread| (stop, thread)),
             });
         }
         TaskGuard(self)
@@ -209,75 +295,78 @@ impl Renderer {
 
     /// Counts one render done towards the task, if there is one.
     fn count_towards_task(&self) {
-        if let Ok(mut task) = self.task.lock()
-            && let Some(task) = task.as_mut()
+        if let Ok(task) = self.task.lock()
+            && let Some(task) = task.as_ref()
         {
-            task.renders += 1;
-            task.progress.set(task.renders);
+            task.renders.fetch_add(1, Ordering::Relaxed);
         }
     }
 
     /// How many renders the running task has counted; `None` without a task.
     pub fn task_renders(&self) -> Option<u64> {
-        self.task.lock().ok()?.as_ref().map(|task| task.renders)
+        let task = self.task.lock().ok()?;
+        task.as_ref()
+            .map(|task| task.renders.load(Ordering::Relaxed))
+    }
+
+    /// How many rays the running task's renders have counted so far; `None` without a task.
+    pub fn task_rays(&self) -> Option<u64> {
+        let task = self.task.lock().ok()?;
+        task.as_ref().map(|task| task.rays.load(Ordering::Relaxed))
+    }
+
+    /// The running task's count of rays, which its renders add to.
+    fn task_ray_counter(&self) -> Option<Arc<AtomicU64>> {
+        let task = self.task.lock().ok()?;
+        task.as_ref().map(|task| task.rays.clone())
     }
 
     /// Whether a task is running.
+    #[cfg(test)]
     fn in_task(&self) -> bool {
         self.task.lock().is_ok_and(|task| task.is_some())
     }
 
-    /// Estimates what `render` with these arguments will cost, by tracing one sample in each
-    /// of about [`ESTIMATE_SAMPLES`] pixels spread evenly over the image, on this thread,
-    /// casting at most [`ESTIMATE_RAYS`] rays. The rays per sample, times the samples of the
+    /// Estimates what `render` with these arguments will cost, on this thread, from a
+    /// sample of about [`ESTIMATE_SAMPLES`] camera rays spread over the image (every pixel of
+    /// a smaller one), refined where the cost changes, at most [`ESTIMATE_RAYS`] rays in all
+    /// ([`crate::estimate`] says how). The sample's rays per pixel, times the samples of the
     /// whole image, is the estimate; the rate the sample ran at, times the threads, its time.
     pub fn estimate<F>(&self, scene: &Scene, settings: RenderSettings, trace: F) -> CostEstimate
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
     {
-        let RenderSettings { width, height, spp } = settings;
-        let camera = Camera::new(&scene.camera, width, height);
-        let camera_media = scene.media_at(scene.camera.position);
-        let pixels = width as u64 * height as u64;
-        let stride = ((pixels as f64 / ESTIMATE_SAMPLES as f64).sqrt().ceil() as u32).max(1);
-        let mut stats = RayStats {
-            ray_limit: ESTIMATE_RAYS,
-            ..RayStats::default()
-        };
-        // The sample pixels in an order that jumps all over the image, so that a sample cut
-        // short by its budget has seen every part of the image alike, not only its top rows.
-        let mut sample: Vec<(u32, u32)> = (stride / 2..height)
-            .step_by(stride as usize)
-            .flat_map(|y| {
-                (stride / 2..width)
-                    .step_by(stride as usize)
-                    .map(move |x| (x, y))
-            })
-            .collect();
-        // (Any order that mixes rows would do: the order matters only to a sample cut short.)
-        sample.sort_by_key(|&(x, y)| hash(hash(x) ^ y.rotate_left(16)));
-        let (mut traced, mut at_least) = (0u64, false);
-        let start = Instant::now();
-        for (x, y) in sample {
-            let ray = camera_ray(&camera, &camera_media, settings, x, y, 0);
-            trace(scene, &ray, &mut stats);
-            traced += 1;
-            if stats.total() >= ESTIMATE_RAYS {
-                at_least = true;
-                break;
-            }
-        }
-        let seconds = start.elapsed().as_secs_f64();
-        let rays_seen = stats.total().max(1) as f64;
-        let rays = rays_seen / traced.max(1) as f64 * (pixels * spp as u64) as f64;
+        self.estimate_within_budget(scene, settings, trace, ESTIMATE_BUDGET)
+    }
+
+    /// [`Renderer::estimate`] within another `budget` (a test's smaller one, to see how it
+    /// fares when its rays run out).
+    pub fn estimate_within_budget<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        budget: Budget,
+    ) -> CostEstimate
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    {
+        let sampled = crate::estimate::sample(scene, settings, &trace, budget);
+        let rate = sampled.seconds / sampled.rays_cast.max(1) as f64;
         CostEstimate {
-            rays,
+            rays: sampled.rays,
             // Said to the user only; no decision reads it (refusals go by rays).
-            seconds: rays * (seconds / rays_seen) / self.threads() as f64,
-            at_least,
+            seconds: sampled.rays * rate / self.threads() as f64,
+            at_least: sampled.at_least,
         }
     }
 
+    /// Runs `work` on the renderer's threads (rayon's parallel iterators inside it use them).
+    pub fn in_pool<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(work)
+    }
+
+    /// The number of render threads.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
     }
@@ -296,6 +385,29 @@ impl Renderer {
             trace,
             &AtomicBool::new(false),
             &AtomicU64::new(0),
+            None,
+        )
+    }
+
+    /// [`Renderer::render`] of a render estimated to cast `estimate`: its progress is then of
+    /// the rays cast against the estimate, and so is its time to go.
+    pub fn render_estimated<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        estimate: &CostEstimate,
+    ) -> Frame
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
+    {
+        self.render_rows(
+            scene,
+            settings,
+            trace,
+            &AtomicBool::new(false),
+            &AtomicU64::new(0),
+            Some(estimate),
         )
     }
 
@@ -329,12 +441,13 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        let frame = self.render_rows(scene, settings, trace, cancel, pixels_done);
+        let frame = self.render_rows(scene, settings, trace, cancel, pixels_done, None);
         // Rows skipped after the flag was set are black: such a frame is never handed out.
         (!cancel.load(Ordering::Relaxed)).then_some(frame)
     }
 
-    /// The render itself; rows that start once `cancel` is set are skipped.
+    /// The render itself; rows that start once `cancel` is set are skipped. Its progress is
+    /// of the rays cast against `estimate`, or without one of the pixels done.
     fn render_rows<F>(
         &self,
         scene: &Scene,
@@ -342,6 +455,7 @@ impl Renderer {
         trace: F,
         cancel: &AtomicBool,
         pixels_done: &AtomicU64,
+        estimate: Option<&CostEstimate>,
     ) -> Frame
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
@@ -354,20 +468,34 @@ impl Renderer {
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
         let (finished, reporter) = mpsc::channel::<()>();
+        // Rays cast so far, told in batches as pixels are; a task's count too, if in one.
+        let rays_done = AtomicU64::new(0);
+        let task_rays = self.task_ray_counter();
         let stats = std::thread::scope(|scope| {
-            if let Some(name) = self.progress {
-                let (done, all) = (pixels_done, width as u64 * height as u64);
+            // A task's progress stands for its renders'.
+            if let Some(name) = self.progress
+                && task_rays.is_none()
+            {
+                let all = width as u64 * height as u64;
+                let expected = estimate.copied();
+                let (rays_done, what) = (&rays_done, format!("{name}: rendering"));
+                let gauge = move || Gauge {
+                    rays: rays_done.load(Ordering::Relaxed),
+                    expected,
+                    done: pixels_done.load(Ordering::Relaxed),
+                    all,
+                    parts: "pixels",
+                };
                 if progress::enabled() {
-                    // On a terminal, a bar; a task's bar stands for its renders'.
-                    if !self.in_task() {
-                        scope.spawn(move || show_bar(name, all, done, reporter));
-                    }
+                    scope.spawn(move || show_bar(what.into(), gauge, reporter));
                 } else {
-                    let times = (PROGRESS_AFTER, PROGRESS_EVERY);
                     scope.spawn(move || {
-                        report_progress(all, done, times, reporter, |line| {
-                            crate::note!("{name}: {line}")
-                        })
+                        report_progress(
+                            (PROGRESS_AFTER, PROGRESS_EVERY),
+                            reporter,
+                            |seconds| progress_line(&what, &gauge(), seconds),
+                            |line| crate::note!("{line}"),
+                        )
                     });
                 }
             }
@@ -381,6 +509,7 @@ impl Renderer {
                         if cancel.load(Ordering::Relaxed) {
                             return stats;
                         }
+                        let mut rays_told = 0;
                         for (x, (pixel, pixel_acne)) in row.iter_mut().zip(row_acne).enumerate() {
                             let self_hits_before = stats.self_hits;
                             let mut sum = Vec3::ZERO;
@@ -405,6 +534,16 @@ impl Renderer {
                             let finished = pixels_to_report(x as u32, width);
                             if finished > 0 {
                                 pixels_done.fetch_add(finished, Ordering::Relaxed);
+                            }
+                            // Rays as pixels are told, or sooner after a costly pixel: the
+                            // costs of pixels differ a millionfold.
+                            let rays = stats.total();
+                            if finished > 0 || rays - rays_told >= RAYS_BATCH {
+                                rays_done.fetch_add(rays - rays_told, Ordering::Relaxed);
+                                if let Some(task_rays) = &task_rays {
+                                    task_rays.fetch_add(rays - rays_told, Ordering::Relaxed);
+                                }
+                                rays_told = rays;
                             }
                         }
                         stats
@@ -446,6 +585,10 @@ pub fn camera_ray(
     camera.ray(u, v).into_media(*camera_media)
 }
 
+/// How many rays a render thread counts, at most, before it tells the progress reporter
+/// (after the pixel in which they pass it).
+const RAYS_BATCH: u64 = 1 << 16;
+
 /// How many finished pixels a render thread counts before it tells the progress reporter.
 const PROGRESS_BATCH: u32 = 64;
 
@@ -462,53 +605,39 @@ fn pixels_to_report(x: u32, width: u32) -> u64 {
     }
 }
 
-/// A render's bar on the terminal ([`Progress`]), of `pixels_done` of `pixels`, until the
-/// render ends.
-fn show_bar(name: &str, pixels: u64, pixels_done: &AtomicU64, finished: mpsc::Receiver<()>) {
-    let mut progress = Progress::new(format!("{name}: rendering"), pixels);
+/// A bar on the terminal ([`Progress`]) called `what`, of what `gauge` says, until
+/// `finished` hangs up.
+fn show_bar(what: Cow<'static, str>, gauge: impl Fn() -> Gauge, finished: mpsc::Receiver<()>) {
+    let (length, _) = gauge().bar();
+    let mut progress = Progress::new(what, length);
+    let start = Instant::now();
     while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(BAR_EVERY) {
-        progress.set(pixels_done.load(Ordering::Relaxed));
+        let gauge = gauge();
+        progress.set(gauge.bar().1);
+        if gauge.is_past(start.elapsed().as_secs_f64()) {
+            progress.set_past();
+        }
     }
 }
 
 /// How often a bar is brought up to date.
 const BAR_EVERY: Duration = Duration::from_millis(100);
 
-/// A long render's progress: nothing for `after`, then a line to `say` every `every` until
-/// `finished` hangs up (the render calls it with [`PROGRESS_AFTER`], [`PROGRESS_EVERY`] and
-/// stderr).
+/// A long run's progress: nothing for `after`, then `line(seconds so far)` handed to `say`
+/// every `every` until `finished` hangs up (a render calls it with [`PROGRESS_AFTER`],
+/// [`PROGRESS_EVERY`] and stderr).
 fn report_progress(
-    pixels: u64,
-    pixels_done: &AtomicU64,
     (after, every): (Duration, Duration),
     finished: mpsc::Receiver<()>,
+    line: impl Fn(f64) -> String,
     mut say: impl FnMut(String),
 ) {
     let start = Instant::now();
     let mut wait = after;
     while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(wait) {
-        let done = pixels_done.load(Ordering::Relaxed);
-        say(progress_line(done, pixels, start.elapsed().as_secs_f64()));
+        say(line(start.elapsed().as_secs_f64()));
         wait = every;
     }
-}
-
-/// "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go".
-pub fn progress_line(done: u64, pixels: u64, seconds: f64) -> String {
-    let fraction = done as f64 / pixels.max(1) as f64;
-    let to_go = if done == 0 {
-        "no pixel finished yet".to_string()
-    } else {
-        format!(
-            "about {} to go",
-            duration_words(seconds / fraction - seconds)
-        )
-    };
-    format!(
-        "rendering: {:.0} % of the pixels after {}, {to_go}",
-        100.0 * fraction,
-        duration_words(seconds)
-    )
 }
 
 /// Where, inside pixel `(x, y)`, sample `sample` of `spp` lies, each coordinate in [0, 1).
@@ -546,7 +675,7 @@ pub fn strata(spp: u32) -> (u32, u32) {
 }
 
 /// A 32-bit integer hash (the "lowbias32" mixer): deterministic, well spread.
-fn hash(mut v: u32) -> u32 {
+pub(crate) fn hash(mut v: u32) -> u32 {
     v ^= v >> 16;
     v = v.wrapping_mul(0x7feb_352d);
     v ^= v >> 15;
@@ -572,7 +701,15 @@ mod tests {
         std::thread::scope(|scope| {
             let reporting = scope.spawn(|| {
                 let times = (Duration::from_millis(40), Duration::from_millis(20));
-                report_progress(200, &done, times, reporter, |line| lines.push(line));
+                let gauge = || Gauge {
+                    rays: 0,
+                    expected: None,
+                    done: done.load(Ordering::Relaxed),
+                    all: 200,
+                    parts: "pixels",
+                };
+                let line = |seconds| progress_line("rendering", &gauge(), seconds);
+                report_progress(times, reporter, line, |line| lines.push(line));
             });
             std::thread::sleep(Duration::from_millis(20));
             done.store(50, Ordering::Relaxed);
@@ -616,9 +753,10 @@ mod tests {
     }
 
     /// Rays that depend on where the pixel is: one, one more right of the middle, two more
-    /// above it. At these sizes the sample grid is symmetric about the middle (every eighth
-    /// pixel of 320 x 180 from the fourth; every pixel of 40 x 20), so the estimate is exactly
-    /// 2.5 a sample; a sample taken at the wrong place, or counted wrong, moves it.
+    /// above it, 2.5 a sample over the image. Every pixel of 40 x 20 is sampled, so its
+    /// estimate is exact; 320 x 180 is sampled in cells, refined along the quarters' edges,
+    /// so its estimate is within a per mille. A sample taken at the wrong place, or counted
+    /// wrong, moves them.
     #[test]
     fn an_estimate_samples_the_image_evenly() {
         let scene = Scene::from_toml(
@@ -638,20 +776,16 @@ mod tests {
             let settings = RenderSettings { width, height, spp };
             let estimate = renderer.estimate(&scene, settings, by_place);
             let samples = (width * height * spp) as f64;
-            assert_eq!(estimate.rays, 2.5 * samples, "{width} x {height} x {spp}");
+            if width * height <= ESTIMATE_SAMPLES as u32 {
+                assert_eq!(estimate.rays, 2.5 * samples, "{width} x {height} x {spp}");
+            }
+            let off = (estimate.rays / (2.5 * samples) - 1.0).abs();
+            assert!(off < 1e-3, "{width} x {height} x {spp}: {estimate:?}");
         }
     }
 
     #[test]
-    fn progress_lines_say_how_far_and_how_long_to_go() {
-        assert_eq!(
-            progress_line(40, 100, 12.0),
-            "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go"
-        );
-        assert_eq!(
-            progress_line(0, 100, 5.0),
-            "rendering: 0 % of the pixels after 5.0 s, no pixel finished yet"
-        );
+    fn durations_are_said_in_the_unit_a_person_would_use() {
         assert_eq!(duration_words(59.9), "59.9 s");
         // Each unit from the first value it names.
         assert_eq!(duration_words(60.0), "1.0 min");

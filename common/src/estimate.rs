@@ -1,0 +1,582 @@
+//! What a render will cost, judged before it starts from a sample of its camera rays.
+//!
+//! The costs of pixels differ by a factor of a million (a pixel of sky casts one ray, one
+//! through a diamond a tree of millions), and a sample must find the rare costly ones:
+//! - the picture is cut into about [`Budget::cells`] cells, and each cell is sampled once at
+//!   a place inside it chosen by a hash of the cell (so jittered, yet the same every run); a
+//!   picture of no more pixels than that is sampled at every pixel;
+//! - the centre of every sphere too small for a cell to be sure to see is traced as a probe:
+//!   the probes are not part of the estimate, but tell where the cost changes;
+//! - then the cells whose cost differs most from their neighbours' (or their probes'),
+//!   weighed by their size, are cut in four and each quarter sampled, again and again, up to
+//!   [`Budget::refinements`] samples more;
+//! - all of it within [`Budget::rays`]: a first-pass sample whose tree the budget cuts short
+//!   counts the rays it did cast, for its own cell only, so the estimate is then a lower
+//!   bound ("at least"); a refining sample cut short leaves its cell as the first pass saw it.
+//!
+//! The estimate is the sum over the cells of their area times the cost of their sample;
+//! cells the budget left unsampled take the mean of those sampled.
+
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::medium::Media;
+use crate::ray::Ray;
+use crate::render::{RenderSettings, camera_ray, hash};
+use crate::scene::Scene;
+use crate::stats::RayStats;
+
+/// How much an estimate may trace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Cells of the first pass; a picture of no more pixels is sampled at every pixel.
+    pub cells: u64,
+    /// Samples the refining pass may add, in cells cut in four.
+    pub refinements: u64,
+    /// Rays the whole estimate may cast, probes included.
+    pub rays: u64,
+}
+
+/// What the sample saw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampled {
+    /// Rays the whole render will cast, judged from the sample.
+    pub rays: f64,
+    /// The ray budget ran out inside a sampled tree: the render costs at least `rays`.
+    pub at_least: bool,
+    /// Rays the estimate cast (probes included).
+    pub rays_cast: u64,
+    /// Camera samples it traced (probes not included).
+    pub samples: u64,
+    /// Seconds it took.
+    pub seconds: f64,
+}
+
+/// A rectangle of pixels, `x0..x1` by `y0..y1`, and the rays of its one sample.
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+    /// The pixel sampled.
+    at: (u32, u32),
+    /// Rays of the sample; `None` before it is traced.
+    cost: Option<f64>,
+    /// The budget cut the sample short: `cost` is a lower bound, for this cell alone.
+    cut: bool,
+    /// False once the cell is cut into smaller ones, which stand for it.
+    live: bool,
+}
+
+impl Cell {
+    fn new(x0: u32, y0: u32, x1: u32, y1: u32) -> Cell {
+        // A place inside the cell from a hash of its corners: jittered, and the same each run.
+        let seed = hash(hash(hash(x0) ^ y0.rotate_left(11)) ^ hash(x1 ^ y1.rotate_left(21)));
+        let at = (
+            x0 + seed % (x1 - x0),
+            y0 + hash(seed ^ 0x9e37_79b9) % (y1 - y0),
+        );
+        Cell {
+            x0,
+            y0,
+            x1,
+            y1,
+            at,
+            cost: None,
+            cut: false,
+            live: true,
+        }
+    }
+
+    fn area(&self) -> f64 {
+        (self.x1 - self.x0) as f64 * (self.y1 - self.y0) as f64
+    }
+
+    fn contains(&self, (x, y): (u32, u32)) -> bool {
+        (self.x0..self.x1).contains(&x) && (self.y0..self.y1).contains(&y)
+    }
+
+    /// The cell cut in two along each side longer than a pixel: two or four cells.
+    fn quarters(&self) -> Vec<Cell> {
+        let xs = split(self.x0, self.x1);
+        let ys = split(self.y0, self.y1);
+        let mut cells = Vec::with_capacity(4);
+        for &(y0, y1) in &ys {
+            for &(x0, x1) in &xs {
+                cells.push(Cell::new(x0, y0, x1, y1));
+            }
+        }
+        cells
+    }
+}
+
+/// `a..b` in two halves, or whole when it is one wide.
+fn split(a: u32, b: u32) -> Vec<(u32, u32)> {
+    if b - a > 1 {
+        let middle = a + (b - a) / 2;
+        vec![(a, middle), (middle, b)]
+    } else {
+        vec![(a, b)]
+    }
+}
+
+/// The tracing shared by the passes: one camera sample at a time, within the ray budget.
+struct Tracer<'a, F> {
+    scene: &'a Scene,
+    settings: RenderSettings,
+    camera: Camera,
+    media: Media,
+    trace: &'a F,
+    cast: u64,
+    budget: u64,
+}
+
+impl<F> Tracer<'_, F>
+where
+    F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+{
+    /// Traces one sample of pixel `(x, y)` (which of its `--spp` samples, from a hash of the
+    /// pixel), casting at most `limit` rays and never past the budget: its rays, and whether
+    /// the limit cut it short.
+    fn sample(&mut self, (x, y): (u32, u32), limit: u64) -> (f64, bool) {
+        let limit = limit.min(self.budget - self.cast);
+        let mut stats = RayStats {
+            ray_limit: limit,
+            ..RayStats::default()
+        };
+        let sample = hash(hash(x ^ 0x5bd1_e995) ^ y) % self.settings.spp.max(1);
+        let ray = camera_ray(&self.camera, &self.media, self.settings, x, y, sample);
+        (self.trace)(self.scene, &ray, &mut stats);
+        let rays = stats.total();
+        self.cast += rays;
+        (rays as f64, rays >= limit)
+    }
+
+    fn left(&self) -> u64 {
+        self.budget - self.cast
+    }
+}
+
+/// Samples what rendering `scene` at `settings` with `trace` costs, within `budget`
+/// (the module's comment says how).
+pub fn sample<F>(scene: &Scene, settings: RenderSettings, trace: &F, budget: Budget) -> Sampled
+where
+    F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+{
+    let start = Instant::now();
+    let RenderSettings { width, height, spp } = settings;
+    let mut tracer = Tracer {
+        scene,
+        settings,
+        camera: Camera::new(&scene.camera, width, height),
+        media: scene.media_at(scene.camera.position),
+        trace,
+        cast: 0,
+        budget: budget.rays.max(1),
+    };
+    let (mut cells, columns) = first_cells(width, height, budget.cells);
+    let mut at_least = false;
+    let mut samples = 0;
+    // In an order that jumps all over the picture, so that a pass the budget cuts short has
+    // seen every part of it alike.
+    let mut order: Vec<usize> = (0..cells.len()).collect();
+    order.sort_by_key(|&i| hash(i as u32 ^ 0x2545_f491));
+    for i in order {
+        let (rays, cut) = tracer.sample(cells[i].at, u64::MAX);
+        cells[i].cost = Some(rays);
+        cells[i].cut = cut;
+        samples += 1;
+        if cut {
+            at_least = true;
+            break;
+        }
+    }
+    if !at_least && let Some(columns) = columns {
+        let cell_size = (width / columns).min(height / (cells.len() as u32 / columns));
+        let small = small_spheres(scene, &tracer.camera, settings, cell_size);
+        let probes = probe(&mut tracer, small);
+        samples += refine(
+            &mut tracer,
+            &mut cells,
+            columns,
+            &probes,
+            budget.refinements,
+        );
+    }
+    Sampled {
+        rays: total(&cells) * spp.max(1) as f64,
+        at_least,
+        rays_cast: tracer.cast,
+        samples,
+        seconds: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// The first pass's cells, and how many columns they make: every pixel when the picture has
+/// no more than `cells` pixels (no columns then: such cells are not refined), else a grid of
+/// about `cells` cells as near square as the picture allows.
+fn first_cells(width: u32, height: u32, cells: u64) -> (Vec<Cell>, Option<u32>) {
+    let pixels = width as u64 * height as u64;
+    if pixels <= cells {
+        let every = (0..height)
+            .flat_map(|y| (0..width).map(move |x| Cell::new(x, y, x + 1, y + 1)))
+            .collect();
+        return (every, None);
+    }
+    let columns =
+        ((cells as f64 * width as f64 / height as f64).sqrt().round() as u32).clamp(1, width);
+    let rows = ((cells as f64 / columns as f64).round() as u32).clamp(1, height);
+    let grid = (0..rows)
+        .flat_map(|j| {
+            (0..columns).map(move |i| {
+                let x = |i: u32| (i as u64 * width as u64 / columns as u64) as u32;
+                let y = |j: u32| (j as u64 * height as u64 / rows as u64) as u32;
+                Cell::new(x(i), y(j), x(i + 1), y(j + 1))
+            })
+        })
+        .collect();
+    (grid, Some(columns))
+}
+
+/// The pixels at the centres of the spheres in view that are smaller than `cell_size` pixels
+/// across (a cell's one sample could miss them), each once, at most [`MAX_PROBES`], in an
+/// order that jumps over the picture.
+fn small_spheres(
+    scene: &Scene,
+    camera: &Camera,
+    settings: RenderSettings,
+    cell_size: u32,
+) -> Vec<(u32, u32)> {
+    let (width, height) = (settings.width as f32, settings.height as f32);
+    let mut pixels: Vec<(u32, u32)> = scene
+        .spheres
+        .iter()
+        .filter_map(|sphere| {
+            let (u, v, scale) = camera.project(sphere.center)?;
+            let across = 2.0 * sphere.radius * scale * width;
+            let seen = (0.0..1.0).contains(&u) && (0.0..1.0).contains(&v);
+            (seen && across < cell_size as f32).then_some(((u * width) as u32, (v * height) as u32))
+        })
+        .collect();
+    pixels.sort_by_key(|&(x, y)| (hash(x ^ y.rotate_left(16)), x, y));
+    pixels.dedup();
+    pixels.truncate(MAX_PROBES);
+    pixels
+}
+
+/// The most probes an estimate traces.
+const MAX_PROBES: usize = 4096;
+
+/// Traces each probe, within a quarter of the ray budget: the rays of each traced.
+fn probe<F>(tracer: &mut Tracer<'_, F>, pixels: Vec<(u32, u32)>) -> Vec<((u32, u32), f64)>
+where
+    F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+{
+    let mut allowance = tracer.left() / 4;
+    let mut probes = Vec::with_capacity(pixels.len());
+    for pixel in pixels {
+        if allowance == 0 {
+            break;
+        }
+        let (rays, _) = tracer.sample(pixel, allowance);
+        allowance = allowance.saturating_sub(rays as u64);
+        probes.push((pixel, rays));
+    }
+    probes
+}
+
+/// How much the cost changes over `costs`: the largest less the smallest.
+fn spread(costs: impl Iterator<Item = f64>) -> f64 {
+    let (low, high) = costs.fold((f64::INFINITY, 0.0f64), |(low, high), c| {
+        (low.min(c), high.max(c))
+    });
+    if low.is_finite() { high - low } else { 0.0 }
+}
+
+/// A cell waiting to be refined, the most promising first: its area times how much the cost
+/// changes about it (non-negative, so its bits order as the number does).
+type Candidate = (u64, usize);
+
+/// The refining pass: cuts the cells whose cost changes most about them (first against their
+/// neighbours in the grid of `columns` and their probes, then against the other quarters of
+/// the cell they were cut from and their probes), largest change times area first, and
+/// samples the quarters, until `most` samples were added or the budget runs out (the cell
+/// being cut then stays whole). The samples added.
+fn refine<F>(
+    tracer: &mut Tracer<'_, F>,
+    cells: &mut Vec<Cell>,
+    columns: u32,
+    probes: &[((u32, u32), f64)],
+    most: u64,
+) -> u64
+where
+    F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+{
+    let cost = |cell: &Cell| cell.cost.unwrap_or(0.0);
+    let probed = |cell: &Cell| {
+        probes
+            .iter()
+            .filter(|(pixel, _)| cell.contains(*pixel))
+            .map(|&(_, rays)| rays)
+            .collect::<Vec<f64>>()
+    };
+    let rows = cells.len() as u32 / columns;
+    let mut waiting: BinaryHeap<Candidate> = BinaryHeap::new();
+    for (i, cell) in cells.iter().enumerate() {
+        let (i_x, i_y) = (i as u32 % columns, i as u32 / columns);
+        let neighbours = (i_y.saturating_sub(1)..(i_y + 2).min(rows)).flat_map(|y| {
+            (i_x.saturating_sub(1)..(i_x + 2).min(columns)).map(move |x| (y * columns + x) as usize)
+        });
+        let change = spread(neighbours.map(|n| cost(&cells[n])).chain(probed(cell)));
+        waiting.push(((change * cell.area()).to_bits(), i));
+    }
+    let mut added = 0;
+    while added < most
+        && let Some((priority, i)) = waiting.pop()
+    {
+        if f64::from_bits(priority) <= 0.0 || tracer.left() == 0 {
+            break;
+        }
+        let parent = cells[i];
+        if parent.area() <= 1.0 {
+            continue;
+        }
+        let mut quarters = parent.quarters();
+        for quarter in &mut quarters {
+            if quarter.contains(parent.at) {
+                // The parent's sample lies in this quarter, as evenly as its own would.
+                quarter.at = parent.at;
+                quarter.cost = parent.cost;
+                continue;
+            }
+            let (rays, cut) = tracer.sample(quarter.at, u64::MAX);
+            added += 1;
+            if cut {
+                // The budget is spent: the parent, sampled whole, stays as it was, and the
+                // estimate as good as the first pass made it.
+                return added;
+            }
+            quarter.cost = Some(rays);
+        }
+        cells[i].live = false;
+        let change_among = spread(quarters.iter().map(cost));
+        for quarter in quarters {
+            let own = spread(std::iter::once(cost(&quarter)).chain(probed(&quarter)));
+            let change = change_among.max(own);
+            cells.push(quarter);
+            waiting.push(((change * quarter.area()).to_bits(), cells.len() - 1));
+        }
+    }
+    added
+}
+
+/// The rays of the whole picture (one sample a pixel): each live cell's area times its
+/// sample's rays, and the cells left unsampled at the mean of those sampled whole (a sample
+/// the budget cut short counts for its own cell only: what it cast is less than it costs).
+fn total(cells: &[Cell]) -> f64 {
+    let (mut whole, mut whole_area, mut short, mut unsampled_area) = (0.0, 0.0, 0.0, 0.0);
+    for cell in cells.iter().filter(|cell| cell.live) {
+        match cell.cost {
+            Some(cost) if cell.cut => short += cost * cell.area(),
+            Some(cost) => {
+                whole += cost * cell.area();
+                whole_area += cell.area();
+            }
+            None => unsampled_area += cell.area(),
+        }
+    }
+    let mean = if whole_area > 0.0 {
+        whole / whole_area
+    } else {
+        // Only the cut sample: it stands for every cell, at what it did cast.
+        short
+            / (cells
+                .iter()
+                .filter(|c| c.live && c.cut)
+                .map(Cell::area)
+                .sum::<f64>())
+    };
+    whole + short + unsampled_area * mean
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Camera;
+
+    const BUDGET: Budget = Budget {
+        cells: 1024,
+        refinements: 3072,
+        rays: 4_000_000,
+    };
+
+    /// A camera at 0,0,5 looking at the origin, and a sphere of `radius` there (or none).
+    fn scene(radius: Option<f32>) -> Scene {
+        let mut source =
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n".to_string();
+        if let Some(radius) = radius {
+            source += &format!(
+                "[[sphere]]\ncenter = [0.3, 0.2, 0]\nradius = {radius}\nmaterial = \"m\"\n\
+                 [materials.m]\nkind = \"mirror\"\n"
+            );
+        }
+        Scene::from_toml(&source, "test.toml").unwrap()
+    }
+
+    /// One ray a sample, and `extra` more when it meets an object: a cheap sky and a costly
+    /// object.
+    fn costly_objects(extra: u32) -> impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3 {
+        move |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            if scene.cast(ray, f32::INFINITY, stats).is_some() {
+                for _ in 0..extra {
+                    scene.cast(ray, f32::INFINITY, stats);
+                }
+            }
+            Vec3::ZERO
+        }
+    }
+
+    /// The rays a render of every pixel's sample casts with `trace`.
+    fn every_pixel(
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    ) -> f64 {
+        let camera = Camera::new(&scene.camera, settings.width, settings.height);
+        let media = scene.media_at(scene.camera.position);
+        let mut stats = RayStats::default();
+        for y in 0..settings.height {
+            for x in 0..settings.width {
+                let ray = camera_ray(&camera, &media, settings, x, y, 0);
+                trace(scene, &ray, &mut stats);
+            }
+        }
+        stats.total() as f64
+    }
+
+    fn settings(width: u32, height: u32) -> RenderSettings {
+        RenderSettings {
+            width,
+            height,
+            spp: 1,
+        }
+    }
+
+    /// A picture of no more pixels than cells is sampled at every pixel: the estimate is the
+    /// render's count, and no sample more is taken.
+    #[test]
+    fn a_small_picture_is_sampled_at_every_pixel() {
+        let scene = scene(Some(1.0));
+        let trace = costly_objects(40);
+        for size in [settings(32, 18), settings(1, 1), settings(1024, 1)] {
+            let sampled = sample(&scene, size, &trace, BUDGET);
+            assert_eq!(sampled.rays, every_pixel(&scene, size, &trace), "{size:?}");
+            assert_eq!(sampled.samples, (size.width * size.height) as u64);
+            assert_eq!(sampled.rays_cast as f64, sampled.rays, "{size:?}");
+            assert!(!sampled.at_least);
+        }
+    }
+
+    /// A sphere a few pixels across costs twenty thousand times a pixel of sky, half the
+    /// render's rays: the first pass's cells are larger than it and its one sample a cell
+    /// misses it (it alone says half the cost), but the sphere is probed, its cells refined,
+    /// and the estimate within a factor of 1.25 of the render's count, the same every time.
+    #[test]
+    fn a_small_costly_object_between_the_cells_is_found() {
+        let scene = scene(Some(0.02));
+        let trace = costly_objects(20_000);
+        let size = settings(640, 360);
+        let cast = every_pixel(&scene, size, &trace);
+        let pixels = (640 * 360) as f64;
+        assert!(cast > 1.8 * pixels, "the sphere is seen: {cast}");
+        let sampled = sample(&scene, size, &trace, BUDGET);
+        let ratio = sampled.rays / cast;
+        assert!((0.8..1.25).contains(&ratio), "{sampled:?} against {cast}");
+        assert!(sampled.samples > BUDGET.cells, "refined: {sampled:?}");
+        assert!(!sampled.at_least);
+        assert_eq!(sample(&scene, size, &trace, BUDGET).rays, sampled.rays);
+        let first_pass_only = Budget {
+            refinements: 0,
+            ..BUDGET
+        };
+        let rough = sample(&scene, size, &trace, first_pass_only);
+        assert!(rough.rays / cast < 0.6, "{rough:?} against {cast}");
+    }
+
+    /// Where nothing changes, nothing is refined: the first pass is the estimate.
+    #[test]
+    fn a_uniform_picture_is_not_refined() {
+        let scene = scene(None);
+        let sampled = sample(&scene, settings(640, 360), &costly_objects(5), BUDGET);
+        assert_eq!(sampled.rays, (640 * 360) as f64);
+        assert_eq!(
+            sampled.samples,
+            first_cells(640, 360, BUDGET.cells).0.len() as u64
+        );
+    }
+
+    /// A first pass cut short by the budget says "at least", and counts the sample it cut
+    /// for its own cell only: every pixel of 8 x 8 costs 100 rays, the budget 350, so three
+    /// are traced whole, the fourth cut at 50, and the 60 unsampled take the mean of the
+    /// three: 3 x 100 + 50 + 60 x 100.
+    #[test]
+    fn a_budget_cut_short_gives_at_least_with_the_cut_sample_for_its_own_cell() {
+        let scene = scene(None);
+        let hundred = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            for _ in 0..100 {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            Vec3::ZERO
+        };
+        let budget = Budget {
+            rays: 350,
+            ..BUDGET
+        };
+        let sampled = sample(&scene, settings(8, 8), &hundred, budget);
+        assert!(sampled.at_least);
+        assert_eq!((sampled.samples, sampled.rays_cast), (4, 350));
+        assert_eq!(sampled.rays, 300.0 + 50.0 + 60.0 * 100.0);
+        // A budget spent in the first sample: it stands for every cell.
+        let tiny = Budget { rays: 30, ..BUDGET };
+        let sampled = sample(&scene, settings(8, 8), &hundred, tiny);
+        assert_eq!((sampled.rays, sampled.at_least), (64.0 * 30.0, true));
+    }
+
+    /// The grid covers the picture exactly, cell by cell, near square, about as many cells
+    /// as asked; a cell's sample lies inside it; quarters cover their cell.
+    #[test]
+    fn cells_cover_the_picture_and_their_quarters_cover_them() {
+        for (width, height) in [(960, 540), (1025, 1), (33, 32), (7, 3000)] {
+            let (cells, columns) = first_cells(width, height, 1024);
+            let columns = columns.expect("a grid");
+            let area: f64 = cells.iter().map(Cell::area).sum();
+            assert_eq!(area, (width * height) as f64, "{width}x{height}");
+            assert!(
+                (900..=1100).contains(&cells.len()) || width == 1 || height < 100 || width < 100,
+                "{width}x{height}: {}",
+                cells.len()
+            );
+            assert_eq!(cells.len() as u32 % columns, 0);
+            for cell in &cells {
+                assert!(cell.contains(cell.at), "{cell:?}");
+                let quarters = cell.quarters();
+                let covered: f64 = quarters.iter().map(Cell::area).sum();
+                assert_eq!(covered, cell.area());
+                assert!(
+                    quarters
+                        .iter()
+                        .all(|q| q.contains(q.at) && cell.contains(q.at))
+                );
+            }
+        }
+        let (cells, _) = first_cells(960, 540, 1024);
+        // 43 x 24 cells of about 22 pixels square.
+        assert_eq!(cells.len(), 43 * 24);
+        assert_eq!(spread([3.0, 1.0, 7.0].into_iter()), 6.0);
+        assert_eq!(spread(std::iter::empty()), 0.0);
+    }
+}
