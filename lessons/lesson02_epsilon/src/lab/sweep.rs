@@ -14,6 +14,7 @@
 //!
 //! It prints both tables and draws the charts, on axes where zero and 10⁻⁵ both show.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use anyhow::Result;
@@ -24,7 +25,9 @@ use common::cli::BadInput;
 use common::console::print_lines;
 use common::geometry::SphereIntersection;
 use common::image_io::{OutputFormat, check_output_path, to_rgb8};
-use common::lesson::{Lesson, RunContext, display_path, render_lesson, scenes_dir};
+use common::lesson::{
+    Lesson, Planned, RunContext, display_path, estimate_plan, render_lesson, scenes_dir,
+};
 use common::material::Material;
 use common::object::ObjectId;
 use common::ray::{offset_fixed, offset_scaled, offset_ulps};
@@ -334,6 +337,51 @@ pub fn run_sweep_renders() -> u64 {
     sweep_renders(&SCALES) + telephoto_renders(&RATIOS)
 }
 
+/// Every render `--sweep` makes, in order: [`sweep`] of `scene` at `scales`, then
+/// [`telephoto_sweep`] of `telephoto_scene` at `ratios` (as [`sweep_renders`] and
+/// [`telephoto_renders`] count them), to be estimated before any starts.
+pub fn planned_renders<'a>(
+    scene: &'a Scene,
+    telephoto_scene: &Scene,
+    settings: RenderSettings,
+    (scales, ratios): (&[f32], &[f32]),
+) -> Vec<Planned<'a, Switches>> {
+    let once = |lesson: Switches, scene: Cow<'a, Scene>| Planned {
+        lesson,
+        scene,
+        settings,
+        times: 1,
+    };
+    let reference = Switches {
+        offset: Offset::Scaled,
+        ..Switches::default()
+    };
+    let mut plan = vec![once(reference.clone(), Cow::Borrowed(scene))];
+    for method in methods() {
+        for &scale in scales {
+            let lesson = Switches {
+                scale,
+                ..method.clone()
+            };
+            plan.push(once(lesson, Cow::Borrowed(scene)));
+        }
+    }
+    let reference_scene = telephoto(telephoto_scene, REFERENCE_RATIO);
+    plan.push(once(reference, Cow::Owned(reference_scene)));
+    for intersection in [SphereIntersection::Textbook, SphereIntersection::Stable] {
+        for method in methods() {
+            for &ratio in ratios {
+                let lesson = Switches {
+                    intersection,
+                    ..method.clone()
+                };
+                plan.push(once(lesson, Cow::Owned(telephoto(telephoto_scene, ratio))));
+            }
+        }
+    }
+    plan
+}
+
 /// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart to
 /// `--out` (a `.png`) or `out/lesson02_epsilon_sweep.png`.
 pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
@@ -357,7 +405,16 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
     }
     let telephoto_scene = common::cli::load_scene(&scenes_dir().join(TELEPHOTO_SCENE))?;
     let task = format!("{}: --sweep", Switches::NAME);
-    let _progress = context.renderer.task(task, run_sweep_renders());
+    let plan = planned_renders(
+        context.scene()?,
+        &telephoto_scene,
+        context.settings,
+        (&SCALES, &RATIOS),
+    );
+    let estimate = estimate_plan(&task, &plan, context.renderer, context.common.max_rays)?;
+    let _progress = context
+        .renderer
+        .task_estimated(task, run_sweep_renders(), estimate);
     let rows = sweep(
         context.scene()?,
         context.settings,

@@ -17,6 +17,7 @@
 //! [`REPEATS`] runs. The renders take the median of [`RENDER_REPEATS`] runs on the renderer's
 //! threads. The machine and its load change the numbers; their order is what matters.
 
+use std::borrow::Cow;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -26,7 +27,7 @@ use common::chart::{Axis, Chart, Series, draw_chart_rows};
 use common::cli::BadInput;
 use common::console::print_lines;
 use common::image_io::{check_output_path, png_bytes, to_rgb8, write_all_atomically};
-use common::lesson::{Lesson, RunContext, display_path, render_median};
+use common::lesson::{Lesson, Planned, RunContext, display_path, estimate_plan, render_median};
 use common::optics::{
     critical_angle, fresnel, refractive_index, schlick, schlick_naive, thin_wall_fresnel,
     thin_wall_reflectance,
@@ -197,6 +198,27 @@ const MODELS: [FresnelModel; 3] = [
 /// How many renders [`render_costs`] makes: each model, timed.
 pub fn chart_renders() -> u64 {
     (MODELS.len() * RENDER_REPEATS) as u64
+}
+
+/// Every render [`render_costs`] makes, with how many times (as [`chart_renders`] counts
+/// them), to be estimated before any starts.
+pub fn planned_renders<'a>(
+    switches: &Switches,
+    scene: &'a Scene,
+    settings: RenderSettings,
+) -> Vec<Planned<'a, Switches>> {
+    MODELS
+        .iter()
+        .map(|&fresnel| Planned {
+            lesson: Switches {
+                fresnel,
+                ..switches.clone()
+            },
+            scene: Cow::Borrowed(scene),
+            settings,
+            times: RENDER_REPEATS as u64,
+        })
+        .collect()
 }
 
 /// Renders `scene` with each `--fresnel` model (the other switches as given), times it and
@@ -477,10 +499,14 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
         check_output_path(path).map_err(|err| BadInput(format!("--chart: {err:#}")))?;
     }
     let scene = switches.prepare_scene(context.scene()?).into_owned();
+    let task = format!("{}: --chart", Switches::NAME);
+    let plan = planned_renders(switches, &scene, RENDER_SIZE);
+    let estimate = estimate_plan(&task, &plan, context.renderer, context.common.max_rays)?;
     let (curves, errors) = charts();
     let costs = measure_costs();
-    let task = format!("{}: --chart", Switches::NAME);
-    let _progress = context.renderer.task(task, chart_renders());
+    let _progress = context
+        .renderer
+        .task_estimated(task, chart_renders(), estimate);
     let renders = render_costs(switches, &scene, RENDER_SIZE, context.renderer);
     let pictures = [curves, errors, speed_charts(&costs, &renders)];
     let mut files = Vec::with_capacity(pictures.len());

@@ -25,6 +25,7 @@
 //! Times are the median of [`RENDER_REPEATS`] renders on the renderer's threads: the machine
 //! and its load change them, their order is what matters.
 
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
@@ -32,7 +33,9 @@ use common::chart::{Axis, Chart, Series, save_chart_rows};
 use common::cli::BadInput;
 use common::console::print_lines;
 use common::image_io::check_output_path;
-use common::lesson::{Lesson, RunContext, display_path, render_lesson, render_median};
+use common::lesson::{
+    Lesson, Planned, RunContext, display_path, estimate_plan, render_lesson, render_median,
+};
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 
@@ -308,15 +311,54 @@ pub fn chart_renders(deepest: u32, weights: usize) -> u64 {
     (timed * RENDER_REPEATS + 1) as u64
 }
 
+/// Every render [`measure_depths`] makes up to `deepest` and at `weights`, with how many
+/// times (as [`chart_renders`] counts them), to be estimated before any starts.
+pub fn planned_renders<'a>(
+    switches: &Switches,
+    scene: &'a Scene,
+    settings: RenderSettings,
+    deepest: u32,
+    weights: &[f32],
+) -> Vec<Planned<'a, Switches>> {
+    let planned = |max_depth: u32, min_weight: f32, times: usize| Planned {
+        lesson: Switches {
+            max_depth,
+            min_weight,
+            ..switches.clone()
+        },
+        scene: Cow::Borrowed(scene),
+        settings,
+        times: times as u64,
+    };
+    let mut plan = vec![
+        planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, RENDER_REPEATS),
+        planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0, 1),
+    ];
+    plan.extend((0..=deepest).map(|depth| planned(depth, 0.0, RENDER_REPEATS)));
+    plan.extend(
+        weights
+            .iter()
+            .map(|&weight| planned(REFERENCE_DEPTH, weight, RENDER_REPEATS)),
+    );
+    plan
+}
+
 /// `--chart`: checks the chart's path, measures, draws the chart, and then prints the
 /// measurements as CSV: a stdout that cannot take them loses no chart.
 pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     let path = chart_path(context.common.out.as_deref());
     check_output_path(&path).map_err(|err| BadInput(format!("--chart: {err:#}")))?;
     let task = format!("{}: --chart", Switches::NAME);
-    let _progress = context
-        .renderer
-        .task(task, chart_renders(DEPTHS_CHARTED, MIN_WEIGHTS.len()));
+    let plan = planned_renders(
+        switches,
+        context.scene()?,
+        RENDER_SIZE,
+        DEPTHS_CHARTED,
+        &MIN_WEIGHTS,
+    );
+    let estimate = estimate_plan(&task, &plan, context.renderer, context.common.max_rays)?;
+    let renders = chart_renders(DEPTHS_CHARTED, MIN_WEIGHTS.len());
+    let _progress = context.renderer.task_estimated(task, renders, estimate);
     let measured = measure_depths(
         switches,
         context.scene()?,
