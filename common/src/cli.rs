@@ -16,7 +16,10 @@ use crate::console::{print_lines, printable};
 use crate::image_io::{
     OutputFormat, check_output_path, remove_temporary_files_on_signals, write_frame, write_png,
 };
-use crate::lesson::{Lab, Lesson, RunContext, default_scene, display_path, render_lesson_within};
+use crate::lesson::{
+    Lab, Lesson, RunContext, announce, default_scene, display_path, estimate_lesson,
+    render_lesson_estimated, render_lesson_within,
+};
 use crate::render::{Frame, RenderSettings, Renderer, TooCostly};
 use crate::scene::Scene;
 use crate::scene_file::SceneError;
@@ -100,8 +103,17 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    parse_with(command::<L>(), args)
+}
+
+/// [`parse`] by `command` (lesson `L`'s, restyled).
+fn parse_with<L: Lesson, I, T>(command: clap::Command, args: I) -> Result<Cli<L>, clap::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
     let argv: Vec<OsString> = args.into_iter().map(Into::into).collect();
-    let matches = command::<L>().try_get_matches_from(&argv)?;
+    let matches = command.try_get_matches_from(&argv)?;
     let mut cli = Cli::<L>::from_arg_matches(&matches)?;
     cli.given = matches
         .ids()
@@ -130,15 +142,21 @@ pub fn switches_given<L: Lesson>(
     switches: &str,
 ) -> Result<L> {
     let extra: Vec<&str> = switches.split_whitespace().collect();
-    let bad = |why: String| BadInput(format!("{flag} {:?}: {why}", printable(switches)));
+    // Escaped once, here, and quoted as given (a quote inside stays a quote): the message is
+    // one line, whatever the switches hold.
+    let echo = printable(switches).replace('\n', "\\n");
+    let bad = |why: String| BadInput(format!("{flag} \"{echo}\": {why}"));
     if extra.is_empty() {
         return Err(bad(format!(
             "give the switches {whose} changes, e.g. {flag} \"--tir off\""
         ))
         .into());
     }
-    let alone = parse::<L, _, _>(std::iter::once(L::NAME).chain(extra.iter().copied()))
-        .map_err(|err| bad(first_line(&err.to_string())))?;
+    let alone = parse_with::<L, _, _>(
+        plain(command::<L>()),
+        std::iter::once(L::NAME).chain(extra.iter().copied()),
+    )
+    .map_err(|err| bad(clap_message(&err)))?;
     let shared = flag_ids(<CommonArgs as clap::Args>::augment_args(
         clap::Command::new("shared"),
     ));
@@ -162,13 +180,35 @@ pub fn switches_given<L: Lesson>(
         argv.to_vec()
     };
     args.extend(extra.iter().map(OsString::from));
-    let matches = command::<L>()
+    let matches = plain(command::<L>())
         .args_override_self(true)
         .try_get_matches_from(args)
-        .map_err(|err| bad(first_line(&err.to_string())))?;
-    let cli =
-        Cli::<L>::from_arg_matches(&matches).map_err(|err| bad(first_line(&err.to_string())))?;
+        .map_err(|err| bad(clap_message(&err)))?;
+    let cli = Cli::<L>::from_arg_matches(&matches).map_err(|err| bad(clap_message(&err)))?;
     Ok(cli.lesson)
+}
+
+/// `command` with no colours or bold in its messages: what [`clap_message`] reads is then
+/// clap's words and the user's text only.
+fn plain(command: clap::Command) -> clap::Command {
+    command.styles(clap::builder::Styles::plain())
+}
+
+/// A `clap` message as one line, without its "error: ", its usage and its pointer to
+/// `--help`, but with the rest (the possible values, a tip): "invalid value 'nope' for
+/// '--fresnel <FRESNEL>'; [possible values: exact, schlick, schlick-naive]". Read with the
+/// user's text as given (clap's plain text would drop an escape sequence in it, with what
+/// follows), for the caller to escape once.
+fn clap_message(err: &clap::Error) -> String {
+    let rendered = err.render().ansi().to_string();
+    let lines: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .filter(|line| !line.is_empty())
+        .filter(|line| !line.starts_with("Usage:") && !line.starts_with("For more information"))
+        .map(|line| line.strip_prefix("error: ").unwrap_or(line))
+        .collect();
+    printable(&lines.join("; ")).into_owned()
 }
 
 /// The ids of the flags of `command`.
@@ -177,12 +217,6 @@ fn flag_ids(command: clap::Command) -> Vec<String> {
         .get_arguments()
         .map(|arg| arg.get_id().to_string())
         .collect()
-}
-
-/// The first line of a `clap` message, without its "error: ".
-fn first_line(message: &str) -> String {
-    let line = message.lines().next().unwrap_or_default();
-    line.trim_start_matches("error: ").to_string()
 }
 
 /// What `b`'s description says that `a`'s does not, and what `a`'s says in those places
@@ -206,30 +240,38 @@ pub fn changed_switches(a: &str, b: &str) -> (String, String) {
     (was.join(", "), now.join(", "))
 }
 
-/// `--compare`: renders A and B, writes them side by side with their heat-map and prints how
-/// they differ.
+/// `--compare`: estimates A and B, refusing either past `--max-rays` (naming it) before
+/// anything is rendered, renders them, writes them side by side with their heat-map and
+/// prints how they differ. `switches` are B's, as given.
 fn run_compare<L: Lesson>(
-    lesson: &L,
-    b: &L,
+    (lesson, b, switches): (&L, &L, &str),
     scene: &Scene,
     context: &RunContext<'_>,
     out: &Path,
 ) -> Result<()> {
-    let common = context.common;
-    let a_frame = render_lesson_within(
-        lesson,
-        scene,
-        context.settings,
-        context.renderer,
-        common.max_rays,
-    )?;
-    let b_frame = render_lesson_within(
-        b,
-        scene,
-        context.settings,
-        context.renderer,
-        common.max_rays,
-    )?;
+    let (settings, renderer) = (context.settings, context.renderer);
+    let b_switches = switches.split_whitespace().collect::<Vec<_>>().join(" ");
+    let sides = [
+        (lesson, "A".to_string()),
+        (b, format!("B ({})", printable(&b_switches))),
+    ];
+    let mut estimates = Vec::with_capacity(2);
+    for (side, name) in &sides {
+        let estimate = estimate_lesson(*side, scene, settings, renderer);
+        if estimate.rays > context.common.max_rays {
+            let refused = TooCostly::new(estimate, context.common.max_rays);
+            return Err(refused.of(format!("{name}: this render")).into());
+        }
+        estimates.push(estimate);
+    }
+    for ((side, name), estimate) in sides.iter().zip(&estimates) {
+        announce(
+            &format!("{}: {name} [{}]", L::NAME, side.describe()),
+            estimate,
+        );
+    }
+    let a_frame = render_lesson_estimated(lesson, scene, settings, renderer, &estimates[0]);
+    let b_frame = render_lesson_estimated(b, scene, settings, renderer, &estimates[1]);
     let (a_label, b_label) = changed_switches(&lesson.describe(), &b.describe());
     let (a_shown, b_shown) = (Shown::new(&a_frame), Shown::new(&b_frame));
     let difference = crate::compare::difference(&a_shown, &b_shown, &a_label, &b_label);
@@ -323,7 +365,7 @@ pub fn run<L: Lesson>(cli: Cli<L>) -> Result<()> {
         }
         let scene = context.scene()?;
         lesson.introduce(&lesson.prepare_scene(scene));
-        return run_compare(&lesson, &b, scene, &context, &out);
+        return run_compare((&lesson, &b, switches), scene, &context, &out);
     }
     if let Some(pixel) = common.explain {
         refuse_lab_flags::<L>(&given, "--explain")?;

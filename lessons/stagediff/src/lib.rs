@@ -36,8 +36,8 @@ use common::console::print_lines;
 use common::image_io::{
     OutputFormat, check_output_path, remove_temporary_files_on_signals, write_png,
 };
-use common::lesson::display_path;
-use common::render::{RenderSettings, Renderer};
+use common::lesson::{announce, display_path};
+use common::render::{MAX_RAYS, RenderSettings, Renderer, TooCostly};
 
 use crate::stage::{Setup, Stage, parse_stage};
 use crate::summary::{summary, switch_changes};
@@ -190,9 +190,24 @@ pub fn run(args: Args) -> Result<()> {
         height,
         spp: 1,
     };
+    // Both estimated, and either refused, before either renders.
+    let sides = [("A", a, &a_setup), ("B", b, &b_setup)];
+    let mut estimates = Vec::with_capacity(2);
+    for (letter, stage, setup) in sides {
+        let estimate = setup.estimate(&loaded, settings, &renderer);
+        let name = label(letter, stage, setup);
+        if estimate.rays > MAX_RAYS {
+            let refused = TooCostly::new(estimate, MAX_RAYS).of(format!("{name}: this render"));
+            return Err(refused.into());
+        }
+        estimates.push((name, estimate));
+    }
+    for (name, estimate) in &estimates {
+        announce(&format!("{NAME}: {name}"), estimate);
+    }
     let (a_frame, b_frame) = (
-        a_setup.render(&loaded, settings, &renderer)?,
-        b_setup.render(&loaded, settings, &renderer)?,
+        a_setup.render(&loaded, settings, &renderer, &estimates[0].1),
+        b_setup.render(&loaded, settings, &renderer, &estimates[1].1),
     );
     let (a_shown, b_shown) = (Shown::new(&a_frame), Shown::new(&b_frame));
     let measured = difference(&a_shown, &b_shown, a.name, b.name);

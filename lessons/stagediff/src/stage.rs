@@ -6,8 +6,10 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use common::cli::switches_given;
-use common::lesson::{Lesson, render_lesson_within, scenes_dir};
-use common::render::{Frame, MAX_RAYS, RenderSettings, Renderer};
+use common::lesson::{Lesson, estimate_lesson, render_lesson_estimated, scenes_dir};
+#[cfg(doc)]
+use common::render::MAX_RAYS;
+use common::render::{CostEstimate, Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 
 /// One lesson, as `stagediff` compares it.
@@ -96,27 +98,43 @@ pub fn switches_of<L: Lesson>() -> Vec<Switch> {
         .collect()
 }
 
-/// A lesson's render of a scene, its switches set.
-type RenderFn = Box<dyn Fn(&Scene, RenderSettings, &Renderer) -> Result<Frame>>;
+/// A lesson's render of a scene, its switches set, once estimated.
+type RenderFn = Box<dyn Fn(&Scene, RenderSettings, &Renderer, &CostEstimate) -> Frame>;
+/// What that render will cost.
+type EstimateFn = Box<dyn Fn(&Scene, RenderSettings, &Renderer) -> CostEstimate>;
 
 /// A lesson with its switches set, ready to render.
 pub struct Setup {
     /// The switches given on top of its defaults, one space apart (`--max-depth 2`); `None`
     /// with its defaults.
     pub switches: Option<String>,
+    estimate: EstimateFn,
     render: RenderFn,
 }
 
 impl Setup {
-    /// The lesson on `scene` at `settings`. A render estimated past [`MAX_RAYS`] is bad
-    /// input, refused before it starts, as a lesson refuses it.
+    /// What the lesson on `scene` at `settings` will cost, judged before it renders
+    /// ([`Renderer::estimate`]); `stagediff` refuses a render past [`MAX_RAYS`], as a lesson
+    /// does, before either renders.
+    pub fn estimate(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        renderer: &Renderer,
+    ) -> CostEstimate {
+        (self.estimate)(scene, settings, renderer)
+    }
+
+    /// The lesson on `scene` at `settings`, estimated to cast `estimate`
+    /// ([`Setup::estimate`]): its progress is of rays against it.
     pub fn render(
         &self,
         scene: &Scene,
         settings: RenderSettings,
         renderer: &Renderer,
-    ) -> Result<Frame> {
-        (self.render)(scene, settings, renderer)
+        estimate: &CostEstimate,
+    ) -> Frame {
+        (self.render)(scene, settings, renderer, estimate)
     }
 }
 
@@ -125,12 +143,14 @@ fn setup_of<L: Lesson + Default>(switches: Option<&str>, whose: &str) -> Result<
         Some(switches) => switches_given::<L>("--switches", whose, &[], switches)?,
         None => L::default(),
     };
+    let estimated = lesson.clone();
     Ok(Setup {
         switches: switches.map(|text| text.split_whitespace().collect::<Vec<_>>().join(" ")),
-        render: Box::new(move |scene, settings, renderer| {
-            Ok(render_lesson_within(
-                &lesson, scene, settings, renderer, MAX_RAYS,
-            )?)
+        estimate: Box::new(move |scene, settings, renderer| {
+            estimate_lesson(&estimated, scene, settings, renderer)
+        }),
+        render: Box::new(move |scene, settings, renderer, estimate| {
+            render_lesson_estimated(&lesson, scene, settings, renderer, estimate)
         }),
     })
 }
