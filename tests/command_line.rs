@@ -873,3 +873,146 @@ fn explain_refuses_what_it_cannot_honour() {
         "{err:#}"
     );
 }
+
+/// `--max-rays` holds for an instrument as a whole: `--max-rays 1` refuses lesson 02's
+/// `--sweep` and the `--chart` of lessons 05 and 06 with exit code 2 before they render or
+/// write anything, naming how many renders they would have made.
+#[test]
+fn max_rays_refuses_each_instrument_as_a_whole_before_it_renders() {
+    use lesson05_fresnel::Switches as Fresnel;
+    use lesson06_ray_depth::Switches as Depth;
+    let dir = scratch("instrument-max-rays");
+    let out = dir.join("chart.png");
+    let out = out.to_str().unwrap();
+    let args = [
+        "--max-rays",
+        "1",
+        "--width",
+        "16",
+        "--height",
+        "9",
+        "--out",
+        out,
+    ];
+    let sweep = lesson02_epsilon::lab::sweep::run_sweep_renders();
+    let depth_chart = lesson06_ray_depth::lab::charts::chart_renders(
+        lesson06_ray_depth::lab::charts::DEPTHS_CHARTED,
+        lesson06_ray_depth::lab::charts::MIN_WEIGHTS.len(),
+    );
+    let fresnel_chart = lesson05_fresnel::lab::charts::chart_renders();
+    let refusals = [
+        (
+            run(cli::<Epsilon>(&[&["--sweep"][..], &args].concat())),
+            format!("lesson02_epsilon: --sweep ({sweep} renders) would cast about"),
+        ),
+        (
+            run(cli::<Depth>(&[&["--chart"][..], &args].concat())),
+            format!("lesson06_ray_depth: --chart ({depth_chart} renders) would cast"),
+        ),
+        (
+            run(cli::<Fresnel>(&[&["--chart"][..], &args].concat())),
+            format!("lesson05_fresnel: --chart ({fresnel_chart} renders) would cast"),
+        ),
+    ];
+    for (result, expected) in refusals {
+        let err = result.expect_err(&expected);
+        assert_eq!(exit_code(&err), 2, "{err:#}");
+        let said = format!("{err:#}");
+        assert!(said.starts_with(&expected), "{said}");
+        assert!(said.contains("past --max-rays 1e0"), "{said}");
+    }
+    assert!(files_in(&dir).is_empty(), "{:?}", files_in(&dir));
+}
+
+/// `--compare` estimates A and B before either renders and names the one refused: lesson
+/// 06 at depth 36 (A, let through, minutes of rendering) against depth 63 (B, past
+/// `--max-rays`) is refused within seconds, naming B and its switches; with the two swapped,
+/// naming A.
+#[test]
+fn compare_refuses_either_side_before_rendering_and_names_it() {
+    use lesson06_ray_depth::Switches as Depth;
+    let dir = scratch("compare-max-rays");
+    let out = dir.join("slide.png");
+    let out = out.to_str().unwrap();
+    let start = std::time::Instant::now();
+    let b_refused = run(cli::<Depth>(&[
+        "--max-depth",
+        "36",
+        "--max-rays",
+        "3e9",
+        "--compare",
+        " --max-depth  63",
+        "--out",
+        out,
+    ]))
+    .unwrap_err();
+    let took = start.elapsed();
+    assert_eq!(exit_code(&b_refused), 2, "{b_refused:#}");
+    let said = format!("{b_refused:#}");
+    assert!(
+        said.starts_with("B (--max-depth 63): this render would cast at least"),
+        "{said}"
+    );
+    assert!(
+        took.as_secs_f64() < 20.0,
+        "refused only after {took:?}: A was rendered"
+    );
+    let a_refused = run(cli::<Depth>(&[
+        "--max-depth",
+        "63",
+        "--compare",
+        "--max-depth 2",
+        "--out",
+        out,
+    ]))
+    .unwrap_err();
+    let said = format!("{a_refused:#}");
+    assert!(said.starts_with("A: this render would cast"), "{said}");
+    assert!(files_in(&dir).is_empty(), "{:?}", files_in(&dir));
+}
+
+/// What `--compare`'s switches hold is echoed in its error escaped once, quoted as given,
+/// on one line and whole, with clap's reason whole too (the possible values): a control
+/// code is `\u{1b}`, never `\\u{1b}` nor dropped with what follows it.
+#[test]
+fn compare_errors_are_escaped_once_and_whole() {
+    use lesson05_fresnel::Switches as Fresnel;
+    let long = "y".repeat(300);
+    let cases = [
+        (
+            "--fresnel \u{1b}]0;X\u{7}".to_string(),
+            "--compare \"--fresnel \\u{1b}]0;X\\u{7}\": invalid value '\\u{1b}]0;X\\u{7}' for \
+             '--fresnel <FRESNEL>'; [possible values: exact, schlick, schlick-naive]"
+                .to_string(),
+        ),
+        (
+            "--fresnel \"x\"".to_string(),
+            "--compare \"--fresnel \"x\"\": invalid value '\"x\"' for '--fresnel <FRESNEL>'"
+                .to_string(),
+        ),
+        (
+            format!("--fresnel {long}"),
+            format!("--compare \"--fresnel {long}\": invalid value '{long}' for"),
+        ),
+        (
+            "--tir\noff x".to_string(),
+            "--compare \"--tir\\noff x\": unexpected argument 'x' found".to_string(),
+        ),
+        (
+            "--fresnel \u{9b}31m".to_string(),
+            "--compare \"--fresnel \\u{9b}31m\": invalid value '\\u{9b}31m'".to_string(),
+        ),
+    ];
+    for (switches, expected) in cases {
+        let args = ["--width", "8", "--height", "8", "--compare", &switches];
+        let err = run(cli::<Fresnel>(&args)).expect_err(&switches);
+        assert_eq!(exit_code(&err), 2, "{err:#}");
+        let said = format!("{err:#}");
+        assert!(said.starts_with(&expected), "{switches:?}: {said}");
+        assert!(!said.contains("\\\\"), "escaped twice: {said}");
+        assert!(
+            !said.chars().any(char::is_control),
+            "a raw control character: {said:?}"
+        );
+    }
+}

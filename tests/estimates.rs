@@ -84,8 +84,8 @@ fn the_estimate_finds_a_cluster_of_small_glass_balls() {
         ESTIMATE_BUDGET,
     );
     holds(
-        "cluster 480x270 depth 12",
-        &depth(12),
+        "cluster 480x270 depth 24",
+        &depth(24),
         &scene,
         settings(480, 270),
         ESTIMATE_BUDGET,
@@ -98,7 +98,7 @@ fn the_estimate_finds_a_cluster_of_small_glass_balls() {
 #[test]
 fn the_estimate_of_a_small_deep_render_is_exact_or_at_least() {
     let scene = testkit::load(&default_scene::<Depth>());
-    for max_depth in [24, 32, 40] {
+    for max_depth in [24, 32, 40, 44] {
         let what = format!("lesson 06 32x18 depth {max_depth}");
         holds(
             &what,

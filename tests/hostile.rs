@@ -33,7 +33,7 @@ fn main() -> ExitCode {
     if let Some(map) = std::env::var_os(MAP_VAR) {
         return load_map_and_report_peak(Path::new(&map));
     }
-    let checks: [(&str, Check); 12] = [
+    let checks: [(&str, Check); 14] = [
         (
             "every lesson's --stats into a full disk or a closed pipe",
             stats_into_a_full_or_closed_stdout,
@@ -50,6 +50,14 @@ fn main() -> ExitCode {
         (
             "a long render says how far it has got",
             a_long_render_reports_its_progress,
+        ),
+        (
+            "the renders of issue 24 are announced before they start",
+            long_renders_are_announced,
+        ),
+        (
+            "an instrument's progress line speaks for all its renders",
+            an_instruments_progress_speaks_for_the_whole,
         ),
         (
             "on a terminal a long render draws a bar, and --quiet none",
@@ -456,17 +464,13 @@ fn a_render_of_days_is_refused_at_once() -> Result<(), String> {
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }
 
-/// A render of minutes (lesson 06 at depth 30, let through by `--max-rays`) says after
-/// [`common::render::PROGRESS_AFTER`] how many of its pixels are done and how long the rest
-/// will take; the check stops it at its first progress line.
-fn a_long_render_reports_its_progress() -> Result<(), String> {
+/// Runs `lesson` with `args`, stderr piped and stdout dropped, until it writes a line on
+/// stderr holding `until` (or ends): the lines it wrote, that one last; then stops it.
+fn stderr_until(lesson: &str, args: &[&str], until: &str) -> Result<Vec<String>, String> {
     use std::io::BufRead;
-    let dir = scratch("progress");
-    let out = dir.join("deep.png");
     let mut child = Command::new(std::env::current_exe().expect("the test binary"))
-        .args(["--max-depth", "30", "--max-rays", "1e13", "--out"])
-        .arg(&out)
-        .env(LESSON_VAR, "lesson06_ray_depth")
+        .args(args)
+        .env(LESSON_VAR, lesson)
         .env("DISPLAY", "")
         .env("WAYLAND_DISPLAY", "")
         .stdin(Stdio::null())
@@ -476,41 +480,128 @@ fn a_long_render_reports_its_progress() -> Result<(), String> {
         .map_err(|err| err.to_string())?;
     let stderr = std::io::BufReader::new(child.stderr.take().expect("piped"));
     let mut said = Vec::new();
-    let mut progress = None;
     for line in stderr.lines() {
         let line = line.map_err(|err| err.to_string())?;
-        let is_progress = line.contains("rendering: ");
+        let found = line.contains(until);
         said.push(line);
-        if is_progress {
-            progress = said.last().cloned();
+        if found {
             break;
         }
     }
     let _ = child.kill();
     let _ = child.wait();
-    let Some(line) = progress else {
+    Ok(said)
+}
+
+/// The share a progress line gives, "... : 40 % of about 1.2e9 rays ...", if it gives one.
+fn percent_of_rays(line: &str) -> Option<f64> {
+    let (before, _) = line.split_once(" % of ")?;
+    before.rsplit(' ').next()?.parse().ok()
+}
+
+/// A render of minutes (lesson 06 at depth 30, let through by `--max-rays`) says after
+/// [`common::render::PROGRESS_AFTER`] how many of the rays it was estimated to cast it has
+/// cast, how many of its pixels are done, and how long the rest will take; the check stops
+/// it at its first progress line.
+fn a_long_render_reports_its_progress() -> Result<(), String> {
+    let dir = scratch("progress");
+    let out = dir.join("deep.png");
+    let out_arg = out.to_str().expect("a UTF-8 path");
+    let args = ["--max-depth", "30", "--max-rays", "1e13", "--out", out_arg];
+    let said = stderr_until("lesson06_ray_depth", &args, "rendering: ")?;
+    let line = said.last().cloned().unwrap_or_default();
+    if !line.contains("rendering: ") {
         return Err(format!("no progress line: {said:?}"));
-    };
+    }
     if said
         .iter()
         .any(|line| line.contains('\r') || line.contains("=>"))
     {
         return Err(format!("a bar was drawn into a pipe: {said:?}"));
     }
-    if !line.contains("% of the pixels after") || !line.contains(" to go") {
-        return Err(format!("no pixel counted done after 3 s: {line}"));
+    // Announced first: estimated at more than PROGRESS_AFTER.
+    if !said.iter().any(|line| line.contains("] will cast ")) {
+        return Err(format!("not announced: {said:?}"));
     }
-    // Of all the pixels: a render of minutes is not done, nor past done, after 3 s.
-    let percent = line
-        .split("rendering: ")
-        .nth(1)
-        .and_then(|rest| rest.split(' ').next())
-        .and_then(|n| n.parse::<f64>().ok());
-    if !percent.is_some_and(|p| (0.0..100.0).contains(&p)) {
-        return Err(format!("not a share of the pixels: {line}"));
+    if !line.contains(" rays (")
+        || !line.contains("% of the pixels) after")
+        || !line.contains(" to go")
+    {
+        return Err(format!(
+            "not a share of the rays, with the pixels, and a time to go: {line}"
+        ));
+    }
+    // A render of minutes is not done, nor past done, after 3 s.
+    if !percent_of_rays(&line).is_some_and(|p| (0.0..100.0).contains(&p)) {
+        return Err(format!("not a share of the rays: {line}"));
     }
     if out.exists() {
         return Err("a stopped render wrote its image".to_string());
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// The three renders of issue 24 that said nothing up front are announced before they
+/// start: a cluster of small glass balls at depth 24 (its estimate sees the cluster), and
+/// lesson 06 at 32x18 and at 64x36 at depth 63 (an estimate that ran out of rays, which says
+/// so). Each is stopped at its announcement.
+fn long_renders_are_announced() -> Result<(), String> {
+    let dir = scratch("announced");
+    let out = dir.join("deep.png");
+    let out = out.to_str().expect("a UTF-8 path");
+    let cluster = common::lesson::workspace_dir().join("tests/scenes/glass_cluster.toml");
+    let cluster = cluster.to_str().expect("a UTF-8 path");
+    let cases: [&[&str]; 3] = [
+        &["--scene", cluster, "--max-depth", "24"],
+        &["--width", "32", "--height", "18", "--max-depth", "63"],
+        &["--width", "64", "--height", "36", "--max-depth", "63"],
+    ];
+    for case in cases {
+        let args = [case, &["--out", out][..]].concat();
+        let said = stderr_until("lesson06_ray_depth", &args, "] will cast ")?;
+        let line = said.last().cloned().unwrap_or_default();
+        if !line.contains("] will cast ") {
+            return Err(format!("{case:?} not announced: {said:?}"));
+        }
+        if line.contains("at least") && !line.contains("ran out of rays, so likely far more") {
+            return Err(format!(
+                "{case:?}: an at-least estimate not said to be one: {line}"
+            ));
+        }
+    }
+    std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
+}
+
+/// An instrument's progress speaks for all of it: lesson 06's `--chart` is announced with
+/// its renders, and its first progress line (no terminal) is of the rays of all of them,
+/// with how many are done and one time to go; no render prints a line of its own.
+fn an_instruments_progress_speaks_for_the_whole() -> Result<(), String> {
+    let dir = scratch("chart-progress");
+    let out = dir.join("deep.png");
+    let out = out.to_str().expect("a UTF-8 path");
+    let renders = lesson06_ray_depth::lab::charts::chart_renders(
+        lesson06_ray_depth::lab::charts::DEPTHS_CHARTED,
+        lesson06_ray_depth::lab::charts::MIN_WEIGHTS.len(),
+    );
+    let said = stderr_until(
+        "lesson06_ray_depth",
+        &["--chart", "--out", out],
+        "--chart: ",
+    )?;
+    let line = said.last().cloned().unwrap_or_default();
+    let announced = format!("lesson06_ray_depth: --chart ({renders} renders) will cast");
+    if !said.iter().any(|line| line.starts_with(&announced)) {
+        return Err(format!("not announced as {announced:?}: {said:?}"));
+    }
+    let whole = format!(" of {renders} renders");
+    if !line.starts_with("lesson06_ray_depth: --chart: ") || !line.contains(&whole) {
+        return Err(format!("not a line for all {renders} renders: {said:?}"));
+    }
+    if !line.contains(" to go") && !line.contains("the time to go is not known") {
+        return Err(format!("no time to go: {line}"));
+    }
+    if said.iter().any(|line| line.contains("rendering: ")) {
+        return Err(format!("a render spoke for itself: {said:?}"));
     }
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }

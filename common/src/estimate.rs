@@ -18,6 +18,7 @@
 //! cells the budget left unsampled take the mean of those sampled.
 
 use std::collections::BinaryHeap;
+use std::fmt;
 use std::time::Instant;
 
 use glam::Vec3;
@@ -25,9 +26,99 @@ use glam::Vec3;
 use crate::camera::Camera;
 use crate::medium::Media;
 use crate::ray::Ray;
-use crate::render::{RenderSettings, camera_ray, hash};
+use crate::sampling::{RenderSettings, camera_ray, hash};
 use crate::scene::Scene;
 use crate::stats::RayStats;
+
+/// How many cells [`crate::render::Renderer::estimate`] cuts the image into and samples once each; an image
+/// of no more pixels is sampled at every pixel.
+pub const ESTIMATE_SAMPLES: u64 = 1024;
+/// How many samples more [`crate::render::Renderer::estimate`] may take where the cost changes.
+pub const ESTIMATE_REFINEMENTS: u64 = 3 * ESTIMATE_SAMPLES;
+/// The most rays [`crate::render::Renderer::estimate`] casts: a fraction of a second. A sample that needs
+/// more only shows that the render costs at least what was seen.
+pub const ESTIMATE_RAYS: u64 = 4_000_000;
+/// All of [`crate::render::Renderer::estimate`]'s budget.
+pub const ESTIMATE_BUDGET: Budget = Budget {
+    cells: ESTIMATE_SAMPLES,
+    refinements: ESTIMATE_REFINEMENTS,
+    rays: ESTIMATE_RAYS,
+};
+/// What a render will cost, judged from a sample of its pixels before it starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CostEstimate {
+    /// Rays the whole render will cast (at least this many when `at_least`).
+    pub rays: f64,
+    /// Seconds at the rate the sample ran at, shared among the renderer's threads.
+    pub seconds: f64,
+    /// The sample ran out of [`ESTIMATE_RAYS`] before its last pixel: the render costs at
+    /// least `rays`, and likely far more.
+    pub at_least: bool,
+}
+
+impl fmt::Display for CostEstimate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let about = if self.at_least { "at least" } else { "about" };
+        write!(
+            f,
+            "{about} {:.1e} rays, {about} {}",
+            self.rays,
+            duration_words(self.seconds)
+        )
+    }
+}
+
+/// A render refused before it started because its estimate is past `--max-rays`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TooCostly {
+    pub estimate: CostEstimate,
+    pub max_rays: f64,
+    /// What was refused: "this render", "B (--max-depth 63): this render", "--sweep's 197
+    /// renders".
+    pub what: String,
+}
+
+impl TooCostly {
+    /// `estimate` of "this render", past `max_rays`.
+    pub fn new(estimate: CostEstimate, max_rays: f64) -> TooCostly {
+        TooCostly {
+            estimate,
+            max_rays,
+            what: "this render".to_string(),
+        }
+    }
+
+    /// The same refusal, of `what`.
+    pub fn of(self, what: impl Into<String>) -> TooCostly {
+        TooCostly {
+            what: what.into(),
+            ..self
+        }
+    }
+}
+
+impl fmt::Display for TooCostly {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} would cast {} on this machine, past --max-rays {:.0e}: lower the depth, the \
+             size or --spp, or raise --max-rays to go ahead",
+            self.what, self.estimate, self.max_rays
+        )
+    }
+}
+
+impl std::error::Error for TooCostly {}
+
+/// `seconds` in the unit a person would use: "12 s", "4.5 min", "3.1 h", "2.0 days".
+pub fn duration_words(seconds: f64) -> String {
+    match seconds {
+        s if s < 60.0 => format!("{s:.1} s"),
+        s if s < 3600.0 => format!("{:.1} min", s / 60.0),
+        s if s < 86400.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86400.0),
+    }
+}
 
 /// How much an estimate may trace.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -578,5 +669,17 @@ mod tests {
         assert_eq!(cells.len(), 43 * 24);
         assert_eq!(spread([3.0, 1.0, 7.0].into_iter()), 6.0);
         assert_eq!(spread(std::iter::empty()), 0.0);
+    }
+
+    #[test]
+    fn durations_are_said_in_the_unit_a_person_would_use() {
+        assert_eq!(duration_words(59.9), "59.9 s");
+        // Each unit from the first value it names.
+        assert_eq!(duration_words(60.0), "1.0 min");
+        assert_eq!(duration_words(3600.0), "1.0 h");
+        assert_eq!(duration_words(86400.0), "1.0 days");
+        assert_eq!(duration_words(90.0), "1.5 min");
+        assert_eq!(duration_words(7200.0), "2.0 h");
+        assert_eq!(duration_words(2.0 * 86400.0), "2.0 days");
     }
 }

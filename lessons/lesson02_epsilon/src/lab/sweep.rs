@@ -812,9 +812,10 @@ mod tests {
     }
 
     /// `--sweep`'s bar is as long as the two sweeps it runs, at the scales and ratios it
-    /// runs them at, are many renders (checked at 16×9, where the whole run is cheap).
+    /// runs them at, are many renders, and its plan is those renders: at 16×9 every pixel is
+    /// in the estimate's sample, so the plan's estimate is exactly the rays the sweep casts.
     #[test]
-    fn the_sweeps_bar_counts_every_render_the_sweep_makes() {
+    fn the_sweeps_plan_and_bar_count_every_render_the_sweep_makes() {
         let tiny = RenderSettings {
             width: 16,
             height: 9,
@@ -823,10 +824,24 @@ mod tests {
         let telephoto =
             common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
         let renderer = Renderer::new(Some(1)).unwrap();
-        let _task = renderer.task("--sweep", 0);
-        sweep(&scene_of_lesson(), tiny, &renderer, &SCALES);
+        let scene = scene_of_lesson();
+        let plan = planned_renders(&scene, &telephoto, tiny, (&SCALES, &RATIOS));
+        assert_eq!(plan.len() as u64, run_sweep_renders());
+        let estimate = estimate_plan("--sweep", &plan, &renderer, f64::INFINITY).unwrap();
+        assert!(!estimate.at_least);
+        let _task = renderer.task_estimated("--sweep", run_sweep_renders(), estimate);
+        sweep(&scene, tiny, &renderer, &SCALES);
         telephoto_sweep(&telephoto, tiny, &renderer, &RATIOS);
         assert_eq!(renderer.task_renders(), Some(run_sweep_renders()));
+        assert_eq!(renderer.task_rays(), Some(estimate.rays as u64));
+        // Past --max-rays for the whole, the sweep is refused, naming its renders.
+        let refused = estimate_plan("--sweep", &plan, &renderer, estimate.rays - 1.0);
+        let why = refused.unwrap_err().to_string();
+        let renders = run_sweep_renders();
+        assert!(
+            why.starts_with(&format!("--sweep ({renders} renders) would cast about")),
+            "{why}"
+        );
     }
 
     /// On the telephoto scene at 100 radii (the reference) and at its own 3000: the scaled

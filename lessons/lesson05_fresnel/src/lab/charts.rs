@@ -537,3 +537,29 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     }));
     print_lines(lines)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--chart`'s plan is the renders it makes, as many times: at 16×9 every pixel is in the
+    /// estimate's sample, so the plan's estimate is exactly the rays its renders cast.
+    #[test]
+    fn the_charts_plan_is_every_render_it_makes() {
+        let scene = common::cli::load_scene(&common::lesson::default_scene::<Switches>()).unwrap();
+        let settings = RenderSettings {
+            width: 16,
+            height: 9,
+            spp: 1,
+        };
+        let switches = Switches::default();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let plan = planned_renders(&switches, &scene, settings);
+        assert_eq!(plan.iter().map(|p| p.times).sum::<u64>(), chart_renders());
+        let estimate = estimate_plan("--chart", &plan, &renderer, f64::INFINITY).unwrap();
+        let _task = renderer.task_estimated("--chart", chart_renders(), estimate);
+        render_costs(&switches, &scene, settings, &renderer);
+        assert_eq!(renderer.task_renders(), Some(chart_renders()));
+        assert_eq!(renderer.task_rays(), Some(estimate.rays as u64));
+    }
+}

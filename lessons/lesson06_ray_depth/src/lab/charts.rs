@@ -393,6 +393,37 @@ mod tests {
     use super::*;
     use common::Vec3;
 
+    /// `--chart`'s plan is the renders it makes, as many times: at 16×9 every pixel is in the
+    /// estimate's sample, so the plan's estimate is exactly the rays the chart casts; past
+    /// `--max-rays` for the whole it is refused, naming its renders.
+    #[test]
+    fn the_charts_plan_is_every_render_it_makes() {
+        let scene = common::cli::load_scene(&common::lesson::default_scene::<Switches>()).unwrap();
+        let settings = RenderSettings {
+            width: 16,
+            height: 9,
+            spp: 1,
+        };
+        let switches = Switches::default();
+        let renderer = Renderer::new(Some(1)).unwrap();
+        let weights = [0.1, 0.01];
+        let plan = planned_renders(&switches, &scene, settings, 2, &weights);
+        let renders = chart_renders(2, weights.len());
+        assert_eq!(plan.iter().map(|p| p.times).sum::<u64>(), renders);
+        let estimate = estimate_plan("--chart", &plan, &renderer, f64::INFINITY).unwrap();
+        assert!(!estimate.at_least);
+        let _task = renderer.task_estimated("--chart", renders, estimate);
+        measure_depths(&switches, &scene, settings, &renderer, 2, &weights);
+        assert_eq!(renderer.task_renders(), Some(renders));
+        assert_eq!(renderer.task_rays(), Some(estimate.rays as u64));
+        let refused = estimate_plan("--chart", &plan, &renderer, estimate.rays - 1.0);
+        let why = refused.unwrap_err().to_string();
+        assert!(
+            why.starts_with(&format!("--chart ({renders} renders) would cast")),
+            "{why}"
+        );
+    }
+
     fn frame(pixels: Vec<Vec3>) -> Frame {
         Frame::row(pixels)
     }
