@@ -355,3 +355,21 @@ fn help_lists_the_flags_and_says_where_each_output_goes() {
     }
     assert!(help.contains("The diff goes to stdout"));
 }
+
+/// Both renders are estimated before either starts, and a refusal names the side, its
+/// lesson and its switches: lesson 06 at `--max-depth 63` at a lesson's full size is past
+/// the bound whichever side it is on.
+#[test]
+fn a_render_too_costly_is_refused_before_either_renders_naming_its_side() {
+    let size = ["--width", "960", "--height", "540", "--out", "x.png"];
+    let b_later = [&["05", "06", "--switches", "--max-depth 63"][..], &size].concat();
+    assert_refused(
+        &b_later,
+        "error: B: lesson06_ray_depth --max-depth 63: this render would cast at least",
+    );
+    let a_later = [&["06", "05", "--switches", "--max-depth 63"][..], &size].concat();
+    assert_refused(
+        &a_later,
+        "error: A: lesson06_ray_depth --max-depth 63: this render would cast at least",
+    );
+}
