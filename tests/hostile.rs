@@ -531,9 +531,16 @@ fn a_long_render_reports_its_progress() -> Result<(), String> {
             "not a share of the rays, with the pixels, and a time to go: {line}"
         ));
     }
-    // A render of minutes is not done, nor past done, after 3 s.
+    // A render of minutes is not done, nor past done, after 3 s; of its pixels, some are.
     if !percent_of_rays(&line).is_some_and(|p| (0.0..100.0).contains(&p)) {
         return Err(format!("not a share of the rays: {line}"));
+    }
+    let pixels = line
+        .split_once(" rays (")
+        .and_then(|(_, rest)| rest.split(' ').next())
+        .and_then(|n| n.parse::<f64>().ok());
+    if !pixels.is_some_and(|p| (1.0..=100.0).contains(&p)) {
+        return Err(format!("not a share of the pixels: {line}"));
     }
     if out.exists() {
         return Err("a stopped render wrote its image".to_string());

@@ -287,7 +287,7 @@ impl Renderer {
             settings,
             trace,
             &AtomicBool::new(false),
-            &AtomicU64::new(0),
+            (&AtomicU64::new(0), &AtomicU64::new(0)),
             None,
         )
     }
@@ -309,7 +309,7 @@ impl Renderer {
             settings,
             trace,
             &AtomicBool::new(false),
-            &AtomicU64::new(0),
+            (&AtomicU64::new(0), &AtomicU64::new(0)),
             Some(estimate),
         )
     }
@@ -344,20 +344,23 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        let frame = self.render_rows(scene, settings, trace, cancel, pixels_done, None);
+        let counts = (pixels_done, &AtomicU64::new(0));
+        let frame = self.render_rows(scene, settings, trace, cancel, counts, None);
         // Rows skipped after the flag was set are black: such a frame is never handed out.
         (!cancel.load(Ordering::Relaxed)).then_some(frame)
     }
 
-    /// The render itself; rows that start once `cancel` is set are skipped. Its progress is
-    /// of the rays cast against `estimate`, or without one of the pixels done.
+    /// The render itself; rows that start once `cancel` is set are skipped. The pixels done
+    /// and the rays cast so far are added to `(pixels_done, rays_done)` as they come (in
+    /// batches), and so are the rays to the task's count, in a task. Its progress is of the
+    /// rays cast against `estimate`, or without one of the pixels done.
     fn render_rows<F>(
         &self,
         scene: &Scene,
         settings: RenderSettings,
         trace: F,
         cancel: &AtomicBool,
-        pixels_done: &AtomicU64,
+        (pixels_done, rays_done): (&AtomicU64, &AtomicU64),
         estimate: Option<&CostEstimate>,
     ) -> Frame
     where
@@ -371,8 +374,7 @@ impl Renderer {
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
         let (finished, reporter) = mpsc::channel::<()>();
-        // Rays cast so far, told in batches as pixels are; a task's count too, if in one.
-        let rays_done = AtomicU64::new(0);
+        // A task's count of rays too, if in one.
         let task_rays = self.task_ray_counter();
         let stats = std::thread::scope(|scope| {
             // A task's progress stands for its renders'.
@@ -381,7 +383,7 @@ impl Renderer {
             {
                 let all = width as u64 * height as u64;
                 let expected = estimate.copied();
-                let (rays_done, what) = (&rays_done, format!("{name}: rendering"));
+                let what = format!("{name}: rendering");
                 let gauge = move || Gauge {
                     rays: rays_done.load(Ordering::Relaxed),
                     expected,
@@ -439,7 +441,9 @@ impl Renderer {
                                 pixels_done.fetch_add(finished, Ordering::Relaxed);
                             }
                             // Rays as pixels are told, or sooner after a costly pixel: the
-                            // costs of pixels differ a millionfold.
+                            // costs of pixels differ a millionfold. (Telling more often, as
+                            // `<` for `>=` or `+` for the first `-` below would, changes no
+                            // count, only how many atomic adds it takes: equivalent mutants.)
                             let rays = stats.total();
                             if finished > 0 || rays - rays_told >= RAYS_BATCH {
                                 rays_done.fetch_add(rays - rays_told, Ordering::Relaxed);
@@ -678,6 +682,70 @@ mod tests {
             vfov     = 90.0
         "#;
         Scene::from_toml(source, "empty.toml").unwrap()
+    }
+
+    /// Every pixel and every ray a render casts is told to its counts as it goes (and to
+    /// its task's, in one): cheap pixels in batches of a row's end, costly ones within a
+    /// pixel of passing a batch of rays.
+    #[test]
+    fn a_render_tells_every_pixel_and_ray_it_finishes() {
+        let scene = empty_scene();
+        let renderer = Renderer::new(Some(2)).unwrap();
+        // One ray a sample, and 100 000 more in the pixels of the right half.
+        let trace = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            let rays = if ray.dir.x > 0.0 { 100_001 } else { 1 };
+            for _ in 0..rays {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            Vec3::ZERO
+        };
+        for (width, height, spp) in [(130, 3, 1), (6, 4, 3)] {
+            let settings = RenderSettings { width, height, spp };
+            let (pixels, rays) = (AtomicU64::new(0), AtomicU64::new(0));
+            let cancel = AtomicBool::new(false);
+            let _task = renderer.task("a sweep", 2);
+            let frame =
+                renderer.render_rows(&scene, settings, trace, &cancel, (&pixels, &rays), None);
+            let total = frame.stats.total();
+            assert!(total > 100_000, "{total}");
+            assert_eq!(pixels.load(Ordering::Relaxed), (width * height) as u64);
+            assert_eq!(rays.load(Ordering::Relaxed), total, "{width}x{height}");
+            renderer.render(&scene, settings, trace);
+            assert_eq!(
+                renderer.task_rays(),
+                Some(2 * total),
+                "both renders, to the task"
+            );
+        }
+        assert_eq!(renderer.task_rays(), None, "no task");
+    }
+
+    /// A render's time, estimated, is the sample's time per ray times the render's rays,
+    /// shared among the threads: a sample of every pixel of 16 x 16, each one ray and at least
+    /// a millisecond, says on two threads half of what the sample took: at least 0.128 s, and
+    /// no more than half the estimate's own time.
+    #[test]
+    fn an_estimate_s_time_is_the_sample_s_rate_shared_among_the_threads() {
+        let scene = empty_scene();
+        let slow = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            std::thread::sleep(Duration::from_millis(1));
+            scene.cast(ray, f32::INFINITY, stats);
+            Vec3::ZERO
+        };
+        let settings = RenderSettings {
+            width: 16,
+            height: 16,
+            spp: 1,
+        };
+        let renderer = Renderer::new(Some(2)).unwrap();
+        let start = Instant::now();
+        let two = renderer.estimate(&scene, settings, slow);
+        let took = start.elapsed().as_secs_f64();
+        assert_eq!(two.rays, 256.0);
+        assert!(
+            (0.128..=took / 2.0).contains(&two.seconds),
+            "{two:?} in {took} s"
+        );
     }
 
     #[test]
