@@ -172,6 +172,13 @@ mod tests {
         assert!(!lagging(200_000).is_past(21.0));
         assert!(!lagging(1_000_000).is_past(21.0), "all the rays, not more");
         assert!(lagging(1_000_001).is_past(1.0));
+        // At the bounds, not yet: exactly twice the time, or a count exactly twenty times
+        // behind (an eighth of the rays at two and a half times the time).
+        assert!(!lagging(0).is_past(20.0));
+        assert!(lagging(0).is_past(20.001));
+        let eighth = gauge(1 << 17, Some(((1 << 20) as f64, 10.0, false)), 1, 100);
+        assert!(!eighth.is_past(25.0));
+        assert!(eighth.is_past(25.001));
         assert!(
             !gauge(10, None, 1, 100).is_past(1e9),
             "no estimate, nothing to be past"
