@@ -67,16 +67,7 @@ pub fn progress_line(what: &str, gauge: &Gauge, seconds: f64) -> String {
     };
     let after = duration_words(seconds);
     let Some(expected) = gauge.expected else {
-        let fraction = gauge.done as f64 / gauge.all.max(1) as f64;
-        let to_go = if gauge.done == 0 {
-            format!("no {} finished yet", gauge.parts.trim_end_matches('s'))
-        } else {
-            format!(
-                "about {} to go",
-                duration_words(seconds / fraction - seconds)
-            )
-        };
-        return format!("{what}: {parts} after {after}, {to_go}");
+        return format!("{what}: {parts} after {after}, {}", to_go(gauge, seconds));
     };
     let rays = gauge.rays as f64;
     if gauge.is_past(seconds) {
@@ -90,17 +81,43 @@ pub fn progress_line(what: &str, gauge: &Gauge, seconds: f64) -> String {
     } else {
         "about"
     };
-    let to_go = if gauge.rays == 0 {
-        "no ray counted yet".to_string()
-    } else {
-        let rest = seconds * (expected.rays - rays) / rays;
-        format!("{about} {} to go", duration_words(rest))
-    };
     format!(
-        "{what}: {:.0} % of {about} {:.1e} rays ({parts}) after {after}, {to_go}",
+        "{what}: {:.0} % of {about} {:.1e} rays ({parts}) after {after}, {}",
         share(rays, expected.rays),
-        expected.rays
+        expected.rays,
+        to_go(gauge, seconds)
     )
+}
+
+/// The time to go of a run `seconds` in, as [`progress_line`] says it (and a bar shows it):
+/// "about 18.0 s to go", "at least 10.0 s to go", "no ray counted yet", and past its
+/// estimate "the time to go is not known".
+pub fn to_go(gauge: &Gauge, seconds: f64) -> String {
+    let Some(expected) = gauge.expected else {
+        let fraction = gauge.done as f64 / gauge.all.max(1) as f64;
+        return if gauge.done == 0 {
+            format!("no {} finished yet", gauge.parts.trim_end_matches('s'))
+        } else {
+            format!(
+                "about {} to go",
+                duration_words(seconds / fraction - seconds)
+            )
+        };
+    };
+    let rays = gauge.rays as f64;
+    if gauge.is_past(seconds) {
+        return "the time to go is not known".to_string();
+    }
+    if gauge.rays == 0 {
+        return "no ray counted yet".to_string();
+    }
+    let about = if expected.at_least {
+        "at least"
+    } else {
+        "about"
+    };
+    let rest = seconds * (expected.rays - rays) / rays;
+    format!("{about} {} to go", duration_words(rest))
 }
 
 #[cfg(test)]

@@ -57,6 +57,8 @@ pub struct Progress {
     bar: Option<ProgressBar>,
     /// The count went past the total.
     past: bool,
+    /// What the bar says in brackets ([`Progress::say`]).
+    words: String,
 }
 
 impl Progress {
@@ -81,6 +83,7 @@ impl Progress {
             drawn,
             bar: None,
             past: false,
+            words: String::new(),
         }
     }
 
@@ -88,8 +91,10 @@ impl Progress {
     /// [`SHOW_AFTER`]; a count past the total stretches it.
     pub fn set(&mut self, done: u64) {
         if self.bar.is_none() && self.drawn && self.start.elapsed() >= self.show_after {
-            let bar = ProgressBar::new(self.total.max(1)).with_style(style());
+            let bar = ProgressBar::hidden().with_style(style());
+            bar.set_length(self.total.max(1));
             bar.set_prefix(self.task.clone());
+            bar.set_message(self.words.clone());
             self.bar = Some(bars().add(bar));
         }
         if let Some(bar) = &self.bar {
@@ -118,6 +123,15 @@ impl Progress {
         }
     }
 
+    /// The bar's words in brackets from now on (from its first drawing, if not yet drawn):
+    /// the time to go.
+    pub fn say(&mut self, words: String) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(words.clone());
+        }
+        self.words = words;
+    }
+
     /// Whether the bar is on the terminal now.
     pub fn is_shown(&self) -> bool {
         self.bar.is_some()
@@ -133,9 +147,11 @@ impl Drop for Progress {
     }
 }
 
-/// "lesson06_ray_depth: --chart [=========>          ] 35 % (6 s to go)".
+/// "lesson06_ray_depth: --chart [=========>          ] 35 % (about 6.0 s to go)": the time
+/// to go is the run's own ([`Progress::say`]), from its rays, not the bar's guess from its
+/// rate so far.
 fn style() -> ProgressStyle {
-    ProgressStyle::with_template("{prefix} [{bar:30}] {percent} % ({eta} to go)")
+    ProgressStyle::with_template("{prefix} [{bar:30}] {percent} % ({msg})")
         .expect("the template is valid")
         .progress_chars("=> ")
 }
@@ -166,6 +182,18 @@ mod tests {
         let mut hidden = Progress::showing_after("hidden", 10, Duration::ZERO, false);
         hidden.set(5);
         assert!(!hidden.is_shown(), "not on a terminal, or --quiet");
+    }
+
+    /// The bar says the run's own time to go, from its first drawing on.
+    #[test]
+    fn a_bar_says_the_words_it_is_given() {
+        let mut slow = Progress::showing_after("slow", 10, Duration::ZERO, true);
+        slow.say("about 3.0 s to go".to_string());
+        slow.set(4);
+        let bar = slow.bar.clone().unwrap();
+        assert_eq!(bar.message(), "about 3.0 s to go");
+        slow.say("about 1.0 s to go".to_string());
+        assert_eq!(bar.message(), "about 1.0 s to go");
     }
 
     #[test]

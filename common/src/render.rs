@@ -15,7 +15,7 @@ pub use crate::estimate::{
     Budget, CostEstimate, ESTIMATE_BUDGET, ESTIMATE_RAYS, ESTIMATE_REFINEMENTS, ESTIMATE_SAMPLES,
     TooCostly, duration_words,
 };
-use crate::meter::{Gauge, progress_line};
+use crate::meter::{Gauge, progress_line, to_go};
 use crate::progress::{self, Progress};
 use crate::ray::Ray;
 pub use crate::sampling::{RenderSettings, camera_ray, sample_offset, strata};
@@ -501,9 +501,10 @@ fn show_bar(what: Cow<'static, str>, gauge: impl Fn() -> Gauge, finished: mpsc::
     let mut progress = Progress::new(what, length);
     let start = Instant::now();
     while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(BAR_EVERY) {
-        let gauge = gauge();
+        let (gauge, seconds) = (gauge(), start.elapsed().as_secs_f64());
+        progress.say(to_go(&gauge, seconds));
         progress.set(gauge.bar().1);
-        if gauge.is_past(start.elapsed().as_secs_f64()) {
+        if gauge.is_past(seconds) {
             progress.set_past();
         }
     }
