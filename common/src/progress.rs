@@ -55,6 +55,10 @@ pub struct Progress {
     show_after: Duration,
     drawn: bool,
     bar: Option<ProgressBar>,
+    /// The count went past the total.
+    past: bool,
+    /// What the bar says in brackets ([`Progress::say`]).
+    words: String,
 }
 
 impl Progress {
@@ -78,6 +82,8 @@ impl Progress {
             show_after,
             drawn,
             bar: None,
+            past: false,
+            words: String::new(),
         }
     }
 
@@ -85,18 +91,45 @@ impl Progress {
     /// [`SHOW_AFTER`]; a count past the total stretches it.
     pub fn set(&mut self, done: u64) {
         if self.bar.is_none() && self.drawn && self.start.elapsed() >= self.show_after {
-            let bar = ProgressBar::new(self.total.max(1)).with_style(style());
+            let bar = ProgressBar::hidden().with_style(style());
+            bar.set_length(self.total.max(1));
             bar.set_prefix(self.task.clone());
+            bar.set_message(self.words.clone());
             self.bar = Some(bars().add(bar));
         }
         if let Some(bar) = &self.bar {
             // (`>=` would set the length it already has: an equivalent mutant.)
             if done > self.total {
+                // Past its estimate, a bar cannot say how long is left.
+                if !self.past {
+                    self.past = true;
+                    bar.set_style(past_style());
+                }
                 self.total = done;
                 bar.set_length(done);
             }
             bar.set_position(done);
         }
+    }
+
+    /// The run went past its estimate ([`Gauge::is_past`]): from now on the bar shows no time
+    /// to go, only the time so far.
+    pub fn set_past(&mut self) {
+        if let Some(bar) = &self.bar
+            && !self.past
+        {
+            self.past = true;
+            bar.set_style(past_style());
+        }
+    }
+
+    /// The bar's words in brackets from now on (from its first drawing, if not yet drawn):
+    /// the time to go.
+    pub fn say(&mut self, words: String) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(words.clone());
+        }
+        self.words = words;
     }
 
     /// Whether the bar is on the terminal now.
@@ -114,9 +147,18 @@ impl Drop for Progress {
     }
 }
 
-/// "lesson06_ray_depth: --chart [=========>          ] 12/34 (6 s to go)".
+/// "lesson06_ray_depth: --chart [=========>          ] 35 % (about 6.0 s to go)": the time
+/// to go is the run's own ([`Progress::say`]), from its rays, not the bar's guess from its
+/// rate so far.
 fn style() -> ProgressStyle {
-    ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} ({eta} to go)")
+    ProgressStyle::with_template("{prefix} [{bar:30}] {percent} % ({msg})")
+        .expect("the template is valid")
+        .progress_chars("=> ")
+}
+
+/// A bar whose count went past its estimate: no time to go, only the time so far.
+fn past_style() -> ProgressStyle {
+    ProgressStyle::with_template("{prefix} [{bar:30}] past the estimate ({elapsed} so far)")
         .expect("the template is valid")
         .progress_chars("=> ")
 }
@@ -140,6 +182,18 @@ mod tests {
         let mut hidden = Progress::showing_after("hidden", 10, Duration::ZERO, false);
         hidden.set(5);
         assert!(!hidden.is_shown(), "not on a terminal, or --quiet");
+    }
+
+    /// The bar says the run's own time to go, from its first drawing on.
+    #[test]
+    fn a_bar_says_the_words_it_is_given() {
+        let mut slow = Progress::showing_after("slow", 10, Duration::ZERO, true);
+        slow.say("about 3.0 s to go".to_string());
+        slow.set(4);
+        let bar = slow.bar.clone().unwrap();
+        assert_eq!(bar.message(), "about 3.0 s to go");
+        slow.say("about 1.0 s to go".to_string());
+        assert_eq!(bar.message(), "about 1.0 s to go");
     }
 
     #[test]

@@ -2,9 +2,8 @@
 //! of threads, and counts of every ray cast.
 
 use std::borrow::Cow;
-use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Mutex, mpsc};
+use std::sync::{Arc, Mutex, mpsc};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -12,21 +11,16 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::camera::Camera;
-use crate::medium::Media;
+pub use crate::estimate::{
+    Budget, CostEstimate, ESTIMATE_BUDGET, ESTIMATE_RAYS, ESTIMATE_REFINEMENTS, ESTIMATE_SAMPLES,
+    TooCostly, duration_words,
+};
+use crate::meter::{Gauge, progress_line, to_go};
 use crate::progress::{self, Progress};
 use crate::ray::Ray;
+pub use crate::sampling::{RenderSettings, camera_ray, sample_offset, strata};
 use crate::scene::Scene;
 use crate::stats::RayStats;
-
-/// Image size and samples per pixel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RenderSettings {
-    pub width: u32,
-    pub height: u32,
-    /// Samples per pixel: 1 samples the pixel centre; N > 1 takes N stratified, jittered
-    /// samples with a fixed seed per pixel, so renders stay deterministic.
-    pub spp: u32,
-}
 
 /// A rendered image: linear radiance per pixel, which pixels suffered self-intersection, and
 /// what it cost.
@@ -76,11 +70,6 @@ impl Frame {
     }
 }
 
-/// How many pixels [`Renderer::estimate`] samples (spread evenly over the image).
-pub const ESTIMATE_SAMPLES: u64 = 1024;
-/// The most rays [`Renderer::estimate`] casts: a fraction of a second. A sample that needs
-/// more only shows that the render costs at least what was seen.
-pub const ESTIMATE_RAYS: u64 = 4_000_000;
 /// The default `--max-rays`: a render estimated to cast more is refused. At the 15 to 30 million
 /// rays per second of two cores, ten minutes or so.
 pub const MAX_RAYS: f64 = 1.0e10;
@@ -89,60 +78,6 @@ pub const MAX_RAYS: f64 = 1.0e10;
 pub const PROGRESS_AFTER: Duration = Duration::from_secs(3);
 /// How often a long render reports its progress.
 pub const PROGRESS_EVERY: Duration = Duration::from_secs(5);
-
-/// What a render will cost, judged from a sample of its pixels before it starts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CostEstimate {
-    /// Rays the whole render will cast (at least this many when `at_least`).
-    pub rays: f64,
-    /// Seconds at the rate the sample ran at, shared among the renderer's threads.
-    pub seconds: f64,
-    /// The sample ran out of [`ESTIMATE_RAYS`] before its last pixel: the render costs at
-    /// least `rays`, and likely far more.
-    pub at_least: bool,
-}
-
-impl fmt::Display for CostEstimate {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let about = if self.at_least { "at least" } else { "about" };
-        write!(
-            f,
-            "{about} {:.1e} rays, {about} {}",
-            self.rays,
-            duration_words(self.seconds)
-        )
-    }
-}
-
-/// A render refused before it started because its estimate is past `--max-rays`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TooCostly {
-    pub estimate: CostEstimate,
-    pub max_rays: f64,
-}
-
-impl fmt::Display for TooCostly {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "this render would cast {} on this machine, past --max-rays {:.0e}: lower the \
-             depth, the size or --spp, or raise --max-rays to go ahead",
-            self.estimate, self.max_rays
-        )
-    }
-}
-
-impl std::error::Error for TooCostly {}
-
-/// `seconds` in the unit a person would use: "12 s", "4.5 min", "3.1 h", "2.0 days".
-pub fn duration_words(seconds: f64) -> String {
-    match seconds {
-        s if s < 60.0 => format!("{s:.1} s"),
-        s if s < 3600.0 => format!("{:.1} min", s / 60.0),
-        s if s < 86400.0 => format!("{:.1} h", s / 3600.0),
-        s => format!("{:.1} days", s / 86400.0),
-    }
-}
 
 /// Renders with a pool of worker threads, made once and reused for every frame.
 pub struct Renderer {
@@ -154,20 +89,25 @@ pub struct Renderer {
     task: Mutex<Option<Task>>,
 }
 
-/// A task of many renders, and how many are done.
+/// A task of many renders: how many are done and the rays they have cast (added to as they
+/// go, by every render of the task), and the thread that shows its progress.
 struct Task {
-    progress: Progress,
-    renders: u64,
+    renders: Arc<AtomicU64>,
+    rays: Arc<AtomicU64>,
+    /// Hung up, the reporter stops; then the thread is waited for.
+    reporter: Option<(mpsc::Sender<()>, std::thread::JoinHandle<()>)>,
 }
 
 /// While alive, every render of its renderer counts towards its task; dropped, the task's
-/// bar goes.
+/// bar or progress lines stop.
 pub struct TaskGuard<'a>(&'a Renderer);
 
 impl Drop for TaskGuard<'_> {
     fn drop(&mut self) {
-        if let Ok(mut task) = self.0.task.lock() {
-            task.take();
+        let task = self.0.task.lock().ok().and_then(|mut task| task.take());
+        if let Some((stop, thread)) = task.and_then(|task| task.reporter) {
+            drop(stop);
+            let _ = thread.join();
         }
     }
 }
@@ -198,10 +138,59 @@ impl Renderer {
     /// until the guard is dropped, each render finished counts towards it, and on a terminal
     /// its bar (once it has run a second) shows how many are done, instead of a bar for each.
     pub fn task(&self, what: impl Into<Cow<'static, str>>, renders: u64) -> TaskGuard<'_> {
+        self.start_task(what.into(), renders, None)
+    }
+
+    /// [`Renderer::task`] of renders estimated to cast `estimate` in all (the sum of theirs):
+    /// its progress is then of rays, with one time to go for all of it, on a bar on a
+    /// terminal, else (when reporting progress) in a line after [`PROGRESS_AFTER`] and every
+    /// [`PROGRESS_EVERY`], instead of each render's.
+    pub fn task_estimated(
+        &self,
+        what: impl Into<Cow<'static, str>>,
+        renders: u64,
+        estimate: CostEstimate,
+    ) -> TaskGuard<'_> {
+        self.start_task(what.into(), renders, Some(estimate))
+    }
+
+    fn start_task(
+        &self,
+        what: Cow<'static, str>,
+        all: u64,
+        estimate: Option<CostEstimate>,
+    ) -> TaskGuard<'_> {
+        let (renders, rays) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+        let gauge = {
+            let (renders, rays) = (renders.clone(), rays.clone());
+            move || Gauge {
+                rays: rays.load(Ordering::Relaxed),
+                expected: estimate,
+                done: renders.load(Ordering::Relaxed),
+                all,
+                parts: "renders",
+            }
+        };
+        let (stop, stopped) = mpsc::channel::<()>();
+        let reporter = if progress::enabled() {
+            Some(std::thread::spawn(move || show_bar(what, gauge, stopped)))
+        } else if self.progress.is_some() {
+            Some(std::thread::spawn(move || {
+                report_progress(
+                    (PROGRESS_AFTER, PROGRESS_EVERY),
+                    stopped,
+                    |seconds| progress_line(&what, &gauge(), seconds),
+                    |line| crate::note!("{line}"),
+                )
+            }))
+        } else {
+            None
+        };
         if let Ok(mut task) = self.task.lock() {
             *task = Some(Task {
-                progress: Progress::new(what, renders),
-                renders: 0,
+                renders,
+                rays,
+                reporter: reporter.map(|thread| (stop, thread)),
             });
         }
         TaskGuard(self)
@@ -209,75 +198,78 @@ impl Renderer {
 
     /// Counts one render done towards the task, if there is one.
     fn count_towards_task(&self) {
-        if let Ok(mut task) = self.task.lock()
-            && let Some(task) = task.as_mut()
+        if let Ok(task) = self.task.lock()
+            && let Some(task) = task.as_ref()
         {
-            task.renders += 1;
-            task.progress.set(task.renders);
+            task.renders.fetch_add(1, Ordering::Relaxed);
         }
     }
 
     /// How many renders the running task has counted; `None` without a task.
     pub fn task_renders(&self) -> Option<u64> {
-        self.task.lock().ok()?.as_ref().map(|task| task.renders)
+        let task = self.task.lock().ok()?;
+        task.as_ref()
+            .map(|task| task.renders.load(Ordering::Relaxed))
+    }
+
+    /// How many rays the running task's renders have counted so far; `None` without a task.
+    pub fn task_rays(&self) -> Option<u64> {
+        let task = self.task.lock().ok()?;
+        task.as_ref().map(|task| task.rays.load(Ordering::Relaxed))
+    }
+
+    /// The running task's count of rays, which its renders add to.
+    fn task_ray_counter(&self) -> Option<Arc<AtomicU64>> {
+        let task = self.task.lock().ok()?;
+        task.as_ref().map(|task| task.rays.clone())
     }
 
     /// Whether a task is running.
+    #[cfg(test)]
     fn in_task(&self) -> bool {
         self.task.lock().is_ok_and(|task| task.is_some())
     }
 
-    /// Estimates what `render` with these arguments will cost, by tracing one sample in each
-    /// of about [`ESTIMATE_SAMPLES`] pixels spread evenly over the image, on this thread,
-    /// casting at most [`ESTIMATE_RAYS`] rays. The rays per sample, times the samples of the
+    /// Estimates what `render` with these arguments will cost, on this thread, from a
+    /// sample of about [`ESTIMATE_SAMPLES`] camera rays spread over the image (every pixel of
+    /// a smaller one), refined where the cost changes, at most [`ESTIMATE_RAYS`] rays in all
+    /// ([`crate::estimate`] says how). The sample's rays per pixel, times the samples of the
     /// whole image, is the estimate; the rate the sample ran at, times the threads, its time.
     pub fn estimate<F>(&self, scene: &Scene, settings: RenderSettings, trace: F) -> CostEstimate
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
     {
-        let RenderSettings { width, height, spp } = settings;
-        let camera = Camera::new(&scene.camera, width, height);
-        let camera_media = scene.media_at(scene.camera.position);
-        let pixels = width as u64 * height as u64;
-        let stride = ((pixels as f64 / ESTIMATE_SAMPLES as f64).sqrt().ceil() as u32).max(1);
-        let mut stats = RayStats {
-            ray_limit: ESTIMATE_RAYS,
-            ..RayStats::default()
-        };
-        // The sample pixels in an order that jumps all over the image, so that a sample cut
-        // short by its budget has seen every part of the image alike, not only its top rows.
-        let mut sample: Vec<(u32, u32)> = (stride / 2..height)
-            .step_by(stride as usize)
-            .flat_map(|y| {
-                (stride / 2..width)
-                    .step_by(stride as usize)
-                    .map(move |x| (x, y))
-            })
-            .collect();
-        // (Any order that mixes rows would do: the order matters only to a sample cut short.)
-        sample.sort_by_key(|&(x, y)| hash(hash(x) ^ y.rotate_left(16)));
-        let (mut traced, mut at_least) = (0u64, false);
-        let start = Instant::now();
-        for (x, y) in sample {
-            let ray = camera_ray(&camera, &camera_media, settings, x, y, 0);
-            trace(scene, &ray, &mut stats);
-            traced += 1;
-            if stats.total() >= ESTIMATE_RAYS {
-                at_least = true;
-                break;
-            }
-        }
-        let seconds = start.elapsed().as_secs_f64();
-        let rays_seen = stats.total().max(1) as f64;
-        let rays = rays_seen / traced.max(1) as f64 * (pixels * spp as u64) as f64;
+        self.estimate_within_budget(scene, settings, trace, ESTIMATE_BUDGET)
+    }
+
+    /// [`Renderer::estimate`] within another `budget` (a test's smaller one, to see how it
+    /// fares when its rays run out).
+    pub fn estimate_within_budget<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        budget: Budget,
+    ) -> CostEstimate
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    {
+        let sampled = crate::estimate::sample(scene, settings, &trace, budget);
+        let rate = sampled.seconds / sampled.rays_cast.max(1) as f64;
         CostEstimate {
-            rays,
+            rays: sampled.rays,
             // Said to the user only; no decision reads it (refusals go by rays).
-            seconds: rays * (seconds / rays_seen) / self.threads() as f64,
-            at_least,
+            seconds: sampled.rays * rate / self.threads() as f64,
+            at_least: sampled.at_least,
         }
     }
 
+    /// Runs `work` on the renderer's threads (rayon's parallel iterators inside it use them).
+    pub fn in_pool<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(work)
+    }
+
+    /// The number of render threads.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
     }
@@ -295,7 +287,30 @@ impl Renderer {
             settings,
             trace,
             &AtomicBool::new(false),
-            &AtomicU64::new(0),
+            (&AtomicU64::new(0), &AtomicU64::new(0)),
+            None,
+        )
+    }
+
+    /// [`Renderer::render`] of a render estimated to cast `estimate`: its progress is then of
+    /// the rays cast against the estimate, and so is its time to go.
+    pub fn render_estimated<F>(
+        &self,
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: F,
+        estimate: &CostEstimate,
+    ) -> Frame
+    where
+        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
+    {
+        self.render_rows(
+            scene,
+            settings,
+            trace,
+            &AtomicBool::new(false),
+            (&AtomicU64::new(0), &AtomicU64::new(0)),
+            Some(estimate),
         )
     }
 
@@ -329,19 +344,24 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        let frame = self.render_rows(scene, settings, trace, cancel, pixels_done);
+        let counts = (pixels_done, &AtomicU64::new(0));
+        let frame = self.render_rows(scene, settings, trace, cancel, counts, None);
         // Rows skipped after the flag was set are black: such a frame is never handed out.
         (!cancel.load(Ordering::Relaxed)).then_some(frame)
     }
 
-    /// The render itself; rows that start once `cancel` is set are skipped.
+    /// The render itself; rows that start once `cancel` is set are skipped. The pixels done
+    /// and the rays cast so far are added to `(pixels_done, rays_done)` as they come (in
+    /// batches), and so are the rays to the task's count, in a task. Its progress is of the
+    /// rays cast against `estimate`, or without one of the pixels done.
     fn render_rows<F>(
         &self,
         scene: &Scene,
         settings: RenderSettings,
         trace: F,
         cancel: &AtomicBool,
-        pixels_done: &AtomicU64,
+        (pixels_done, rays_done): (&AtomicU64, &AtomicU64),
+        estimate: Option<&CostEstimate>,
     ) -> Frame
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
@@ -354,20 +374,33 @@ impl Renderer {
         let mut pixels = vec![Vec3::ZERO; (width * height) as usize];
         let mut acne = vec![false; pixels.len()];
         let (finished, reporter) = mpsc::channel::<()>();
+        // A task's count of rays too, if in one.
+        let task_rays = self.task_ray_counter();
         let stats = std::thread::scope(|scope| {
-            if let Some(name) = self.progress {
-                let (done, all) = (pixels_done, width as u64 * height as u64);
+            // A task's progress stands for its renders'.
+            if let Some(name) = self.progress
+                && task_rays.is_none()
+            {
+                let all = width as u64 * height as u64;
+                let expected = estimate.copied();
+                let what = format!("{name}: rendering");
+                let gauge = move || Gauge {
+                    rays: rays_done.load(Ordering::Relaxed),
+                    expected,
+                    done: pixels_done.load(Ordering::Relaxed),
+                    all,
+                    parts: "pixels",
+                };
                 if progress::enabled() {
-                    // On a terminal, a bar; a task's bar stands for its renders'.
-                    if !self.in_task() {
-                        scope.spawn(move || show_bar(name, all, done, reporter));
-                    }
+                    scope.spawn(move || show_bar(what.into(), gauge, reporter));
                 } else {
-                    let times = (PROGRESS_AFTER, PROGRESS_EVERY);
                     scope.spawn(move || {
-                        report_progress(all, done, times, reporter, |line| {
-                            crate::note!("{name}: {line}")
-                        })
+                        report_progress(
+                            (PROGRESS_AFTER, PROGRESS_EVERY),
+                            reporter,
+                            |seconds| progress_line(&what, &gauge(), seconds),
+                            |line| crate::note!("{line}"),
+                        )
                     });
                 }
             }
@@ -381,6 +414,7 @@ impl Renderer {
                         if cancel.load(Ordering::Relaxed) {
                             return stats;
                         }
+                        let mut rays_told = 0;
                         for (x, (pixel, pixel_acne)) in row.iter_mut().zip(row_acne).enumerate() {
                             let self_hits_before = stats.self_hits;
                             let mut sum = Vec3::ZERO;
@@ -406,6 +440,18 @@ impl Renderer {
                             if finished > 0 {
                                 pixels_done.fetch_add(finished, Ordering::Relaxed);
                             }
+                            // Rays as pixels are told, or sooner after a costly pixel: the
+                            // costs of pixels differ a millionfold. (Telling more often, as
+                            // `<` for `>=` or `+` for the first `-` below would, changes no
+                            // count, only how many atomic adds it takes: equivalent mutants.)
+                            let rays = stats.total();
+                            if finished > 0 || rays - rays_told >= RAYS_BATCH {
+                                rays_done.fetch_add(rays - rays_told, Ordering::Relaxed);
+                                if let Some(task_rays) = &task_rays {
+                                    task_rays.fetch_add(rays - rays_told, Ordering::Relaxed);
+                                }
+                                rays_told = rays;
+                            }
                         }
                         stats
                     })
@@ -428,23 +474,9 @@ impl Renderer {
     }
 }
 
-/// The camera ray of sample `sample` of pixel `(x, y)`, as every render casts it: through the
-/// sample's place in the pixel ([`sample_offset`]), starting in `camera_media` (the media
-/// around the camera, [`Scene::media_at`]).
-#[inline(always)]
-pub fn camera_ray(
-    camera: &Camera,
-    camera_media: &Media,
-    settings: RenderSettings,
-    x: u32,
-    y: u32,
-    sample: u32,
-) -> Ray {
-    let (dx, dy) = sample_offset(x, y, sample, settings.spp);
-    let u = (x as f32 + dx) / settings.width as f32;
-    let v = (y as f32 + dy) / settings.height as f32;
-    camera.ray(u, v).into_media(*camera_media)
-}
+/// How many rays a render thread counts, at most, before it tells the progress reporter
+/// (after the pixel in which they pass it).
+const RAYS_BATCH: u64 = 1 << 16;
 
 /// How many finished pixels a render thread counts before it tells the progress reporter.
 const PROGRESS_BATCH: u32 = 64;
@@ -462,102 +494,40 @@ fn pixels_to_report(x: u32, width: u32) -> u64 {
     }
 }
 
-/// A render's bar on the terminal ([`Progress`]), of `pixels_done` of `pixels`, until the
-/// render ends.
-fn show_bar(name: &str, pixels: u64, pixels_done: &AtomicU64, finished: mpsc::Receiver<()>) {
-    let mut progress = Progress::new(format!("{name}: rendering"), pixels);
+/// A bar on the terminal ([`Progress`]) called `what`, of what `gauge` says, until
+/// `finished` hangs up.
+fn show_bar(what: Cow<'static, str>, gauge: impl Fn() -> Gauge, finished: mpsc::Receiver<()>) {
+    let (length, _) = gauge().bar();
+    let mut progress = Progress::new(what, length);
+    let start = Instant::now();
     while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(BAR_EVERY) {
-        progress.set(pixels_done.load(Ordering::Relaxed));
+        let (gauge, seconds) = (gauge(), start.elapsed().as_secs_f64());
+        progress.say(to_go(&gauge, seconds));
+        progress.set(gauge.bar().1);
+        if gauge.is_past(seconds) {
+            progress.set_past();
+        }
     }
 }
 
 /// How often a bar is brought up to date.
 const BAR_EVERY: Duration = Duration::from_millis(100);
 
-/// A long render's progress: nothing for `after`, then a line to `say` every `every` until
-/// `finished` hangs up (the render calls it with [`PROGRESS_AFTER`], [`PROGRESS_EVERY`] and
-/// stderr).
+/// A long run's progress: nothing for `after`, then `line(seconds so far)` handed to `say`
+/// every `every` until `finished` hangs up (a render calls it with [`PROGRESS_AFTER`],
+/// [`PROGRESS_EVERY`] and stderr).
 fn report_progress(
-    pixels: u64,
-    pixels_done: &AtomicU64,
     (after, every): (Duration, Duration),
     finished: mpsc::Receiver<()>,
+    line: impl Fn(f64) -> String,
     mut say: impl FnMut(String),
 ) {
     let start = Instant::now();
     let mut wait = after;
     while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(wait) {
-        let done = pixels_done.load(Ordering::Relaxed);
-        say(progress_line(done, pixels, start.elapsed().as_secs_f64()));
+        say(line(start.elapsed().as_secs_f64()));
         wait = every;
     }
-}
-
-/// "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go".
-pub fn progress_line(done: u64, pixels: u64, seconds: f64) -> String {
-    let fraction = done as f64 / pixels.max(1) as f64;
-    let to_go = if done == 0 {
-        "no pixel finished yet".to_string()
-    } else {
-        format!(
-            "about {} to go",
-            duration_words(seconds / fraction - seconds)
-        )
-    };
-    format!(
-        "rendering: {:.0} % of the pixels after {}, {to_go}",
-        100.0 * fraction,
-        duration_words(seconds)
-    )
-}
-
-/// Where, inside pixel `(x, y)`, sample `sample` of `spp` lies, each coordinate in [0, 1).
-///
-/// One sample sits at the centre. Several are stratified: the pixel is cut into exactly `spp`
-/// equal cells, [`strata`] columns by rows, filled row by row, and each sample is jittered within
-/// its cell by a hash of `(x, y, sample)`. Every part of the pixel is equally likely to be
-/// sampled, for any `spp`, so the pixel's mean is unbiased.
-pub fn sample_offset(x: u32, y: u32, sample: u32, spp: u32) -> (f32, f32) {
-    if spp <= 1 {
-        return (0.5, 0.5);
-    }
-    let (columns, rows) = strata(spp);
-    let (cell_x, cell_y) = (sample % columns, sample / columns);
-    let seed = hash(hash(hash(x) ^ y) ^ sample);
-    let jitter_x = unit_float(seed);
-    let jitter_y = unit_float(hash(seed));
-    (
-        (cell_x as f32 + jitter_x) / columns as f32,
-        (cell_y as f32 + jitter_y) / rows as f32,
-    )
-}
-
-/// The grid of `spp` cells a pixel is cut into, `(columns, rows)` with `columns × rows = spp`
-/// exactly and the cells as near square as `spp` allows: 4 is 2 × 2, 6 is 3 × 2, and a prime
-/// such as 7 is 7 strips of 1. A grid with more cells than samples (3 samples on 2 × 2) would
-/// leave a cell, a part of the pixel, never sampled.
-pub fn strata(spp: u32) -> (u32, u32) {
-    let spp = spp.max(1);
-    let rows = (1..=spp.isqrt())
-        .rev()
-        .find(|&rows| spp.is_multiple_of(rows))
-        .unwrap_or(1);
-    (spp / rows, rows)
-}
-
-/// A 32-bit integer hash (the "lowbias32" mixer): deterministic, well spread.
-fn hash(mut v: u32) -> u32 {
-    v ^= v >> 16;
-    v = v.wrapping_mul(0x7feb_352d);
-    v ^= v >> 15;
-    v = v.wrapping_mul(0x846c_a68b);
-    v ^= v >> 16;
-    v
-}
-
-/// A float in [0, 1) from the top 24 bits of `v`.
-fn unit_float(v: u32) -> f32 {
-    (v >> 8) as f32 / (1u32 << 24) as f32
 }
 
 #[cfg(test)]
@@ -572,7 +542,15 @@ mod tests {
         std::thread::scope(|scope| {
             let reporting = scope.spawn(|| {
                 let times = (Duration::from_millis(40), Duration::from_millis(20));
-                report_progress(200, &done, times, reporter, |line| lines.push(line));
+                let gauge = || Gauge {
+                    rays: 0,
+                    expected: None,
+                    done: done.load(Ordering::Relaxed),
+                    all: 200,
+                    parts: "pixels",
+                };
+                let line = |seconds| progress_line("rendering", &gauge(), seconds);
+                report_progress(times, reporter, line, |line| lines.push(line));
             });
             std::thread::sleep(Duration::from_millis(20));
             done.store(50, Ordering::Relaxed);
@@ -616,9 +594,10 @@ mod tests {
     }
 
     /// Rays that depend on where the pixel is: one, one more right of the middle, two more
-    /// above it. At these sizes the sample grid is symmetric about the middle (every eighth
-    /// pixel of 320 x 180 from the fourth; every pixel of 40 x 20), so the estimate is exactly
-    /// 2.5 a sample; a sample taken at the wrong place, or counted wrong, moves it.
+    /// above it, 2.5 a sample over the image. Every pixel of 40 x 20 is sampled, so its
+    /// estimate is exact; 320 x 180 is sampled in cells, refined along the quarters' edges,
+    /// so its estimate is within a per mille. A sample taken at the wrong place, or counted
+    /// wrong, moves them.
     #[test]
     fn an_estimate_samples_the_image_evenly() {
         let scene = Scene::from_toml(
@@ -638,28 +617,12 @@ mod tests {
             let settings = RenderSettings { width, height, spp };
             let estimate = renderer.estimate(&scene, settings, by_place);
             let samples = (width * height * spp) as f64;
-            assert_eq!(estimate.rays, 2.5 * samples, "{width} x {height} x {spp}");
+            if width * height <= ESTIMATE_SAMPLES as u32 {
+                assert_eq!(estimate.rays, 2.5 * samples, "{width} x {height} x {spp}");
+            }
+            let off = (estimate.rays / (2.5 * samples) - 1.0).abs();
+            assert!(off < 1e-3, "{width} x {height} x {spp}: {estimate:?}");
         }
-    }
-
-    #[test]
-    fn progress_lines_say_how_far_and_how_long_to_go() {
-        assert_eq!(
-            progress_line(40, 100, 12.0),
-            "rendering: 40 % of the pixels after 12.0 s, about 18.0 s to go"
-        );
-        assert_eq!(
-            progress_line(0, 100, 5.0),
-            "rendering: 0 % of the pixels after 5.0 s, no pixel finished yet"
-        );
-        assert_eq!(duration_words(59.9), "59.9 s");
-        // Each unit from the first value it names.
-        assert_eq!(duration_words(60.0), "1.0 min");
-        assert_eq!(duration_words(3600.0), "1.0 h");
-        assert_eq!(duration_words(86400.0), "1.0 days");
-        assert_eq!(duration_words(90.0), "1.5 min");
-        assert_eq!(duration_words(7200.0), "2.0 h");
-        assert_eq!(duration_words(2.0 * 86400.0), "2.0 days");
     }
 
     #[test]
@@ -711,73 +674,6 @@ mod tests {
         );
     }
 
-    #[test]
-    fn one_sample_is_the_pixel_centre() {
-        assert_eq!(sample_offset(3, 4, 0, 1), (0.5, 0.5));
-    }
-
-    #[test]
-    fn strata_multiply_to_the_sample_count_and_are_near_square() {
-        assert_eq!(strata(1), (1, 1));
-        assert_eq!(strata(2), (2, 1));
-        assert_eq!(strata(3), (3, 1));
-        assert_eq!(strata(4), (2, 2));
-        assert_eq!(strata(6), (3, 2));
-        assert_eq!(strata(7), (7, 1));
-        assert_eq!(strata(12), (4, 3));
-        assert_eq!(strata(16), (4, 4));
-        for spp in 1..=300 {
-            let (columns, rows) = strata(spp);
-            assert_eq!(columns * rows, spp);
-            assert!(columns >= rows, "spp {spp}");
-        }
-    }
-
-    /// Every cell of the pixel holds exactly one sample, for any number of samples: no part
-    /// of the pixel is left unsampled.
-    #[test]
-    fn samples_cover_the_pixel_evenly_for_any_count() {
-        for spp in 2..=64_u32 {
-            let (columns, rows) = strata(spp);
-            let mut cells = vec![0; spp as usize];
-            for sample in 0..spp {
-                let (dx, dy) = sample_offset(7, 11, sample, spp);
-                assert!((0.0..1.0).contains(&dx) && (0.0..1.0).contains(&dy));
-                let cell = (dx * columns as f32) as u32 + columns * (dy * rows as f32) as u32;
-                cells[cell as usize] += 1;
-            }
-            assert!(cells.iter().all(|&n| n == 1), "spp {spp}: {cells:?}");
-        }
-    }
-
-    /// Over many pixels, the samples' mean position is the pixel centre and they spread
-    /// evenly in each quarter of the pixel (the old grid left a quarter empty at 3 spp).
-    #[test]
-    fn samples_are_unbiased_over_many_pixels() {
-        for spp in [2_u32, 3, 5, 7] {
-            let mut quarters = [0u32; 4];
-            let (mut sum_x, mut sum_y, mut n) = (0.0f64, 0.0f64, 0.0f64);
-            for (x, y) in (0..100).flat_map(|x| (0..40).map(move |y| (x, y))) {
-                for sample in 0..spp {
-                    let (dx, dy) = sample_offset(x, y, sample, spp);
-                    sum_x += dx as f64;
-                    sum_y += dy as f64;
-                    n += 1.0;
-                    quarters[(dx >= 0.5) as usize + 2 * (dy >= 0.5) as usize] += 1;
-                }
-            }
-            assert!((sum_x / n - 0.5).abs() < 0.02, "spp {spp}: x {}", sum_x / n);
-            assert!((sum_y / n - 0.5).abs() < 0.02, "spp {spp}: y {}", sum_y / n);
-            let expected = n / 4.0;
-            for q in quarters {
-                assert!(
-                    (q as f64 - expected).abs() < 0.1 * expected,
-                    "spp {spp}: {quarters:?}"
-                );
-            }
-        }
-    }
-
     /// A camera at the origin looking down −Z, 90° vertical field of view, and nothing else.
     fn empty_scene() -> Scene {
         let source = r#"
@@ -787,6 +683,70 @@ mod tests {
             vfov     = 90.0
         "#;
         Scene::from_toml(source, "empty.toml").unwrap()
+    }
+
+    /// Every pixel and every ray a render casts is told to its counts as it goes (and to
+    /// its task's, in one): cheap pixels in batches of a row's end, costly ones within a
+    /// pixel of passing a batch of rays.
+    #[test]
+    fn a_render_tells_every_pixel_and_ray_it_finishes() {
+        let scene = empty_scene();
+        let renderer = Renderer::new(Some(2)).unwrap();
+        // One ray a sample, and 100 000 more in the pixels of the right half.
+        let trace = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            let rays = if ray.dir.x > 0.0 { 100_001 } else { 1 };
+            for _ in 0..rays {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
+            Vec3::ZERO
+        };
+        for (width, height, spp) in [(130, 3, 1), (6, 4, 3)] {
+            let settings = RenderSettings { width, height, spp };
+            let (pixels, rays) = (AtomicU64::new(0), AtomicU64::new(0));
+            let cancel = AtomicBool::new(false);
+            let _task = renderer.task("a sweep", 2);
+            let frame =
+                renderer.render_rows(&scene, settings, trace, &cancel, (&pixels, &rays), None);
+            let total = frame.stats.total();
+            assert!(total > 100_000, "{total}");
+            assert_eq!(pixels.load(Ordering::Relaxed), (width * height) as u64);
+            assert_eq!(rays.load(Ordering::Relaxed), total, "{width}x{height}");
+            renderer.render(&scene, settings, trace);
+            assert_eq!(
+                renderer.task_rays(),
+                Some(2 * total),
+                "both renders, to the task"
+            );
+        }
+        assert_eq!(renderer.task_rays(), None, "no task");
+    }
+
+    /// A render's time, estimated, is the sample's time per ray times the render's rays,
+    /// shared among the threads: a sample of every pixel of 16 x 16, each one ray and at least
+    /// a millisecond, says on two threads half of what the sample took: at least 0.128 s, and
+    /// no more than half the estimate's own time.
+    #[test]
+    fn an_estimate_s_time_is_the_sample_s_rate_shared_among_the_threads() {
+        let scene = empty_scene();
+        let slow = |scene: &Scene, ray: &Ray, stats: &mut RayStats| {
+            std::thread::sleep(Duration::from_millis(1));
+            scene.cast(ray, f32::INFINITY, stats);
+            Vec3::ZERO
+        };
+        let settings = RenderSettings {
+            width: 16,
+            height: 16,
+            spp: 1,
+        };
+        let renderer = Renderer::new(Some(2)).unwrap();
+        let start = Instant::now();
+        let two = renderer.estimate(&scene, settings, slow);
+        let took = start.elapsed().as_secs_f64();
+        assert_eq!(two.rays, 256.0);
+        assert!(
+            (0.128..=took / 2.0).contains(&two.seconds),
+            "{two:?} in {took} s"
+        );
     }
 
     #[test]
@@ -969,41 +929,5 @@ mod tests {
     #[test]
     fn the_renderer_has_the_threads_asked_for() {
         assert_eq!(Renderer::new(Some(3)).unwrap().threads(), 3);
-    }
-
-    /// Reference values of lowbias32, computed independently of this code (in Python).
-    #[test]
-    fn hash_is_lowbias32() {
-        assert_eq!(hash(0), 0);
-        assert_eq!(hash(1), 0x6889_90c0);
-        assert_eq!(hash(2), 0xd113_2181);
-        assert_eq!(hash(0xdead_beef), 0xe628_c683);
-        assert_eq!(hash(u32::MAX), 0x6768_824a);
-    }
-
-    #[test]
-    fn unit_floats_come_from_the_top_24_bits() {
-        assert_eq!(unit_float(0), 0.0);
-        assert_eq!(unit_float(0xff), 0.0, "the low 8 bits are dropped");
-        assert_eq!(unit_float(0x100), 1.0 / 16_777_216.0);
-        assert_eq!(unit_float(u32::MAX), 1.0 - 1.0 / 16_777_216.0);
-    }
-
-    /// Sample 2 of 4 lies in the bottom-left cell of the 2 × 2 grid, jittered by the hash of
-    /// its pixel and index (values computed independently, in Python).
-    #[test]
-    fn a_sample_lies_in_its_cell_jittered_by_the_hash() {
-        let (dx, dy) = sample_offset(7, 11, 2, 4);
-        assert!((dx - 0.325_188_93).abs() < 1e-6, "{dx}");
-        assert!((dy - 0.595_622_8).abs() < 1e-6, "{dy}");
-        let (dx, dy) = sample_offset(5, 3, 3, 4);
-        assert!((dx - 0.508_634_6).abs() < 1e-6, "{dx}");
-        assert!((dy - 0.683_356_2).abs() < 1e-6, "{dy}");
-    }
-
-    #[test]
-    fn samples_differ_between_pixels_but_not_between_calls() {
-        assert_eq!(sample_offset(1, 2, 3, 4), sample_offset(1, 2, 3, 4));
-        assert_ne!(sample_offset(1, 2, 3, 4), sample_offset(2, 1, 3, 4));
     }
 }

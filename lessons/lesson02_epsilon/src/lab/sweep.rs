@@ -14,6 +14,7 @@
 //!
 //! It prints both tables and draws the charts, on axes where zero and 10⁻⁵ both show.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use anyhow::Result;
@@ -24,7 +25,9 @@ use common::cli::BadInput;
 use common::console::print_lines;
 use common::geometry::SphereIntersection;
 use common::image_io::{OutputFormat, check_output_path, to_rgb8};
-use common::lesson::{Lesson, RunContext, display_path, render_lesson, scenes_dir};
+use common::lesson::{
+    Lesson, Planned, RunContext, display_path, estimate_plan, render_lesson, scenes_dir,
+};
 use common::material::Material;
 use common::object::ObjectId;
 use common::ray::{offset_fixed, offset_scaled, offset_ulps};
@@ -334,6 +337,51 @@ pub fn run_sweep_renders() -> u64 {
     sweep_renders(&SCALES) + telephoto_renders(&RATIOS)
 }
 
+/// Every render `--sweep` makes, in order: [`sweep`] of `scene` at `scales`, then
+/// [`telephoto_sweep`] of `telephoto_scene` at `ratios` (as [`sweep_renders`] and
+/// [`telephoto_renders`] count them), to be estimated before any starts.
+pub fn planned_renders<'a>(
+    scene: &'a Scene,
+    telephoto_scene: &Scene,
+    settings: RenderSettings,
+    (scales, ratios): (&[f32], &[f32]),
+) -> Vec<Planned<'a, Switches>> {
+    let once = |lesson: Switches, scene: Cow<'a, Scene>| Planned {
+        lesson,
+        scene,
+        settings,
+        times: 1,
+    };
+    let reference = Switches {
+        offset: Offset::Scaled,
+        ..Switches::default()
+    };
+    let mut plan = vec![once(reference.clone(), Cow::Borrowed(scene))];
+    for method in methods() {
+        for &scale in scales {
+            let lesson = Switches {
+                scale,
+                ..method.clone()
+            };
+            plan.push(once(lesson, Cow::Borrowed(scene)));
+        }
+    }
+    let reference_scene = telephoto(telephoto_scene, REFERENCE_RATIO);
+    plan.push(once(reference, Cow::Owned(reference_scene)));
+    for intersection in [SphereIntersection::Textbook, SphereIntersection::Stable] {
+        for method in methods() {
+            for &ratio in ratios {
+                let lesson = Switches {
+                    intersection,
+                    ..method.clone()
+                };
+                plan.push(once(lesson, Cow::Owned(telephoto(telephoto_scene, ratio))));
+            }
+        }
+    }
+    plan
+}
+
 /// `--sweep`: runs the sweep on the lesson's scene, prints the table and writes the chart to
 /// `--out` (a `.png`) or `out/lesson02_epsilon_sweep.png`.
 pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
@@ -357,7 +405,16 @@ pub fn run_sweep(context: &RunContext<'_>) -> Result<()> {
     }
     let telephoto_scene = common::cli::load_scene(&scenes_dir().join(TELEPHOTO_SCENE))?;
     let task = format!("{}: --sweep", Switches::NAME);
-    let _progress = context.renderer.task(task, run_sweep_renders());
+    let plan = planned_renders(
+        context.scene()?,
+        &telephoto_scene,
+        context.settings,
+        (&SCALES, &RATIOS),
+    );
+    let estimate = estimate_plan(&task, &plan, context.renderer, context.common.max_rays)?;
+    let _progress = context
+        .renderer
+        .task_estimated(task, run_sweep_renders(), estimate);
     let rows = sweep(
         context.scene()?,
         context.settings,
@@ -755,9 +812,10 @@ mod tests {
     }
 
     /// `--sweep`'s bar is as long as the two sweeps it runs, at the scales and ratios it
-    /// runs them at, are many renders (checked at 16×9, where the whole run is cheap).
+    /// runs them at, are many renders, and its plan is those renders: at 16×9 every pixel is
+    /// in the estimate's sample, so the plan's estimate is exactly the rays the sweep casts.
     #[test]
-    fn the_sweeps_bar_counts_every_render_the_sweep_makes() {
+    fn the_sweeps_plan_and_bar_count_every_render_the_sweep_makes() {
         let tiny = RenderSettings {
             width: 16,
             height: 9,
@@ -766,10 +824,24 @@ mod tests {
         let telephoto =
             common::cli::load_scene(&common::lesson::scenes_dir().join(TELEPHOTO_SCENE)).unwrap();
         let renderer = Renderer::new(Some(1)).unwrap();
-        let _task = renderer.task("--sweep", 0);
-        sweep(&scene_of_lesson(), tiny, &renderer, &SCALES);
+        let scene = scene_of_lesson();
+        let plan = planned_renders(&scene, &telephoto, tiny, (&SCALES, &RATIOS));
+        assert_eq!(plan.len() as u64, run_sweep_renders());
+        let estimate = estimate_plan("--sweep", &plan, &renderer, f64::INFINITY).unwrap();
+        assert!(!estimate.at_least);
+        let _task = renderer.task_estimated("--sweep", run_sweep_renders(), estimate);
+        sweep(&scene, tiny, &renderer, &SCALES);
         telephoto_sweep(&telephoto, tiny, &renderer, &RATIOS);
         assert_eq!(renderer.task_renders(), Some(run_sweep_renders()));
+        assert_eq!(renderer.task_rays(), Some(estimate.rays as u64));
+        // Past --max-rays for the whole, the sweep is refused, naming its renders.
+        let refused = estimate_plan("--sweep", &plan, &renderer, estimate.rays - 1.0);
+        let why = refused.unwrap_err().to_string();
+        let renders = run_sweep_renders();
+        assert!(
+            why.starts_with(&format!("--sweep ({renders} renders) would cast about")),
+            "{why}"
+        );
     }
 
     /// On the telephoto scene at 100 radii (the reference) and at its own 3000: the scaled
