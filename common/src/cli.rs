@@ -118,7 +118,7 @@ where
     // clap's `requires` lets `--json` pass beside a flag that `--explain` conflicts with
     // (`--out`, `--stats`, `--compare`), where it would be ignored.
     if cli.common.json && cli.common.explain.is_none() {
-        return Err(command::<L>().error(
+        return Err(self::command::<L>().error(
             clap::error::ErrorKind::MissingRequiredArgument,
             "--json goes with --explain X,Y (it prints the ray tree as JSON); \
              it changes nothing else",
