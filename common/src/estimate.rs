@@ -682,4 +682,40 @@ mod tests {
         assert_eq!(duration_words(7200.0), "2.0 h");
         assert_eq!(duration_words(2.0 * 86400.0), "2.0 days");
     }
+
+    #[test]
+    fn a_refusal_names_what_it_refuses_and_what_it_would_cost() {
+        let estimate = CostEstimate {
+            rays: 2.5e9,
+            seconds: 90.0,
+            at_least: false,
+        };
+        let refused = TooCostly::new(estimate, 1e9);
+        assert_eq!(
+            refused.to_string(),
+            "this render would cast about 2.5e9 rays, about 1.5 min on this machine, past \
+             --max-rays 1e9: lower the depth, the size or --spp, or raise --max-rays to go ahead"
+        );
+        let of_b = refused.of("B (--max-depth 63): this render");
+        assert!(
+            of_b.to_string()
+                .starts_with("B (--max-depth 63): this render would cast about")
+        );
+    }
+
+    /// The README's account of the sample quotes these constants: it must say what they are.
+    #[test]
+    fn the_readme_quotes_the_estimates_own_budget() {
+        let readme = include_str!("../../README.md")
+            .split_whitespace()
+            .collect::<Vec<_>>();
+        let readme = readme.join(" ");
+        for said in [
+            format!("cut into about {ESTIMATE_SAMPLES} cells"),
+            format!("up to {ESTIMATE_REFINEMENTS} samples more"),
+            format!("at most {} million rays", ESTIMATE_RAYS / 1_000_000),
+        ] {
+            assert!(readme.contains(&said), "README.md should say {said:?}");
+        }
+    }
 }
