@@ -5,12 +5,15 @@
 //!
 //! An estimate that saw its whole sample ("about") is within [`ABOUT`] of the rays cast, either
 //! way. One whose ray budget ran out ("at least") is a lower bound, up to the error of its
-//! sample: never more than [`AT_LEAST_OVER`] times the rays cast. (Lesson 06 at 32x18 and 64x36
-//! and `--max-depth 63` casts 10^9 rays and more, minutes of rendering: there the estimate is
-//! held to being "at least", and the bound is checked where the render is affordable with a
-//! budget small enough to run out the same way.)
+//! sample: never more than [`AT_LEAST_OVER`] times the rays cast. A lesson with a depth limit
+//! (lesson 06) is then estimated at lower limits and extrapolated ("about ... (extrapolated
+//! from depths 31 to 35)"): within [`EXTRAPOLATED`] of the rays cast, either way. (Lesson 06
+//! at 32x18 and `--max-depth 63` casts 10^9 rays, minutes of rendering: there the estimate is
+//! held to being extrapolated past 10^8, and the factor is checked where the render is
+//! affordable, with a budget small enough that the estimate must extrapolate the same way.)
 
-use common::lesson::{Lesson, default_scene, render_lesson};
+use common::cli::{exit_code, run};
+use common::lesson::{Lesson, default_scene, estimate_lesson_within_budget, render_lesson};
 use common::render::{Budget, CostEstimate, ESTIMATE_BUDGET, RenderSettings, Renderer};
 use common::scene::Scene;
 use lesson06_ray_depth::Switches as Depth;
@@ -19,6 +22,8 @@ use lesson06_ray_depth::Switches as Depth;
 const ABOUT: f64 = 2.0;
 /// How far above the rays cast an "at least" estimate may be.
 const AT_LEAST_OVER: f64 = 1.25;
+/// How far an extrapolated estimate may be from the rays cast, as a factor either way.
+const EXTRAPOLATED: f64 = 3.0;
 
 fn depth(max_depth: u32) -> Depth {
     testkit::cli::<Depth>(&["--max-depth", &max_depth.to_string()]).lesson
@@ -32,7 +37,19 @@ fn settings(width: u32, height: u32) -> RenderSettings {
     }
 }
 
+/// The estimate a run makes (extrapolated where it must be), within `budget`.
 fn estimate(
+    lesson: &Depth,
+    scene: &Scene,
+    settings: RenderSettings,
+    budget: Budget,
+) -> CostEstimate {
+    let renderer = Renderer::new(Some(1)).unwrap();
+    estimate_lesson_within_budget(lesson, scene, settings, &renderer, budget)
+}
+
+/// The sample's estimate alone, never extrapolated: "at least" where the budget runs out.
+fn sampled(
     lesson: &Depth,
     scene: &Scene,
     settings: RenderSettings,
@@ -46,13 +63,28 @@ fn estimate(
 /// kind allows; printed, so that the run shows every factor measured.
 fn holds(what: &str, lesson: &Depth, scene: &Scene, settings: RenderSettings, budget: Budget) {
     let estimate = estimate(lesson, scene, settings, budget);
+    holds_for(what, estimate, cast(lesson, scene, settings));
+}
+
+/// The rays `lesson`'s render casts.
+fn cast(lesson: &Depth, scene: &Scene, settings: RenderSettings) -> f64 {
     let renderer = Renderer::new(None).unwrap();
-    let cast = render_lesson(lesson, scene, settings, &renderer)
+    render_lesson(lesson, scene, settings, &renderer)
         .stats
-        .total() as f64;
+        .total() as f64
+}
+
+/// `estimate` over `cast`, the rays its render casts, against the factor its kind allows;
+/// printed, so that the run shows every factor measured.
+fn holds_for(what: &str, estimate: CostEstimate, cast: f64) {
     let factor = estimate.rays / cast;
     println!("{what}: estimated {estimate}, cast {cast:.3e}: factor {factor:.3}");
-    if estimate.at_least {
+    if estimate.extrapolated.is_some() {
+        assert!(
+            (1.0 / EXTRAPOLATED..=EXTRAPOLATED).contains(&factor),
+            "{what}: {estimate:?} against {cast}"
+        );
+    } else if estimate.at_least {
         assert!(
             factor <= AT_LEAST_OVER,
             "{what}: {estimate:?} against {cast}"
@@ -93,50 +125,98 @@ fn the_estimate_finds_a_cluster_of_small_glass_balls() {
 }
 
 /// Lesson 06's default scene at 32x18 and 64x36 (lesson 06's exercise 1): every pixel of the
-/// smaller is sampled, so the estimate is what the render casts while its budget lasts; at
-/// `--max-depth 63` it runs out, says "at least", and is announced as such before the render.
+/// smaller is sampled, so the estimate is what the render casts while its budget lasts.
 #[test]
-fn the_estimate_of_a_small_deep_render_is_exact_or_at_least() {
+fn the_estimate_of_a_small_render_is_exact_while_its_budget_lasts() {
     let scene = testkit::load(&default_scene::<Depth>());
-    for max_depth in [24, 32, 40, 44] {
+    for max_depth in [24, 32] {
         let what = format!("lesson 06 32x18 depth {max_depth}");
-        holds(
-            &what,
-            &depth(max_depth),
-            &scene,
-            settings(32, 18),
-            ESTIMATE_BUDGET,
-        );
+        let estimate = estimate(&depth(max_depth), &scene, settings(32, 18), ESTIMATE_BUDGET);
+        assert_eq!(estimate.extrapolated, None, "{what}");
+        let cast = cast(&depth(max_depth), &scene, settings(32, 18));
+        holds_for(&what, estimate, cast);
     }
-    for max_depth in [32, 40] {
-        let what = format!("lesson 06 64x36 depth {max_depth}");
-        holds(
-            &what,
-            &depth(max_depth),
-            &scene,
-            settings(64, 36),
-            ESTIMATE_BUDGET,
-        );
-    }
-    for size in [settings(32, 18), settings(64, 36)] {
-        let deepest = estimate(&depth(63), &scene, size, ESTIMATE_BUDGET);
-        assert!(deepest.at_least, "{size:?}: {deepest:?}");
-    }
-    // Where the render is affordable, a budget a tenth of the real one runs out as the real
-    // one does at depth 63: the "at least" it then gives is no more than the render casts.
+    holds(
+        "lesson 06 64x36 depth 32",
+        &depth(32),
+        &scene,
+        settings(64, 36),
+        ESTIMATE_BUDGET,
+    );
+}
+
+/// A budget a tenth of the real one runs out, at depths the render can afford, as the real one
+/// does at depth 63: the sample alone says "at least", no more than the render casts, and the
+/// estimate extrapolated from lower depths is within [`EXTRAPOLATED`] of it.
+#[test]
+fn the_estimate_of_a_deep_render_is_extrapolated_within_its_factor() {
+    let scene = testkit::load(&default_scene::<Depth>());
     let small = Budget {
         rays: ESTIMATE_BUDGET.rays / 10,
         ..ESTIMATE_BUDGET
     };
-    for (size, max_depth) in [(settings(32, 18), 44), (settings(64, 36), 40)] {
+    let cases = [
+        (settings(32, 18), 40),
+        (settings(32, 18), 44),
+        (settings(32, 18), 48),
+        (settings(64, 36), 40),
+    ];
+    for (size, max_depth) in cases {
         let what = format!(
             "lesson 06 {}x{} depth {max_depth}, budget {:.0e}",
             size.width, size.height, small.rays as f64
         );
+        let lesson = depth(max_depth);
+        let cast = cast(&lesson, &scene, size);
+        let alone = sampled(&lesson, &scene, size, small);
+        assert!(alone.at_least, "{what}: {alone:?}");
+        holds_for(&format!("{what}, sample alone"), alone, cast);
+        let extrapolated = estimate(&lesson, &scene, size, small);
+        let used = extrapolated.extrapolated.expect("extrapolated");
         assert!(
-            estimate(&depth(max_depth), &scene, size, small).at_least,
-            "{what}"
+            used.from < used.to && used.to < max_depth,
+            "{what}: {used:?}"
         );
-        holds(&what, &depth(max_depth), &scene, size, small);
+        assert!(!extrapolated.at_least);
+        holds_for(&what, extrapolated, cast);
     }
+}
+
+/// The issue's case: lesson 06 at 32x18 and `--max-depth 63` casts about 10^9 rays, where the
+/// sample alone saw 4 million ("at least"). Its estimate is extrapolated past 10^8 (not
+/// rendered: minutes), and `--max-rays 1e8` refuses it with exit code 2 before it starts.
+#[test]
+fn the_deepest_small_render_is_extrapolated_and_refused_past_max_rays() {
+    let scene = testkit::load(&default_scene::<Depth>());
+    let alone = sampled(&depth(63), &scene, settings(32, 18), ESTIMATE_BUDGET);
+    assert!(alone.at_least && alone.rays < 1e8, "{alone:?}");
+    let deepest = estimate(&depth(63), &scene, settings(32, 18), ESTIMATE_BUDGET);
+    println!("lesson 06 32x18 depth 63: estimated {deepest}");
+    assert!(
+        deepest.extrapolated.is_some() && !deepest.at_least,
+        "{deepest:?}"
+    );
+    assert!(deepest.rays > 1e8, "{deepest:?}");
+    let words = deepest.to_string();
+    assert!(words.starts_with("about ") && words.contains("(extrapolated from depths "));
+    let dir = testkit::scratch("extrapolated-max-rays");
+    let out = dir.join("deep.png");
+    let args = [
+        "--width",
+        "32",
+        "--height",
+        "18",
+        "--max-depth",
+        "63",
+        "--max-rays",
+        "1e8",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let err = run(testkit::cli::<Depth>(&args)).unwrap_err();
+    assert_eq!(exit_code(&err), 2, "{err:#}");
+    let said = format!("{err:#}");
+    assert!(said.contains("past --max-rays 1e8"), "{said}");
+    assert!(said.contains("(extrapolated from depths "), "{said}");
+    assert!(!out.exists());
 }

@@ -24,6 +24,7 @@ use std::time::Instant;
 use glam::Vec3;
 
 use crate::camera::Camera;
+use crate::extrapolate::Extrapolated;
 use crate::medium::Media;
 use crate::ray::Ray;
 use crate::sampling::{RenderSettings, camera_ray, hash};
@@ -54,17 +55,19 @@ pub struct CostEstimate {
     /// The sample ran out of [`ESTIMATE_RAYS`] before its last pixel: the render costs at
     /// least `rays`, and likely far more.
     pub at_least: bool,
+    /// The render was too deep for the budget, and `rays` is extrapolated from estimates of
+    /// it at lower depth limits ([`crate::extrapolate`]).
+    pub extrapolated: Option<Extrapolated>,
 }
 
 impl fmt::Display for CostEstimate {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let about = if self.at_least { "at least" } else { "about" };
-        write!(
-            f,
-            "{about} {:.1e} rays, {about} {}",
-            self.rays,
-            duration_words(self.seconds)
-        )
+        write!(f, "{about} {:.1e} rays", self.rays)?;
+        if let Some(Extrapolated { from, to }) = self.extrapolated {
+            write!(f, " (extrapolated from depths {from} to {to})")?;
+        }
+        write!(f, ", {about} {}", duration_words(self.seconds))
     }
 }
 
@@ -144,6 +147,9 @@ pub struct Sampled {
     pub samples: u64,
     /// Seconds it took.
     pub seconds: f64,
+    /// The budget was spent to its last ray: a pass was cut short (a refinement too, which
+    /// leaves the estimate whole but coarser).
+    pub spent: bool,
 }
 
 /// A rectangle of pixels, `x0..x1` by `y0..y1`, and the rays of its one sample.
@@ -304,6 +310,7 @@ where
         rays_cast: tracer.cast,
         samples,
         seconds: start.elapsed().as_secs_f64(),
+        spent: tracer.left() == 0,
     }
 }
 

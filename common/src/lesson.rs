@@ -10,9 +10,13 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 
 use crate::args::CommonArgs;
+use crate::extrapolate::Extrapolated;
 use crate::material::Material;
 use crate::ray::Ray;
-use crate::render::{CostEstimate, Frame, PROGRESS_AFTER, RenderSettings, Renderer, TooCostly};
+use crate::render::{
+    Budget, CostEstimate, ESTIMATE_BUDGET, Frame, PROGRESS_AFTER, RenderSettings, Renderer,
+    TooCostly,
+};
 use crate::scene::Scene;
 use crate::stats::RayStats;
 use crate::switch::SwitchSet;
@@ -45,6 +49,19 @@ pub trait Lesson:
     /// bites); by default, unchanged. `given(field)` tells whether that switch's flag was set
     /// on the command line (`given(Field::on_depth_exhausted)`): such a switch stays as set.
     fn for_window(&mut self, _given: &dyn Fn(Self::Field) -> bool) {}
+
+    /// The deepest bounce this lesson's switches let a ray tree reach, for a lesson that has a
+    /// depth limit (lesson 06); by default `None`. With [`Lesson::with_depth_limit`] it lets a
+    /// render too deep to estimate whole be estimated at lower limits, and extrapolated.
+    fn depth_limit(&self) -> Option<u32> {
+        None
+    }
+
+    /// The same switches with every depth limit at most `depth`; `None` (the default) for a
+    /// lesson without one.
+    fn with_depth_limit(&self, _depth: u32) -> Option<Self> {
+        None
+    }
 
     /// The radiance arriving along `ray`: the lesson's whole concept.
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3;
@@ -259,29 +276,65 @@ pub fn estimate_within<L: Lesson>(
 }
 
 /// What rendering `lesson` on `scene` (as the lesson prepares it) will cost
-/// ([`Renderer::estimate`]), judged and nothing else.
+/// ([`Renderer::estimate`]), judged and nothing else. Where the estimate runs out of rays and
+/// the lesson has a depth limit, it is extrapolated from the lesson at lower limits
+/// ([`crate::extrapolate`]).
 pub fn estimate_lesson<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
 ) -> CostEstimate {
-    let prepared = lesson.prepare_scene(scene);
-    renderer.estimate(&prepared, settings, |scene, ray, stats| {
-        lesson.trace(scene, ray, stats)
-    })
+    estimate_lesson_within_budget(lesson, scene, settings, renderer, ESTIMATE_BUDGET)
+}
+
+/// [`estimate_lesson`] within another `budget` (a test's smaller one, so that a render it
+/// can afford to make must be extrapolated).
+pub fn estimate_lesson_within_budget<L: Lesson>(
+    lesson: &L,
+    scene: &Scene,
+    settings: RenderSettings,
+    renderer: &Renderer,
+    budget: Budget,
+) -> CostEstimate {
+    let estimate_at = |lesson: &L, budget| {
+        let prepared = lesson.prepare_scene(scene);
+        renderer.estimate_sampled(
+            &prepared,
+            settings,
+            |scene, ray, stats| lesson.trace(scene, ray, stats),
+            budget,
+        )
+    };
+    let (estimate, _) = estimate_at(lesson, budget);
+    match lesson.depth_limit() {
+        Some(depth) if estimate.at_least => {
+            crate::extrapolate::extrapolate(depth, estimate, budget, |lower, budget| {
+                let (estimate, sampled) = estimate_at(&lesson.with_depth_limit(lower)?, budget);
+                // A sample that spent its budget refining is whole but coarse, and the
+                // differences of coarse estimates at neighbouring depths would be mostly
+                // noise: the search goes shallower, to where the budget suffices.
+                Some(CostEstimate {
+                    at_least: estimate.at_least || sampled.spent,
+                    ..estimate
+                })
+            })
+        }
+        _ => estimate,
+    }
 }
 
 /// Says on stderr that `what` ("lesson06_ray_depth: [max-depth 63, ...]") will cast
-/// `estimate`, when that takes longer than [`PROGRESS_AFTER`], or when the estimate ran out
-/// of rays before it had seen the whole image (its "at least" may then be far short).
+/// `estimate`, when that takes longer than [`PROGRESS_AFTER`], when it was extrapolated from
+/// lower depths (it says from which), or when the estimate ran out of rays before it had seen
+/// the whole image (its "at least" may then be far short).
 pub fn announce(what: &str, estimate: &CostEstimate) {
     // Only said, on stderr: how long is "long" changes what is printed, never the render.
     if estimate.at_least {
         crate::note!(
             "{what} will cast {estimate}: the estimate ran out of rays, so likely far more"
         );
-    } else if estimate.seconds > PROGRESS_AFTER.as_secs_f64() {
+    } else if estimate.seconds > PROGRESS_AFTER.as_secs_f64() || estimate.extrapolated.is_some() {
         crate::note!("{what} will cast {estimate}");
     }
 }
@@ -319,11 +372,20 @@ pub fn estimate_plan<L: Lesson>(
         rays: 0.0,
         seconds: 0.0,
         at_least: false,
+        extrapolated: None,
     };
     for (planned, estimate) in plan.iter().zip(&estimates) {
         all.rays += estimate.rays * planned.times as f64;
         all.seconds += estimate.seconds * planned.times as f64;
         all.at_least |= estimate.at_least;
+        // The depths all the renders extrapolated from, shallowest to deepest.
+        all.extrapolated = match (all.extrapolated, estimate.extrapolated) {
+            (Some(a), Some(b)) => Some(Extrapolated {
+                from: a.from.min(b.from),
+                to: a.to.max(b.to),
+            }),
+            (a, b) => a.or(b),
+        };
     }
     let renders: u64 = plan.iter().map(|planned| planned.times).sum();
     if all.rays > max_rays {

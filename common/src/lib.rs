@@ -12,6 +12,7 @@ pub mod console;
 pub mod environment;
 pub mod estimate;
 pub mod explain;
+pub mod extrapolate;
 pub mod geometry;
 pub mod image_io;
 pub mod lab;

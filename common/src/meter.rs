@@ -131,6 +131,7 @@ mod tests {
                 rays,
                 seconds,
                 at_least,
+                extrapolated: None,
             }),
             done,
             all,

@@ -264,6 +264,24 @@ impl Lesson for Switches {
         }
     }
 
+    /// The deepest a path can go: `--max-depth`, or fewer when the reflective and refractive
+    /// limits together allow fewer bounces.
+    fn depth_limit(&self) -> Option<u32> {
+        let split = self.reflect_depth.unwrap_or(DEEPEST) + self.refract_depth.unwrap_or(DEEPEST);
+        Some(self.max_depth.min(split))
+    }
+
+    /// The same switches with every depth limit at most `depth` (so that a render too deep
+    /// to estimate can be estimated shallower, and extrapolated).
+    fn with_depth_limit(&self, depth: u32) -> Option<Self> {
+        Some(Self {
+            max_depth: self.max_depth.min(depth),
+            reflect_depth: self.reflect_depth.map(|n| n.min(depth)),
+            refract_depth: self.refract_depth.map(|n| n.min(depth)),
+            ..self.clone()
+        })
+    }
+
     fn trace(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         self.radiance(scene, ray, Branch::CAMERA, stats)
     }

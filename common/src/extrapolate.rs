@@ -1,0 +1,192 @@
+//! The cost of a render too deep for the estimate's ray budget, judged from the same render at
+//! lower depth limits.
+//!
+//! Where a sample's tree outgrows [`Budget::rays`] the estimate can only say "at least", and
+//! lesson 06's default scene at 32x18 and `--max-depth 63` casts 250 times what that says. A
+//! lesson with a depth limit ([`crate::lesson::Lesson::with_depth_limit`]) is then estimated at
+//! lower limits, each within a [`TRIAL_SHARE`]th of the budget: the deepest whose estimate is
+//! whole is found by halving, and with two more, [`spacing`] bounces apart each, it gives how
+//! the tree grows. What a render casts past a depth `d` grows by about the same factor each
+//! bounce (a diamond's internal reflections splitting again and again), until the rays stop
+//! branching and the tree saturates; so the differences between the three estimates are taken
+//! as a geometric series, summed out to the real limit (and never below the "at least" the
+//! real limit gave).
+
+use crate::estimate::{Budget, CostEstimate};
+
+/// Each estimate at a lower depth may cast this share of the budget (one over it): the search
+/// takes about seven of them, so that the whole stays within about twice the budget.
+pub const TRIAL_SHARE: u64 = 8;
+
+/// The depths the extrapolation used, and how: part of what [`CostEstimate`] says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extrapolated {
+    /// The shallowest depth estimated for the fit.
+    pub from: u32,
+    /// The deepest depth whose estimate was whole.
+    pub to: u32,
+}
+
+/// How many bounces apart the three depths of the fit are, below the deepest whole one,
+/// `deepest`: an even number (a ray tree that alternates reflection and refraction grows
+/// unevenly from one depth to the next), a tenth of `deepest` or so; `None` below 4.
+pub fn spacing(deepest: u32) -> Option<u32> {
+    (deepest >= 4).then(|| (2 * (deepest / 20)).clamp(2, deepest / 2 / 2 * 2))
+}
+
+/// The rays at depth `depth`, from three estimates `rays` at depths `step` apart ending at
+/// `deepest`: the last plus the differences continued as a geometric series (or as flat, when
+/// the tree stopped growing).
+pub fn continue_series(rays: [f64; 3], deepest: u32, step: u32, depth: u32) -> f64 {
+    let [r0, r1, r2] = rays;
+    let (first, last) = (r1 - r0, r2 - r1);
+    if last <= 0.0 || first <= 0.0 {
+        return r2;
+    }
+    let ratio = last / first;
+    let steps = (depth - deepest) as f64 / step as f64;
+    if (ratio - 1.0).abs() < 1e-9 {
+        r2 + last * steps
+    } else {
+        r2 + last * ratio * (ratio.powf(steps) - 1.0) / (ratio - 1.0)
+    }
+}
+
+/// The estimate of a render at depth limit `depth`, whose own estimate `at_depth` ran out of
+/// rays: extrapolated from `estimate_at(d, budget)` at lower limits `d` (`None` where the
+/// lesson cannot go that low), each within a [`TRIAL_SHARE`]th of `budget`. `at_depth` as it
+/// is when no lower estimate is whole or there are too few to fit.
+pub fn extrapolate(
+    depth: u32,
+    at_depth: CostEstimate,
+    budget: Budget,
+    mut estimate_at: impl FnMut(u32, Budget) -> Option<CostEstimate>,
+) -> CostEstimate {
+    let trial = Budget {
+        rays: (budget.rays / TRIAL_SHARE).max(1),
+        ..budget
+    };
+    // The deepest whole estimate below `depth`, by halving: `cut` is always a depth whose
+    // estimate ran out, `whole` one whose estimate did not.
+    let (mut whole, mut cut) = (None, depth);
+    let mut low = 0;
+    while low < cut {
+        let middle = low + (cut - low) / 2;
+        let Some(estimate) = estimate_at(middle, trial) else {
+            return at_depth;
+        };
+        if estimate.at_least {
+            cut = middle;
+        } else {
+            whole = Some((middle, estimate));
+            low = middle + 1;
+        }
+    }
+    let Some((deepest, last)) = whole else {
+        return at_depth;
+    };
+    let Some(step) = spacing(deepest) else {
+        return at_depth;
+    };
+    let mut rays = [0.0, 0.0, last.rays];
+    for (i, d) in [(0, deepest - 2 * step), (1, deepest - step)] {
+        match estimate_at(d, trial) {
+            Some(estimate) if !estimate.at_least => rays[i] = estimate.rays,
+            _ => return at_depth,
+        }
+    }
+    let extrapolated = continue_series(rays, deepest, step, depth).max(at_depth.rays);
+    CostEstimate {
+        rays: extrapolated,
+        // At the rate the deepest whole estimate ran at.
+        seconds: last.seconds / last.rays.max(1.0) * extrapolated,
+        at_least: false,
+        extrapolated: Some(Extrapolated {
+            from: deepest - 2 * step,
+            to: deepest,
+        }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::estimate::ESTIMATE_BUDGET;
+
+    /// A render whose tree grows `growth` times a bounce from one ray, of `rays(d)` rays at
+    /// depth limit `d`; its estimate is whole within the budget, else says at least the budget.
+    fn estimate_of(rays: impl Fn(u32) -> f64) -> impl FnMut(u32, Budget) -> Option<CostEstimate> {
+        move |d, budget| {
+            let all = rays(d);
+            let at_least = all > budget.rays as f64;
+            Some(CostEstimate {
+                rays: all.min(budget.rays as f64),
+                seconds: all.min(budget.rays as f64) * 1e-6,
+                at_least,
+                extrapolated: None,
+            })
+        }
+    }
+
+    fn geometric(growth: f64) -> impl Fn(u32) -> f64 {
+        move |d| (growth.powi(d as i32 + 1) - 1.0) / (growth - 1.0)
+    }
+
+    #[test]
+    fn a_geometric_tree_is_extrapolated_to_its_depth() {
+        for growth in [1.1, 1.3, 2.0] {
+            let rays = geometric(growth);
+            let depth = (ESTIMATE_BUDGET.rays as f64).ln() / growth.ln() + 10.0;
+            let depth = depth as u32;
+            let mut estimate = estimate_of(&rays);
+            let at_depth = estimate(depth, ESTIMATE_BUDGET).unwrap();
+            assert!(at_depth.at_least);
+            let extrapolated = extrapolate(depth, at_depth, ESTIMATE_BUDGET, estimate);
+            let ratio = extrapolated.rays / rays(depth);
+            assert!((0.99..1.01).contains(&ratio), "{growth}: {extrapolated:?}");
+            let used = extrapolated.extrapolated.expect("extrapolated");
+            assert!(used.to < depth && rays(used.to) <= ESTIMATE_BUDGET.rays as f64 / 8.0);
+            assert!(
+                rays(used.to + 1) > ESTIMATE_BUDGET.rays as f64 / 8.0,
+                "the deepest"
+            );
+            assert!(!extrapolated.at_least);
+        }
+    }
+
+    /// A tree that stops growing past some depth (a thousand rays a pixel at most) is not
+    /// extrapolated past what it saturates at, nor below what the real depth's estimate saw.
+    #[test]
+    fn a_saturated_tree_stays_flat_and_at_least_what_was_seen() {
+        let rays = |d: u32| 1e6 * d.min(20) as f64;
+        let budget = Budget {
+            rays: 100_000_000,
+            ..ESTIMATE_BUDGET
+        };
+        let at_depth = CostEstimate {
+            rays: 1e8,
+            seconds: 1.0,
+            at_least: true,
+            extrapolated: None,
+        };
+        let extrapolated = extrapolate(60, at_depth, budget, estimate_of(rays));
+        assert_eq!(extrapolated.rays, 1e8);
+        assert_eq!(continue_series([1.0, 2.0, 2.0], 10, 2, 40), 2.0);
+        // Growing by a constant: linear.
+        assert_eq!(continue_series([1.0, 2.0, 3.0], 10, 2, 20), 8.0);
+    }
+
+    /// Without a lower depth, or with none whole, the "at least" stays.
+    #[test]
+    fn without_lower_depths_the_at_least_stays() {
+        let at_depth = estimate_of(geometric(2.0))(40, ESTIMATE_BUDGET).unwrap();
+        let none = extrapolate(40, at_depth, ESTIMATE_BUDGET, |_, _| None);
+        assert_eq!(none, at_depth);
+        let never_whole = extrapolate(40, at_depth, ESTIMATE_BUDGET, estimate_of(|_| 1e12));
+        assert_eq!(never_whole, at_depth);
+        assert_eq!(spacing(3), None);
+        assert_eq!(spacing(4), Some(2));
+        assert_eq!(spacing(33), Some(2));
+        assert_eq!(spacing(60), Some(6));
+    }
+}
