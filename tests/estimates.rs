@@ -184,7 +184,8 @@ fn the_estimate_of_a_deep_render_is_extrapolated_within_its_factor() {
 
 /// The case: lesson 06 at 32x18 and `--max-depth 63` casts about 10^9 rays, where the
 /// sample alone saw 4 million ("at least"). Its estimate is extrapolated past 10^8 (not
-/// rendered: minutes), and `--max-rays 1e8` refuses it with exit code 2 before it starts.
+/// rendered: minutes), as the README quotes it, and `--max-rays 1e8` refuses it with exit
+/// code 2 before it starts.
 #[test]
 fn the_deepest_small_render_is_extrapolated_and_refused_past_max_rays() {
     let scene = testkit::load(&default_scene::<Depth>());
@@ -199,6 +200,17 @@ fn the_deepest_small_render_is_extrapolated_and_refused_past_max_rays() {
     assert!(deepest.rays > 1e8, "{deepest:?}");
     let words = deepest.to_string();
     assert!(words.starts_with("about ") && words.contains("(extrapolated from depths "));
+    // The README's "Long renders" quotes it, up to its time (which the machine decides).
+    let quoted = &words[..words.find(')').expect("the depths said") + 1];
+    let readme = std::fs::read_to_string(common::lesson::workspace_dir().join("README.md"))
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        readme.contains(&format!("\"{quoted}\"")),
+        "README: {quoted}"
+    );
     let dir = testkit::scratch("extrapolated-max-rays");
     let out = dir.join("deep.png");
     let args = [

@@ -652,8 +652,8 @@ fn a_long_render_reports_its_progress() -> Result<(), String> {
 
 /// Three renders whose rare costly pixels a grid sample missed are announced before they
 /// start: a cluster of small glass balls at depth 24 (its estimate sees the cluster), and
-/// lesson 06 at 32x18 and at 64x36 at depth 63 (an estimate that ran out of rays, which says
-/// so). Each is stopped at its announcement.
+/// lesson 06 at 32x18 and at 64x36 at depth 63 (an estimate extrapolated from lower depths,
+/// which says so). Each is stopped at its announcement.
 fn long_renders_are_announced() -> Result<(), String> {
     let dir = scratch("announced");
     let out = dir.join("deep.png");
@@ -671,6 +671,10 @@ fn long_renders_are_announced() -> Result<(), String> {
         let line = said.last().cloned().unwrap_or_default();
         if !line.contains("] will cast ") {
             return Err(format!("{case:?} not announced: {said:?}"));
+        }
+        let deep = case.contains(&"63");
+        if deep && !line.contains("(extrapolated from depths ") {
+            return Err(format!("{case:?}: not said to be extrapolated: {line}"));
         }
         if line.contains("at least") && !line.contains("ran out of rays, so likely far more") {
             return Err(format!(

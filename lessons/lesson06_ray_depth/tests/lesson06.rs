@@ -1074,8 +1074,10 @@ fn a_chart_path_too_long_is_bad_input() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The deepest depth the D key reaches, on the default scene, would cast 10^11 rays and more:
-/// refused within a second or so, as bad input, naming what it would cost.
+/// The deepest depth the D key reaches, on the default scene, would cast more than
+/// `--max-rays`' default of 10^10 rays: its sample runs out of rays, so it is estimated at
+/// lower depths and extrapolated, and refused within seconds, as bad input, naming what it
+/// would cost and how that was judged.
 #[test]
 fn a_render_of_days_is_refused_before_it_starts() {
     let dir = scratch("days");
@@ -1085,7 +1087,9 @@ fn a_render_of_days_is_refused_before_it_starts() {
     assert_eq!(common::cli::exit_code(&err), 2, "{err:#}");
     let text = format!("{err:#}");
     assert!(
-        text.contains("would cast at least") && text.contains("past --max-rays 1e10"),
+        text.contains("would cast about ")
+            && text.contains("(extrapolated from depths ")
+            && text.contains("past --max-rays 1e10"),
         "{text}"
     );
     assert!(
