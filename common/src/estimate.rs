@@ -147,9 +147,6 @@ pub struct Sampled {
     pub samples: u64,
     /// Seconds it took.
     pub seconds: f64,
-    /// The budget was spent to its last ray: a pass was cut short (a refinement too, which
-    /// leaves the estimate whole but coarser).
-    pub spent: bool,
 }
 
 /// A rectangle of pixels, `x0..x1` by `y0..y1`, and the rays of its one sample.
@@ -310,7 +307,6 @@ where
         rays_cast: tracer.cast,
         samples,
         seconds: start.elapsed().as_secs_f64(),
-        spent: tracer.left() == 0,
     }
 }
 

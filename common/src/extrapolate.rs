@@ -4,19 +4,26 @@
 //! Where a sample's tree outgrows [`Budget::rays`] the estimate can only say "at least", and
 //! lesson 06's default scene at 32x18 and `--max-depth 63` casts 250 times what that says. A
 //! lesson with a depth limit ([`crate::lesson::Lesson::with_depth_limit`]) is then estimated at
-//! lower limits, each within a [`TRIAL_SHARE`]th of the budget: the deepest whose estimate is
-//! whole is found by halving, and with two more, [`spacing`] bounces apart each, it gives how
-//! the tree grows. What a render casts past a depth `d` grows by about the same factor each
-//! bounce (a diamond's internal reflections splitting again and again), until the rays stop
-//! branching and the tree saturates; so the differences between the three estimates are taken
-//! as a geometric series, summed out to the real limit (and never below the "at least" the
-//! real limit gave).
+//! lower limits, each within a [`TRIAL_SHARE`]th of the budget and from the first pass alone
+//! (the same pixels at every depth, so that two trials differ by the tree alone, not by where
+//! a refinement happened to stop): the deepest whole one is found by halving, and with two
+//! more, [`spacing`] bounces apart each, it gives how the tree grows. What a render casts past
+//! a depth grows by about the same factor each bounce (a diamond's internal reflections
+//! splitting again and again), until the rays stop branching and the tree saturates; so the
+//! differences between the three are taken as a geometric series, summed out to the real
+//! limit. A refined estimate at the deepest whole depth (which finds small costly objects a
+//! first pass misses) sets the level, and the result is never below the "at least" the real
+//! limit gave.
 
 use crate::estimate::{Budget, CostEstimate};
 
-/// Each estimate at a lower depth may cast this share of the budget (one over it): the search
-/// takes about seven of them, so that the whole stays within about twice the budget.
+/// Each trial at a lower depth may cast this share of the budget (one over it): the search
+/// takes about eight of them, so that they cast about as much as the budget.
 pub const TRIAL_SHARE: u64 = 8;
+
+/// The estimate that sets the level of the extrapolation, refined as the real one is, may cast
+/// this share of the budget (one over it).
+pub const ANCHOR_SHARE: u64 = 4;
 
 /// The depths the extrapolation used, and how: part of what [`CostEstimate`] says.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,8 +61,9 @@ pub fn continue_series(rays: [f64; 3], deepest: u32, step: u32, depth: u32) -> f
 
 /// The estimate of a render at depth limit `depth`, whose own estimate `at_depth` ran out of
 /// rays: extrapolated from `estimate_at(d, budget)` at lower limits `d` (`None` where the
-/// lesson cannot go that low), each within a [`TRIAL_SHARE`]th of `budget`. `at_depth` as it
-/// is when no lower estimate is whole or there are too few to fit.
+/// lesson cannot go that low), each within a [`TRIAL_SHARE`]th of `budget` and unrefined, and
+/// set to the level of a refined one within an [`ANCHOR_SHARE`]th. `at_depth` as it is when no
+/// lower estimate is whole or there are too few to fit.
 pub fn extrapolate(
     depth: u32,
     at_depth: CostEstimate,
@@ -64,6 +72,7 @@ pub fn extrapolate(
 ) -> CostEstimate {
     let trial = Budget {
         rays: (budget.rays / TRIAL_SHARE).max(1),
+        refinements: 0,
         ..budget
     };
     // The deepest whole estimate below `depth`, by halving: `cut` is always a depth whose
@@ -95,7 +104,18 @@ pub fn extrapolate(
             _ => return at_depth,
         }
     }
-    let extrapolated = continue_series(rays, deepest, step, depth).max(at_depth.rays);
+    // The trials sample the same pixels at every depth, so that their differences are of the
+    // tree alone; the refined sample (which finds small costly objects) at the deepest of
+    // them sets the level.
+    let anchor = Budget {
+        rays: (budget.rays / ANCHOR_SHARE).max(1),
+        ..budget
+    };
+    let level = match estimate_at(deepest, anchor) {
+        Some(refined) if !refined.at_least && last.rays > 0.0 => refined.rays / last.rays,
+        _ => 1.0,
+    };
+    let extrapolated = (level * continue_series(rays, deepest, step, depth)).max(at_depth.rays);
     CostEstimate {
         rays: extrapolated,
         // At the rate the deepest whole estimate ran at.
@@ -152,6 +172,30 @@ mod tests {
             );
             assert!(!extrapolated.at_least);
         }
+    }
+
+    /// The refined estimate sets the level: where refining finds twice what the first pass
+    /// sees (a small costly object between its samples), the extrapolation is twice as high.
+    #[test]
+    fn the_refined_estimate_sets_the_level() {
+        let rays = geometric(1.3);
+        let mut first_pass = estimate_of(&rays);
+        let at_depth = first_pass(80, ESTIMATE_BUDGET).unwrap();
+        let plain = extrapolate(80, at_depth, ESTIMATE_BUDGET, &mut first_pass);
+        let mut unrefined = estimate_of(&rays);
+        let doubled = extrapolate(80, at_depth, ESTIMATE_BUDGET, |d, budget| {
+            let seen = unrefined(d, budget)?;
+            let found = if budget.refinements > 0 { 2.0 } else { 1.0 };
+            Some(CostEstimate {
+                rays: seen.rays * found,
+                ..seen
+            })
+        });
+        let ratio = doubled.rays / plain.rays;
+        assert!(
+            (1.999..2.001).contains(&ratio),
+            "{doubled:?} against {plain:?}"
+        );
     }
 
     /// A tree that stops growing past some depth (a thousand rays a pixel at most) is not

@@ -299,25 +299,18 @@ pub fn estimate_lesson_within_budget<L: Lesson>(
 ) -> CostEstimate {
     let estimate_at = |lesson: &L, budget| {
         let prepared = lesson.prepare_scene(scene);
-        renderer.estimate_sampled(
+        renderer.estimate_within_budget(
             &prepared,
             settings,
             |scene, ray, stats| lesson.trace(scene, ray, stats),
             budget,
         )
     };
-    let (estimate, _) = estimate_at(lesson, budget);
+    let estimate = estimate_at(lesson, budget);
     match lesson.depth_limit() {
         Some(depth) if estimate.at_least => {
             crate::extrapolate::extrapolate(depth, estimate, budget, |lower, budget| {
-                let (estimate, sampled) = estimate_at(&lesson.with_depth_limit(lower)?, budget);
-                // A sample that spent its budget refining is whole but coarse, and the
-                // differences of coarse estimates at neighbouring depths would be mostly
-                // noise: the search goes shallower, to where the budget suffices.
-                Some(CostEstimate {
-                    at_least: estimate.at_least || sampled.spent,
-                    ..estimate
-                })
+                Some(estimate_at(&lesson.with_depth_limit(lower)?, budget))
             })
         }
         _ => estimate,

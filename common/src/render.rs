@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use crate::camera::Camera;
 pub use crate::estimate::{
     Budget, CostEstimate, ESTIMATE_BUDGET, ESTIMATE_RAYS, ESTIMATE_REFINEMENTS, ESTIMATE_SAMPLES,
-    Sampled, TooCostly, duration_words,
+    TooCostly, duration_words,
 };
 use crate::meter::{Gauge, progress_line, to_go};
 use crate::progress::{self, Progress};
@@ -254,31 +254,15 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
     {
-        self.estimate_sampled(scene, settings, trace, budget).0
-    }
-
-    /// [`Renderer::estimate_within_budget`], and what its sample saw (whether it spent its
-    /// budget, which an extrapolation needs to know).
-    pub fn estimate_sampled<F>(
-        &self,
-        scene: &Scene,
-        settings: RenderSettings,
-        trace: F,
-        budget: Budget,
-    ) -> (CostEstimate, Sampled)
-    where
-        F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
-    {
         let sampled = crate::estimate::sample(scene, settings, &trace, budget);
         let rate = sampled.seconds / sampled.rays_cast.max(1) as f64;
-        let estimate = CostEstimate {
+        CostEstimate {
             rays: sampled.rays,
             // Said to the user only; no decision reads it (refusals go by rays).
             seconds: sampled.rays * rate / self.threads() as f64,
             at_least: sampled.at_least,
             extrapolated: None,
-        };
-        (estimate, sampled)
+        }
     }
 
     /// Runs `work` on the renderer's threads (rayon's parallel iterators inside it use them).
