@@ -1014,7 +1014,8 @@ fn compare_refuses_either_side_before_rendering_and_names_it() {
     assert_eq!(exit_code(&b_refused), 2, "{b_refused:#}");
     let said = format!("{b_refused:#}");
     assert!(
-        said.starts_with("B (--max-depth 63): this render would cast at least"),
+        said.starts_with("B (--max-depth 63): this render would cast about ")
+            && said.contains("(extrapolated from depths "),
         "{said}"
     );
     assert!(

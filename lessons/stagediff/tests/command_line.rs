@@ -365,11 +365,11 @@ fn a_render_too_costly_is_refused_before_either_renders_naming_its_side() {
     let b_later = [&["05", "06", "--switches", "--max-depth 63"][..], &size].concat();
     assert_refused(
         &b_later,
-        "error: B: lesson06_ray_depth --max-depth 63: this render would cast at least",
+        "error: B: lesson06_ray_depth --max-depth 63: this render would cast about",
     );
     let a_later = [&["06", "05", "--switches", "--max-depth 63"][..], &size].concat();
     assert_refused(
         &a_later,
-        "error: A: lesson06_ray_depth --max-depth 63: this render would cast at least",
+        "error: A: lesson06_ray_depth --max-depth 63: this render would cast about",
     );
 }
