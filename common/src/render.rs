@@ -261,6 +261,7 @@ impl Renderer {
             // Said to the user only; no decision reads it (refusals go by rays).
             seconds: sampled.rays * rate / self.threads() as f64,
             at_least: sampled.at_least,
+            extrapolated: None,
         }
     }
 
