@@ -692,6 +692,7 @@ mod tests {
             rays: 2.5e9,
             seconds: 90.0,
             at_least: false,
+            extrapolated: None,
         };
         let refused = TooCostly::new(estimate, 1e9);
         assert_eq!(
