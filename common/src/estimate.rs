@@ -24,7 +24,6 @@ use std::time::Instant;
 use glam::Vec3;
 
 use crate::camera::Camera;
-use crate::extrapolate::Extrapolated;
 use crate::medium::Media;
 use crate::ray::Ray;
 use crate::sampling::{RenderSettings, camera_ray, hash};
@@ -45,6 +44,16 @@ pub const ESTIMATE_BUDGET: Budget = Budget {
     refinements: ESTIMATE_REFINEMENTS,
     rays: ESTIMATE_RAYS,
 };
+/// The depths the extrapolation used, and how: part of what a [`CostEstimate`] says, when a tree was too deep
+/// to sample whole ([`crate::extrapolate`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Extrapolated {
+    /// The shallowest depth estimated for the fit.
+    pub from: u32,
+    /// The deepest depth whose estimate was whole.
+    pub to: u32,
+}
+
 /// What a render will cost, judged from a sample of its pixels before it starts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CostEstimate {

@@ -15,7 +15,7 @@
 //! first pass misses) sets the level, and the result is never below the "at least" the real
 //! limit gave.
 
-use crate::estimate::{Budget, CostEstimate};
+use crate::estimate::{Budget, CostEstimate, Extrapolated};
 
 /// Each trial at a lower depth may cast this share of the budget (one over it): the search
 /// takes about eight of them, so that they cast about as much as the budget.
@@ -24,15 +24,6 @@ pub const TRIAL_SHARE: u64 = 8;
 /// The estimate that sets the level of the extrapolation, refined as the real one is, may cast
 /// this share of the budget (one over it).
 pub const ANCHOR_SHARE: u64 = 4;
-
-/// The depths the extrapolation used, and how: part of what [`CostEstimate`] says.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Extrapolated {
-    /// The shallowest depth estimated for the fit.
-    pub from: u32,
-    /// The deepest depth whose estimate was whole.
-    pub to: u32,
-}
 
 /// How many bounces apart the three depths of the fit are, below the deepest whole one,
 /// `deepest`: an even number (a ray tree that alternates reflection and refraction grows

@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 
 use crate::args::CommonArgs;
-use crate::extrapolate::Extrapolated;
+use crate::estimate::Extrapolated;
 use crate::material::Material;
 use crate::ray::Ray;
 use crate::render::{
