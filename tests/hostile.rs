@@ -418,6 +418,15 @@ fn stats_with_stdout_shut_is_an_error() -> Result<(), String> {
         ));
     }
     image::open(&out).map_err(|err| format!(">&-: no image: {err}"))?;
+    // Lesson 05's table has a writer of its own, and says the same.
+    let outcome = run_lesson("lesson05_fresnel", &["--table"], Stdout::Shut, false);
+    refused_write("--table >&-", &outcome)?;
+    if !outcome.stderr.contains("started with it closed") {
+        return Err(format!(
+            "--table does not say stdout was closed: {}",
+            outcome.stderr
+        ));
+    }
     std::fs::remove_dir_all(&dir).map_err(|err| err.to_string())
 }
 

@@ -152,6 +152,18 @@ pub fn hold_standard_streams() {
     }
 }
 
+/// An error when the program was started with no standard output at all (`>&-`), where a
+/// result would be lost: [`print_lines`] asks it first, and so must any other writer of stdout.
+pub fn stdout_kept() -> Result<()> {
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Err(std::io::Error::other(
+            "the program was started with it closed",
+        ))
+        .context("cannot write to standard output");
+    }
+    Ok(())
+}
+
 /// Writes `lines` on stdout and flushes them. Unlike a note, a result that cannot be written
 /// (`| head -1` closes the pipe, `> /dev/full`) is an error, reported with exit code 1, never
 /// a panic. The lines are data (CSV, JSON) and written as they are: what they hold of a
@@ -161,12 +173,7 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<str>,
 {
-    if STDOUT_CLOSED.load(Ordering::Relaxed) {
-        return Err(std::io::Error::other(
-            "the program was started with it closed",
-        ))
-        .context("cannot write to standard output");
-    }
+    stdout_kept()?;
     let mut stdout = std::io::stdout().lock();
     write_lines(&mut stdout, lines).context("cannot write to standard output")
 }

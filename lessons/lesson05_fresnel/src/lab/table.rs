@@ -86,6 +86,7 @@ pub fn write_table(
 pub fn run_table(switches: &Switches, lab: &Lab) -> Result<()> {
     let ior = switches.ior.unwrap_or(TABLE_IOR);
     let rows = table(ior, lab.from_inside, lab.step);
+    common::console::stdout_kept()?;
     let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
     write_table(rows, &mut stdout)
         .and_then(|()| stdout.flush())
