@@ -381,4 +381,13 @@ mod tests {
         ));
         assert_eq!(low.entering(WATER, POOL_WATER).leaving(WATER).ior(), 1.1);
     }
+
+    /// The texts that tell a scene's author the limit quote the constant that makes it.
+    #[test]
+    fn the_readmes_quote_the_nesting_limit() {
+        let scenes = include_str!("../../scenes/README.md");
+        assert!(scenes.contains(&format!("At most **{MAX_NESTING}** solid")));
+        let readme = include_str!("../../README.md");
+        assert!(readme.contains(&format!("inside more than {MAX_NESTING} media at once")));
+    }
 }
