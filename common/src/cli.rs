@@ -297,7 +297,7 @@ fn run_compare<L: Lesson>(
     write_png(&picture, out)?;
     crate::note!("{}: wrote {}", L::NAME, display_path(out));
     let line = serde_json::to_string(&difference).context("cannot write the comparison")?;
-    print_lines([line])
+    print_lines([crate::console::json_text(&line)])
 }
 
 /// A lesson's `main`: parse, run, and report an error as `error: ...` with the right exit
@@ -541,5 +541,5 @@ fn print_stats<L: Lesson>(
 ) -> Result<()> {
     let report = StatsReport::new(lesson, frame, scene, renderer);
     let line = serde_json::to_string(&report).context("cannot write the statistics")?;
-    print_lines([line])
+    print_lines([crate::console::json_text(&line)])
 }

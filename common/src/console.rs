@@ -152,6 +152,22 @@ pub fn hold_standard_streams() {
     }
 }
 
+/// `json`, JSON text for a terminal, with DEL and the C1 controls written as `\uXXXX` escapes: serde_json
+/// escapes the C0 controls only. They are not ASCII punctuation, so they stand only inside
+/// strings, where the escape means the same character. Every JSON line the workbook prints
+/// goes through it.
+pub fn json_text(json: &str) -> String {
+    let mut escaped = String::with_capacity(json.len());
+    for c in json.chars() {
+        if c.is_control() {
+            escaped.push_str(&format!("\\u{:04x}", u32::from(c)));
+        } else {
+            escaped.push(c);
+        }
+    }
+    escaped
+}
+
 /// An error when the program was started with no standard output at all (`>&-`), where a
 /// result would be lost: [`print_lines`] asks it first, and so must any other writer of stdout.
 pub fn stdout_kept() -> Result<()> {

@@ -31,23 +31,8 @@ impl Explanation {
     /// --json`): every control character in it escaped, `\u009b` as `\u001b` is, so that
     /// none reaches the terminal raw and the text parses back to the same names.
     pub fn to_json_line(&self) -> String {
-        escape_controls(&self.to_json().to_string())
+        crate::console::json_text(&self.to_json().to_string())
     }
-}
-
-/// `json`, JSON text, with DEL and the C1 controls written as `\uXXXX` escapes: serde_json
-/// escapes the C0 controls only. They are not ASCII punctuation, so they stand only inside
-/// strings, where the escape means the same character.
-fn escape_controls(json: &str) -> String {
-    let mut escaped = String::with_capacity(json.len());
-    for c in json.chars() {
-        if c.is_control() {
-            let _ = write!(escaped, "\\u{:04x}", u32::from(c));
-        } else {
-            escaped.push(c);
-        }
-    }
-    escaped
 }
 
 impl Node {
