@@ -12,10 +12,13 @@
 //! held to being extrapolated past 10^8, and the factor is checked where the render is
 //! affordable, with a budget small enough that the estimate must extrapolate the same way.)
 
+use common::camera::Camera;
 use common::cli::{exit_code, run};
 use common::lesson::{Lesson, default_scene, estimate_lesson_within_budget, render_lesson};
 use common::render::{Budget, CostEstimate, ESTIMATE_BUDGET, RenderSettings, Renderer};
+use common::sampling::camera_ray;
 use common::scene::Scene;
+use common::stats::RayStats;
 use lesson06_ray_depth::Switches as Depth;
 
 /// How far an "about" estimate may be from the rays cast, as a factor either way.
@@ -180,6 +183,64 @@ fn the_estimate_of_a_deep_render_is_extrapolated_within_its_factor() {
         assert!(!extrapolated.at_least);
         holds_for(&what, extrapolated, cast);
     }
+}
+
+/// The rays of the busiest of `threads` threads in `lesson`'s render, from the rays of each
+/// row (a row is one thread's work): an even share, or the costliest row if that is more.
+fn busiest_thread(lesson: &Depth, scene: &Scene, settings: RenderSettings, threads: usize) -> f64 {
+    let scene = lesson.prepare_scene(scene);
+    let camera = Camera::new(&scene.camera, settings.width, settings.height);
+    let media = scene.media_at(scene.camera.position);
+    let rows: Vec<f64> = (0..settings.height)
+        .map(|y| {
+            let mut stats = RayStats::default();
+            for x in 0..settings.width {
+                let ray = camera_ray(&camera, &media, settings, x, y, 0);
+                lesson.trace(&scene, &ray, &mut stats);
+            }
+            stats.total() as f64
+        })
+        .collect();
+    let all: f64 = rows.iter().sum();
+    (all / threads as f64).max(rows.iter().copied().fold(0.0, f64::max))
+}
+
+/// The time an estimate says is that of its busiest thread, whose rays are judged as the
+/// render's are, within the same factors: where a few rows through the diamond cast nearly
+/// every ray, one thread casts them, and two threads take as long as one. (Its seconds are
+/// these rays at the rate the sample ran at, which the machine decides: not tested here.)
+#[test]
+fn the_busiest_thread_s_rays_are_judged_within_the_factors() {
+    let scene = testkit::load(&default_scene::<Depth>());
+    let small = Budget {
+        rays: ESTIMATE_BUDGET.rays / 10,
+        ..ESTIMATE_BUDGET
+    };
+    let two = Renderer::new(Some(2)).unwrap();
+    let cases = [
+        ("lesson 06 32x18 depth 32", &scene, 32, ESTIMATE_BUDGET),
+        ("lesson 06 32x18 depth 44, extrapolated", &scene, 44, small),
+        ("cluster 320x180 depth 24", &cluster(), 24, ESTIMATE_BUDGET),
+    ];
+    for (what, scene, max_depth, budget) in cases {
+        let size = if max_depth == 24 {
+            settings(320, 180)
+        } else {
+            settings(32, 18)
+        };
+        let lesson = depth(max_depth);
+        let estimate = estimate_lesson_within_budget(&lesson, scene, size, &two, budget);
+        let busiest = busiest_thread(&lesson, scene, size, 2);
+        let as_rays = CostEstimate {
+            rays: estimate.busiest_rays,
+            ..estimate
+        };
+        holds_for(&format!("{what}, busiest of two threads"), as_rays, busiest);
+    }
+    // The deep one: nearly all its rays in a row or two, so its busiest thread has more than
+    // an even share, and the estimate says so.
+    let deep = estimate_lesson_within_budget(&depth(44), &scene, settings(32, 18), &two, small);
+    assert!(deep.busiest_rays > 0.6 * deep.rays, "{deep:?}");
 }
 
 /// The case: lesson 06 at 32x18 and `--max-depth 63` casts about 10^9 rays, where the

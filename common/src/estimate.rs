@@ -59,8 +59,11 @@ pub struct Extrapolated {
 pub struct CostEstimate {
     /// Rays the whole render will cast (at least this many when `at_least`).
     pub rays: f64,
-    /// Seconds at the rate the sample ran at, shared among the renderer's threads.
+    /// Seconds at the rate the sample ran at, of the busiest of the renderer's threads.
     pub seconds: f64,
+    /// Rays the busiest thread will cast ([`busiest_thread`]): what `seconds` is the time
+    /// of.
+    pub busiest_rays: f64,
     /// The sample ran out of [`ESTIMATE_RAYS`] before its last pixel: the render costs at
     /// least `rays`, and likely far more.
     pub at_least: bool,
@@ -88,7 +91,13 @@ pub struct TooCostly {
     /// What was refused: "this render", "B (--max-depth 63): this render", "--sweep's 197
     /// renders".
     pub what: String,
+    /// What the person can lower, in the words of the program that refused:
+    /// [`LESSON_LEVERS`] unless [`TooCostly::lowering`] says otherwise.
+    pub levers: &'static str,
 }
+
+/// What a lesson's command line can lower to make a render cheaper.
+pub const LESSON_LEVERS: &str = "the depth, the size or --spp";
 
 impl TooCostly {
     /// `estimate` of "this render", past `max_rays`.
@@ -97,7 +106,14 @@ impl TooCostly {
             estimate,
             max_rays,
             what: "this render".to_string(),
+            levers: LESSON_LEVERS,
         }
+    }
+
+    /// The same refusal, saying that `levers` are what can be lowered (a program without
+    /// `--spp`, say).
+    pub fn lowering(self, levers: &'static str) -> TooCostly {
+        TooCostly { levers, ..self }
     }
 
     /// The same refusal, of `what`.
@@ -113,9 +129,9 @@ impl fmt::Display for TooCostly {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} would cast {} on this machine, past --max-rays {:.0e}: lower the depth, the \
-             size or --spp, or raise --max-rays to go ahead",
-            self.what, self.estimate, self.max_rays
+            "{} would cast {} on this machine, past --max-rays {:.0e}: lower {}, or raise \
+             --max-rays to go ahead",
+            self.what, self.estimate, self.max_rays, self.levers
         )
     }
 }
@@ -130,6 +146,14 @@ pub fn duration_words(seconds: f64) -> String {
         s if s < 86400.0 => format!("{:.1} h", s / 3600.0),
         s => format!("{:.1} days", s / 86400.0),
     }
+}
+
+/// The rays the busiest of `threads` threads casts, of a render of `rays` whose costliest row
+/// (one thread's unit of work) casts `heaviest_row`: an even share of all of them, unless that
+/// one row alone is more. (This is the least the busiest can have; rows taken in turn by
+/// whichever thread is free leave it at most one row more.)
+pub fn busiest_thread(rays: f64, heaviest_row: f64, threads: usize) -> f64 {
+    (rays / threads.max(1) as f64).max(heaviest_row)
 }
 
 /// How much an estimate may trace.
@@ -156,6 +180,10 @@ pub struct Sampled {
     pub samples: u64,
     /// Seconds it took.
     pub seconds: f64,
+    /// Rays of the costliest row of pixels, judged from the sample. A row is the renderer's
+    /// unit of work, done by one thread: however many threads there are, the render takes
+    /// at least as long as this row takes one of them.
+    pub heaviest_row: f64,
 }
 
 /// A rectangle of pixels, `x0..x1` by `y0..y1`, and the rays of its one sample.
@@ -236,6 +264,9 @@ struct Tracer<'a, F> {
     trace: &'a F,
     cast: u64,
     budget: u64,
+    /// The most rays a sample cut short cast (a probe's, a refinement's): its pixel costs at
+    /// least that.
+    most_cut_short: f64,
 }
 
 impl<F> Tracer<'_, F>
@@ -256,7 +287,11 @@ where
         (self.trace)(self.scene, &ray, &mut stats);
         let rays = stats.total();
         self.cast += rays;
-        (rays as f64, rays >= limit)
+        let cut = rays >= limit;
+        if cut {
+            self.most_cut_short = self.most_cut_short.max(rays as f64);
+        }
+        (rays as f64, cut)
     }
 
     fn left(&self) -> u64 {
@@ -280,6 +315,7 @@ where
         trace,
         cast: 0,
         budget: budget.rays.max(1),
+        most_cut_short: 0.0,
     };
     let (mut cells, columns) = first_cells(width, height, budget.cells);
     let mut at_least = false;
@@ -310,14 +346,28 @@ where
             budget.refinements,
         );
     }
+    let mut rays = total(&cells) * spp.max(1) as f64;
+    // A probe or a refining sample the budget cut short is left out of the cells, but its
+    // pixel costs at least what it cast: when that alone is a large part of the estimate (the
+    // centre of a small glass ball whose tree outgrew the budget, in a picture the first pass
+    // saw as sky), the estimate rests on what it could not see, and says "at least".
+    if tracer.most_cut_short > CUT_SHORT_SHARE * rays {
+        at_least = true;
+        rays = rays.max(tracer.most_cut_short);
+    }
     Sampled {
-        rays: total(&cells) * spp.max(1) as f64,
+        rays,
         at_least,
         rays_cast: tracer.cast,
         samples,
         seconds: start.elapsed().as_secs_f64(),
+        heaviest_row: heaviest_row(&cells, height) * spp.max(1) as f64,
     }
 }
+
+/// A sample cut short whose rays are more than this share of the estimate makes it "at
+/// least" ([`sample`]).
+pub const CUT_SHORT_SHARE: f64 = 0.1;
 
 /// The first pass's cells, and how many columns they make: every pixel when the picture has
 /// no more than `cells` pixels (no columns then: such cells are not refined), else a grid of
@@ -478,32 +528,56 @@ where
 }
 
 /// The rays of the whole picture (one sample a pixel): each live cell's area times its
-/// sample's rays, and the cells left unsampled at the mean of those sampled whole (a sample
-/// the budget cut short counts for its own cell only: what it cast is less than it costs).
+/// sample's rays ([`rays_per_pixel`]).
 fn total(cells: &[Cell]) -> f64 {
-    let (mut whole, mut whole_area, mut short, mut unsampled_area) = (0.0, 0.0, 0.0, 0.0);
-    for cell in cells.iter().filter(|cell| cell.live) {
-        match cell.cost {
-            Some(cost) if cell.cut => short += cost * cell.area(),
-            Some(cost) => {
-                whole += cost * cell.area();
-                whole_area += cell.area();
-            }
-            None => unsampled_area += cell.area(),
-        }
+    let unsampled = unsampled_rays_per_pixel(cells);
+    live(cells)
+        .map(|cell| rays_per_pixel(cell, unsampled) * cell.area())
+        .sum()
+}
+
+/// The rays of the costliest row of the picture, `height` rows high (one sample a pixel):
+/// each live cell adds its width times its rays per pixel to each row it covers.
+fn heaviest_row(cells: &[Cell], height: u32) -> f64 {
+    let unsampled = unsampled_rays_per_pixel(cells);
+    // What each row adds to the one before: a cell's share starts at its top row, ends below
+    // its bottom one.
+    let mut change = vec![0.0; height as usize + 1];
+    for cell in live(cells) {
+        let row = rays_per_pixel(cell, unsampled) * (cell.x1 - cell.x0) as f64;
+        change[cell.y0 as usize] += row;
+        change[cell.y1 as usize] -= row;
     }
-    let mean = if whole_area > 0.0 {
-        whole / whole_area
-    } else {
-        // Only the cut sample: it stands for every cell, at what it did cast.
-        short
-            / (cells
-                .iter()
-                .filter(|c| c.live && c.cut)
-                .map(Cell::area)
-                .sum::<f64>())
+    let mut row = 0.0;
+    let mut heaviest = 0.0f64;
+    for step in &change[..height as usize] {
+        row += step;
+        heaviest = heaviest.max(row);
+    }
+    heaviest
+}
+
+/// The cells that stand for the picture (not those cut into quarters).
+fn live(cells: &[Cell]) -> impl Iterator<Item = &Cell> {
+    cells.iter().filter(|cell| cell.live)
+}
+
+/// A cell's rays per pixel: its sample's, or `unsampled` when the budget left it unsampled.
+fn rays_per_pixel(cell: &Cell, unsampled: f64) -> f64 {
+    cell.cost.unwrap_or(unsampled)
+}
+
+/// What a cell left unsampled is taken to cost a pixel: the mean of the cells sampled whole
+/// (a sample the budget cut short counts for its own cell only: what it cast is less than it
+/// costs), or with none whole, what the cut samples did cast.
+fn unsampled_rays_per_pixel(cells: &[Cell]) -> f64 {
+    let mean = |cut: bool| {
+        let sampled = || live(cells).filter(|c| c.cost.is_some() && c.cut == cut);
+        let area: f64 = sampled().map(Cell::area).sum();
+        let rays: f64 = sampled().map(|c| c.cost.unwrap_or(0.0) * c.area()).sum();
+        (area > 0.0).then(|| rays / area)
     };
-    whole + short + unsampled_area * mean
+    mean(false).or_else(|| mean(true)).unwrap_or(0.0)
 }
 
 #[cfg(test)]
@@ -561,6 +635,29 @@ mod tests {
         stats.total() as f64
     }
 
+    /// The rays of the costliest row of a render of every pixel's sample with `trace`.
+    fn costliest_row(
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    ) -> f64 {
+        let camera = Camera::new(&scene.camera, settings.width, settings.height);
+        let media = scene.media_at(scene.camera.position);
+        (0..settings.height)
+            .map(|y| {
+                let mut stats = RayStats::default();
+                for x in 0..settings.width {
+                    trace(
+                        scene,
+                        &camera_ray(&camera, &media, settings, x, y, 0),
+                        &mut stats,
+                    );
+                }
+                stats.total() as f64
+            })
+            .fold(0.0, f64::max)
+    }
+
     fn settings(width: u32, height: u32) -> RenderSettings {
         RenderSettings {
             width,
@@ -608,6 +705,70 @@ mod tests {
         };
         let rough = sample(&scene, size, &trace, first_pass_only);
         assert!(rough.rays / cast < 0.6, "{rough:?} against {cast}");
+    }
+
+    /// The costliest row, one thread's work however many there are, is judged as the rays
+    /// are: exactly where every pixel is sampled, and within a factor of 1.5 where a small
+    /// costly sphere is found by refining (a row of it is a few pixels, each sampled or not,
+    /// so its share is rougher than the whole's). A uniform sky's rows are its width each.
+    #[test]
+    fn the_costliest_row_is_judged_from_the_sample() {
+        let trace = costly_objects(20_000);
+        let whole = settings(32, 18);
+        let ball = scene(Some(1.0));
+        let sampled = sample(&ball, whole, &trace, BUDGET);
+        assert_eq!(sampled.heaviest_row, costliest_row(&ball, whole, &trace));
+        assert!(sampled.heaviest_row > 32.0 * 20_000.0 / 4.0, "{sampled:?}");
+        let small = scene(Some(0.02));
+        let size = settings(640, 360);
+        let actual = costliest_row(&small, size, &trace);
+        let judged = sample(&small, size, &trace, BUDGET).heaviest_row;
+        assert!(
+            (1.0 / 1.5..1.5).contains(&(judged / actual)),
+            "{judged} against {actual}"
+        );
+        let sky = sample(&scene(None), size, &trace, BUDGET);
+        assert_eq!(sky.heaviest_row, 640.0);
+        let spp = RenderSettings { spp: 4, ..size };
+        assert_eq!(
+            sample(&scene(None), spp, &trace, BUDGET).heaviest_row,
+            2560.0
+        );
+    }
+
+    /// The busiest thread has an even share of the rays, or the costliest row when that alone
+    /// is more (a row is one thread's work).
+    #[test]
+    fn the_busiest_thread_has_its_share_or_the_costliest_row() {
+        assert_eq!(busiest_thread(1000.0, 10.0, 4), 250.0);
+        assert_eq!(busiest_thread(1000.0, 900.0, 4), 900.0);
+        assert_eq!(busiest_thread(1000.0, 10.0, 1), 1000.0);
+        assert_eq!(busiest_thread(1000.0, 10.0, 0), 1000.0, "no threads: one");
+    }
+
+    /// A probe whose tree the budget cuts short, at a small sphere the first pass missed,
+    /// costs more than a tenth of all the first pass saw: the estimate then says "at least",
+    /// and at least what the probe cast, not "about" the sky's one ray a pixel. A probe cut
+    /// short at a tenth or less leaves the estimate as it was.
+    #[test]
+    fn a_probe_cut_short_that_outweighs_the_estimate_makes_it_at_least() {
+        let scene = scene(Some(0.02));
+        let trace = costly_objects(100_000_000);
+        let size = settings(640, 360);
+        let sky = (640 * 360) as f64;
+        let budget = Budget {
+            rays: 1_000_000,
+            ..BUDGET
+        };
+        let sampled = sample(&scene, size, &trace, budget);
+        assert!(sampled.at_least, "{sampled:?}");
+        assert!(sampled.rays > 0.2 * budget.rays as f64, "{sampled:?}");
+        let tight = Budget {
+            rays: 20_000 + BUDGET.cells,
+            ..BUDGET
+        };
+        let sampled = sample(&scene, size, &trace, tight);
+        assert!(!sampled.at_least && sampled.rays == sky, "{sampled:?}");
     }
 
     /// Where nothing changes, nothing is refined: the first pass is the estimate.
@@ -701,6 +862,7 @@ mod tests {
             rays: 2.5e9,
             seconds: 90.0,
             at_least: false,
+            busiest_rays: 1.25e9,
             extrapolated: None,
         };
         let refused = TooCostly::new(estimate, 1e9);

@@ -107,10 +107,14 @@ pub fn extrapolate(
         _ => 1.0,
     };
     let extrapolated = (level * continue_series(rays, deepest, step, depth)).max(at_depth.rays);
+    // The rays past the deepest whole estimate grow in the few pixels that trap light the
+    // longest, so they all fall to one thread: its time grows by all of them, at the rate
+    // the deepest whole estimate ran at.
+    let busiest_rays = last.busiest_rays + (extrapolated - last.rays).max(0.0);
     CostEstimate {
         rays: extrapolated,
-        // At the rate the deepest whole estimate ran at.
-        seconds: last.seconds / last.rays.max(1.0) * extrapolated,
+        seconds: last.seconds / last.busiest_rays.max(1.0) * busiest_rays,
+        busiest_rays,
         at_least: false,
         extrapolated: Some(Extrapolated {
             from: deepest - 2 * step,
@@ -133,6 +137,7 @@ mod tests {
             Some(CostEstimate {
                 rays: all.min(budget.rays as f64),
                 seconds: all.min(budget.rays as f64) * 1e-6,
+                busiest_rays: all.min(budget.rays as f64),
                 at_least,
                 extrapolated: None,
             })
@@ -163,6 +168,32 @@ mod tests {
             );
             assert!(!extrapolated.at_least);
         }
+    }
+
+    /// The rays past the deepest whole estimate are taken to fall to one thread (they grow
+    /// in the few pixels that trap light longest): where the whole estimates shared their rays
+    /// between two threads, the extrapolated time is half the whole estimate's rays and all
+    /// the rest, at the same rate.
+    #[test]
+    fn the_extrapolated_rays_fall_to_one_thread() {
+        let rays = geometric(1.3);
+        let mut two_threads = |d: u32, budget: Budget| {
+            let all = rays(d).min(budget.rays as f64);
+            Some(CostEstimate {
+                rays: all,
+                seconds: all / 2.0 * 1e-6,
+                busiest_rays: all / 2.0,
+                at_least: rays(d) > budget.rays as f64,
+                extrapolated: None,
+            })
+        };
+        let at_depth = two_threads(80, ESTIMATE_BUDGET).unwrap();
+        let extrapolated = extrapolate(80, at_depth, ESTIMATE_BUDGET, &mut two_threads);
+        let last = rays(extrapolated.extrapolated.unwrap().to);
+        let busiest = last / 2.0 + (extrapolated.rays - last);
+        assert!((extrapolated.busiest_rays / busiest - 1.0).abs() < 1e-9);
+        assert!((extrapolated.seconds / (busiest * 1e-6) - 1.0).abs() < 1e-9);
+        assert!(extrapolated.seconds > 0.99 * extrapolated.rays * 1e-6);
     }
 
     /// The refined estimate sets the level: where refining finds twice what the first pass
@@ -201,6 +232,7 @@ mod tests {
         let at_depth = CostEstimate {
             rays: 1e8,
             seconds: 1.0,
+            busiest_rays: 1e6,
             at_least: true,
             extrapolated: None,
         };

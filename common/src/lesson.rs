@@ -364,12 +364,14 @@ pub fn estimate_plan<L: Lesson>(
     let mut all = CostEstimate {
         rays: 0.0,
         seconds: 0.0,
+        busiest_rays: 0.0,
         at_least: false,
         extrapolated: None,
     };
     for (planned, estimate) in plan.iter().zip(&estimates) {
         all.rays += estimate.rays * planned.times as f64;
         all.seconds += estimate.seconds * planned.times as f64;
+        all.busiest_rays += estimate.busiest_rays * planned.times as f64;
         all.at_least |= estimate.at_least;
         // The depths all the renders extrapolated from, shallowest to deepest.
         all.extrapolated = match (all.extrapolated, estimate.extrapolated) {
@@ -389,15 +391,15 @@ pub fn estimate_plan<L: Lesson>(
 }
 
 /// [`render_lesson`], given up as soon as `cancel` is set ([`Renderer::render_counting`]):
-/// `None` then, else exactly the frame `render_lesson` gives. Finished pixels are added to
-/// `pixels_done` as they come.
+/// `None` then, else exactly the frame `render_lesson` gives. Finished pixels and the rays
+/// cast are added to `(pixels_done, rays_done)` as they come.
 pub fn render_lesson_unless<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,
     renderer: &Renderer,
     cancel: &AtomicBool,
-    pixels_done: &AtomicU64,
+    counts: (&AtomicU64, &AtomicU64),
 ) -> Option<Frame> {
     let scene = lesson.prepare_scene(scene);
     renderer.render_counting(
@@ -405,7 +407,7 @@ pub fn render_lesson_unless<L: Lesson>(
         settings,
         |scene, ray, stats| lesson.trace(scene, ray, stats),
         cancel,
-        pixels_done,
+        counts,
     )
 }
 

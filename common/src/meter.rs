@@ -116,8 +116,21 @@ pub fn to_go(gauge: &Gauge, seconds: f64) -> String {
     } else {
         "about"
     };
-    let rest = seconds * (expected.rays - rays) / rays;
-    format!("{about} {} to go", duration_words(rest))
+    format!(
+        "{about} {} to go",
+        duration_words(rest(&expected, rays, seconds))
+    )
+}
+
+/// The seconds still to go of a run `seconds` in, with `rays` of its `expected` rays counted:
+/// the time so far times the rays to go over the rays counted, but never less than what the
+/// estimate's own time leaves. The rays come fastest at first, while every thread has rows
+/// to take; the costliest rows, one thread each, are often the last ones going (and a
+/// costly pixel's rays are counted only once it is done), so the rate so far promises too
+/// much. The estimate's time has those rows in it ([`crate::estimate::busiest_thread`]).
+pub fn rest(expected: &CostEstimate, rays: f64, seconds: f64) -> f64 {
+    let at_rate_so_far = seconds * (expected.rays - rays) / rays;
+    at_rate_so_far.max(expected.seconds - seconds)
 }
 
 #[cfg(test)]
@@ -130,6 +143,7 @@ mod tests {
             expected: expected.map(|(rays, seconds, at_least)| CostEstimate {
                 rays,
                 seconds,
+                busiest_rays: rays,
                 at_least,
                 extrapolated: None,
             }),
@@ -169,6 +183,27 @@ mod tests {
             progress_line("rendering", &gauge(0, None, 0, 100), 5.0),
             "rendering: 0 % of the pixels after 5.0 s, no pixel finished yet"
         );
+    }
+
+    /// The time to go is the rate so far's, but never less than the estimate's time leaves:
+    /// 78 % of the rays after 3 s of a render estimated at 7 minutes (its costliest rows,
+    /// one thread each, still going) has about 6.9 minutes to go, not 0.8 s; a run slower
+    /// than its estimate goes by its own rate.
+    #[test]
+    fn the_time_to_go_is_never_less_than_the_estimate_leaves() {
+        let estimate = CostEstimate {
+            rays: 1.0e9,
+            seconds: 420.0,
+            busiest_rays: 1.0e9,
+            at_least: false,
+            extrapolated: None,
+        };
+        assert!((rest(&estimate, 7.8e8, 3.0) - 417.0).abs() < 1e-9);
+        let slow = rest(&estimate, 1.0e8, 100.0);
+        assert!((slow - 900.0).abs() < 1e-6, "{slow}");
+        let early = gauge(780_000_000, Some((1.0e9, 420.0, false)), 20, 100);
+        assert_eq!(to_go(&early, 3.0), "about 7.0 min to go");
+        assert_eq!(to_go(&early, 12.0), "about 6.8 min to go");
     }
 
     /// Past its estimate a run says so and gives no time to go: with more rays counted than

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use crate::camera::Camera;
 pub use crate::estimate::{
     Budget, CostEstimate, ESTIMATE_BUDGET, ESTIMATE_RAYS, ESTIMATE_REFINEMENTS, ESTIMATE_SAMPLES,
-    TooCostly, duration_words,
+    TooCostly, busiest_thread, duration_words,
 };
 use crate::meter::{Gauge, progress_line, to_go};
 use crate::progress::{self, Progress};
@@ -234,7 +234,8 @@ impl Renderer {
     /// sample of about [`ESTIMATE_SAMPLES`] camera rays spread over the image (every pixel of
     /// a smaller one), refined where the cost changes, at most [`ESTIMATE_RAYS`] rays in all
     /// ([`crate::estimate`] says how). The sample's rays per pixel, times the samples of the
-    /// whole image, is the estimate; the rate the sample ran at, times the threads, its time.
+    /// whole image, is the estimate; at the rate the sample ran at, the time the busiest thread
+    /// takes ([`busiest_thread`]) is its time.
     pub fn estimate<F>(&self, scene: &Scene, settings: RenderSettings, trace: F) -> CostEstimate
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
@@ -256,10 +257,12 @@ impl Renderer {
     {
         let sampled = crate::estimate::sample(scene, settings, &trace, budget);
         let rate = sampled.seconds / sampled.rays_cast.max(1) as f64;
+        let busiest = busiest_thread(sampled.rays, sampled.heaviest_row, self.threads());
         CostEstimate {
             rays: sampled.rays,
             // Said to the user only; no decision reads it (refusals go by rays).
-            seconds: sampled.rays * rate / self.threads() as f64,
+            seconds: rate * busiest,
+            busiest_rays: busiest,
             at_least: sampled.at_least,
             extrapolated: None,
         }
@@ -329,23 +332,24 @@ impl Renderer {
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        self.render_counting(scene, settings, trace, cancel, &AtomicU64::new(0))
+        let uncounted = (&AtomicU64::new(0), &AtomicU64::new(0));
+        self.render_counting(scene, settings, trace, cancel, uncounted)
     }
 
-    /// [`Renderer::render_unless`], adding to `pixels_done` as pixels finish (in batches of a
-    /// few dozen), so that whoever shows the render can say how far it has come.
+    /// [`Renderer::render_unless`], adding to `(pixels_done, rays_done)` as pixels finish
+    /// (in batches of a few dozen pixels, or sooner after a costly one), so that whoever
+    /// shows the render can say how far it has come.
     pub fn render_counting<F>(
         &self,
         scene: &Scene,
         settings: RenderSettings,
         trace: F,
         cancel: &AtomicBool,
-        pixels_done: &AtomicU64,
+        counts: (&AtomicU64, &AtomicU64),
     ) -> Option<Frame>
     where
         F: Fn(&Scene, &Ray, &mut RayStats) -> Vec3 + Sync,
     {
-        let counts = (pixels_done, &AtomicU64::new(0));
         let frame = self.render_rows(scene, settings, trace, cancel, counts, None);
         // Rows skipped after the flag was set are black: such a frame is never handed out.
         (!cancel.load(Ordering::Relaxed)).then_some(frame)

@@ -224,20 +224,21 @@ pub fn explain<L: Lesson>(
     settings: RenderSettings,
     pixel: (u32, u32),
 ) -> Result<Explanation, CannotExplain> {
-    explain_within(lesson, scene, settings, pixel, MAX_QUERIES)
+    explain_within(lesson, scene, settings, pixel, (MAX_QUERIES, MAX_RAYS))
 }
 
-/// [`explain`], refusing a tree of more than `max_queries` queries.
+/// [`explain`], refusing a tree of more than `max_queries` queries, or one whose measuring
+/// would cast more than `max_rays` (a window's click, under the window's `--max-rays`).
 pub fn explain_within<L: Lesson>(
     lesson: &L,
     scene: &Scene,
     settings: RenderSettings,
     pixel: (u32, u32),
-    max_queries: usize,
+    (max_queries, max_rays): (usize, f64),
 ) -> Result<Explanation, CannotExplain> {
     let bounds = Bounds {
         queries: max_queries,
-        rays: MAX_RAYS,
+        rays: max_rays,
         report: None,
     };
     explain_bounded(lesson, scene, settings, pixel, bounds)
@@ -869,14 +870,22 @@ mod tests {
     fn a_tree_too_big_to_measure_is_refused_as_its_record_reaches_the_bound() {
         let toy = Toy::default();
         // The centre: the camera ray and the one it reflects.
-        let refused = explain_within(&toy, &scene(), SETTINGS, (10, 10), 1).unwrap_err();
+        let refused =
+            explain_within(&toy, &scene(), SETTINGS, (10, 10), (1, MAX_RAYS)).unwrap_err();
         assert_eq!(refused, CannotExplain::TooManyRays { most: 1, asked: 2 });
         assert!(
             refused
                 .to_string()
                 .starts_with("the pixel's tree is too large to explain: more than 1 rays")
         );
-        assert!(explain_within(&toy, &scene(), SETTINGS, (10, 10), 2).is_ok());
+        assert!(explain_within(&toy, &scene(), SETTINGS, (10, 10), (2, MAX_RAYS)).is_ok());
+        // The measuring's bound is the one given (a window's --max-rays): 7 rays here.
+        let within = |rays| explain_within(&toy, &scene(), SETTINGS, (10, 10), (2, rays));
+        assert!(within(7.0).is_ok());
+        assert!(matches!(
+            within(6.0),
+            Err(CannotExplain::TooCostly { rays: 7, .. })
+        ));
     }
 
     #[test]

@@ -133,6 +133,7 @@ pub fn run<L: Lesson>(
             a_setup: None,
             a_moved: false,
             save_path: options.save_path,
+            max_rays,
             waiting_since: Some(asked),
             ui_scale: options.ui_scale,
             layout,
@@ -177,6 +178,8 @@ struct Class<'a, L> {
     /// The camera moved since A was last rendered: A is to be rendered again from there.
     a_moved: bool,
     save_path: &'a Path,
+    /// `--max-rays`: renders and a click's measuring estimated past it are refused.
+    max_rays: f64,
     /// When the window was asked for, until its first picture is on screen.
     waiting_since: Option<Instant>,
     ui_scale: f32,

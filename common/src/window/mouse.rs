@@ -118,7 +118,7 @@ impl<L: Lesson> Class<'_, L> {
             &scene,
             self.settings,
             pixel,
-            CLICK_RAYS,
+            (CLICK_RAYS, self.max_rays),
         ) {
             Ok(why) => {
                 crate::note!("{}: why {name} [{label}] has it:", L::NAME);

@@ -125,21 +125,34 @@ pub fn upscale(frame: &Frame, n: u32, width: u32, height: u32) -> Frame {
     }
 }
 
-/// What the window and a render job share: the flag that gives the render up, and how many
-/// pixels of its full pass are done.
+/// What the window and a render job share: the flag that gives the render up, and how far
+/// its full pass has come: pixels done, rays cast, and the rays its estimate expects.
 #[derive(Debug, Default)]
 pub struct Watch {
     pub cancel: AtomicBool,
     pub full_pixels_done: AtomicU64,
+    pub full_rays_done: AtomicU64,
+    /// The full pass's estimated rays; 0 before the estimate (or with none).
+    pub full_rays_expected: AtomicU64,
 }
 
 impl Watch {
     /// The share of the full frame of `settings` done so far, in percent (whole, below 100
-    /// until it is done).
+    /// until every pixel is done): of the rays its estimate expects, as the terminal's
+    /// progress counts (a pixel of sky costs one ray, one through a diamond millions), or of
+    /// the pixels before there is an estimate.
     pub fn percent_done(&self, settings: RenderSettings) -> u32 {
         let all = (settings.width as u64 * settings.height as u64).max(1);
         let done = self.full_pixels_done.load(Ordering::Relaxed).min(all);
-        ((done * 100) / all) as u32
+        let expected = self.full_rays_expected.load(Ordering::Relaxed);
+        if done == all {
+            100
+        } else if expected > 0 {
+            let rays = self.full_rays_done.load(Ordering::Relaxed);
+            ((rays.min(expected) as u128 * 100 / expected as u128) as u32).min(99)
+        } else {
+            ((done * 100) / all) as u32
+        }
     }
 }
 
@@ -168,13 +181,15 @@ pub fn render<L: Lesson>(
         Ok(estimate) => estimate,
         Err(too_costly) => return show(Update::Refused(too_costly)),
     };
+    let expected = estimate.rays.clamp(1.0, u64::MAX as f64) as u64;
+    watch.full_rays_expected.store(expected, Ordering::Relaxed);
     for pass in schedule(settings, estimate.seconds) {
-        // Only the full render's pixels are counted: a preview is quick, the full frame is
-        // what the strip says the progress of.
-        let uncounted = AtomicU64::new(0);
-        let done = match pass {
-            Pass::Full => &watch.full_pixels_done,
-            _ => &uncounted,
+        // Only the full render is counted: a preview is quick, the full frame is what the
+        // strip says the progress of.
+        let uncounted = (AtomicU64::new(0), AtomicU64::new(0));
+        let counts = match pass {
+            Pass::Full => (&watch.full_pixels_done, &watch.full_rays_done),
+            _ => (&uncounted.0, &uncounted.1),
         };
         let Some(frame) = render_lesson_unless(
             lesson,
@@ -182,7 +197,7 @@ pub fn render<L: Lesson>(
             pass.settings(settings),
             renderer,
             cancel,
-            done,
+            counts,
         ) else {
             return;
         };
@@ -222,6 +237,30 @@ mod tests {
         watch.full_pixels_done.store(3, Ordering::Relaxed);
         assert_eq!(watch.percent_done(settings(3, 1, 1)), 100);
         assert_eq!(watch.percent_done(settings(7, 3, 1)), 14, "3 of 21");
+    }
+
+    /// With an estimate the share is of its rays, as the terminal's: 78 % of the pixels done
+    /// but a tenth of the rays is 10 %; all the rays but not all the pixels is 99 %, and every
+    /// pixel 100 % however few rays were counted.
+    #[test]
+    fn the_percent_done_is_of_the_estimates_rays_when_there_is_one() {
+        let watch = Watch::default();
+        let frame = settings(10, 10, 1);
+        watch.full_rays_expected.store(1_000_000, Ordering::Relaxed);
+        watch.full_pixels_done.store(78, Ordering::Relaxed);
+        watch.full_rays_done.store(100_000, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 10);
+        watch.full_rays_done.store(999_999, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 99);
+        watch.full_rays_done.store(5_000_000, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 99, "past the estimate, not done");
+        watch.full_pixels_done.store(100, Ordering::Relaxed);
+        watch.full_rays_done.store(10, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 100);
+        watch.full_rays_expected.store(u64::MAX, Ordering::Relaxed);
+        watch.full_pixels_done.store(0, Ordering::Relaxed);
+        watch.full_rays_done.store(u64::MAX / 2, Ordering::Relaxed);
+        assert_eq!(watch.percent_done(frame), 49, "no overflow");
     }
 
     #[test]
