@@ -38,12 +38,16 @@ use common::image_io::{
 };
 use common::lesson::{announce, display_path};
 use common::render::{MAX_RAYS, RenderSettings, Renderer, TooCostly};
+use common::switch::number_in;
 
 use crate::stage::{Setup, Stage, parse_stage};
 use crate::summary::{summary, switch_changes};
 
 /// The program's name, as its messages start.
 pub const NAME: &str = "stagediff";
+
+/// What stagediff's command line can lower to make a render cheaper.
+pub const LEVERS: &str = "the depth (--switches \"--max-depth N\") or the size";
 
 /// When the diff is coloured.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,6 +102,11 @@ pub struct Args {
     /// Colour the diff: `auto` when stdout is a terminal and NO_COLOR is unset or empty
     #[arg(long, value_enum, default_value_t = ColorWhen::Auto)]
     pub color: ColorWhen,
+    /// Refuse to start when either render is estimated (from a sample of its pixels) to cast
+    /// more rays than this
+    #[arg(long, value_name = "RAYS", default_value_t = MAX_RAYS,
+          value_parser = number_in(1.0f64, 1.0e30))]
+    pub max_rays: f64,
 }
 
 /// Whether the diff is coloured: `always` and `never` say so; `auto` colours a terminal,
@@ -149,6 +158,7 @@ pub fn run(args: Args) -> Result<()> {
         width,
         height,
         color,
+        max_rays,
     } = args;
     check_size(width, height)?;
     let out = out.unwrap_or_else(|| default_out(a, b));
@@ -196,8 +206,10 @@ pub fn run(args: Args) -> Result<()> {
     for (letter, stage, setup) in sides {
         let estimate = setup.estimate(&loaded, settings, &renderer);
         let name = label(letter, stage, setup);
-        if estimate.rays > MAX_RAYS {
-            let refused = TooCostly::new(estimate, MAX_RAYS).of(format!("{name}: this render"));
+        if estimate.rays > max_rays {
+            let refused = TooCostly::new(estimate, max_rays)
+                .of(format!("{name}: this render"))
+                .lowering(LEVERS);
             return Err(refused.into());
         }
         estimates.push((name, estimate));

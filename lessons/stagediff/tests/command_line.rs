@@ -372,4 +372,21 @@ fn a_render_too_costly_is_refused_before_either_renders_naming_its_side() {
         &a_later,
         "error: A: lesson06_ray_depth --max-depth 63: this render would cast about",
     );
+    // What it says to lower or raise is what stagediff has: no --spp, and its own
+    // --max-rays, which holds for either side.
+    assert_refused(
+        &a_later,
+        "past --max-rays 1e10: lower the depth (--switches \"--max-depth N\") or the size, or \
+         raise --max-rays to go ahead",
+    );
+    let small = ["--width", "32", "--height", "18", "--out", "x.png"];
+    let cheap = [&["04", "05", "--max-rays", "1e3"][..], &small].concat();
+    assert_refused(
+        &cheap,
+        "error: A: lesson04_tir: this render would cast about",
+    );
+    assert_refused(
+        &[&["04", "05", "--max-rays", "0"][..], &small].concat(),
+        "expected a number from 1 to 1e30, found \"0\"",
+    );
 }
