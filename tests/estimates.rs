@@ -243,6 +243,34 @@ fn the_busiest_thread_s_rays_are_judged_within_the_factors() {
     assert!(deep.busiest_rays > 0.6 * deep.rays, "{deep:?}");
 }
 
+/// The cluster of small glass balls, deep, with a budget small enough that the sample runs
+/// out inside their trees: refining at the lower depths finds far more than the first pass
+/// saw, so the growth of those trees is not known, and the estimate stays "at least", within
+/// its factor (extrapolated from the first pass alone, it said "about" a hundredth of the
+/// rays). The real budget at depth 32 (3.4e8 rays, not rendered here) says so too.
+#[test]
+fn small_costly_objects_past_the_budget_leave_the_estimate_at_least() {
+    let scene = cluster();
+    let small = Budget {
+        rays: ESTIMATE_BUDGET.rays / 10,
+        ..ESTIMATE_BUDGET
+    };
+    let size = settings(320, 180);
+    let lesson = depth(26);
+    let judged = estimate(&lesson, &scene, size, small);
+    assert!(
+        judged.at_least && judged.extrapolated.is_none(),
+        "{judged:?}"
+    );
+    holds_for(
+        "cluster 320x180 depth 26, budget 4e5",
+        judged,
+        cast(&lesson, &scene, size),
+    );
+    let deep = estimate(&depth(32), &scene, size, ESTIMATE_BUDGET);
+    assert!(deep.at_least, "{deep:?}");
+}
+
 /// The case: lesson 06 at 32x18 and `--max-depth 63` casts about 10^9 rays, where the
 /// sample alone saw 4 million ("at least"). Its estimate is extrapolated past 10^8 (not
 /// rendered: minutes), as the README quotes it, and `--max-rays 1e8` refuses it with exit

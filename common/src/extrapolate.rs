@@ -13,7 +13,9 @@
 //! differences between the three are taken as a geometric series, summed out to the real
 //! limit. A refined estimate at the deepest whole depth (which finds small costly objects a
 //! first pass misses) sets the level, and the result is never below the "at least" the real
-//! limit gave.
+//! limit gave. Where refining finds more than [`FIRST_PASS_SEES`] times what the first pass
+//! saw, the growth of what it found is not in the fit (a cluster of small glass balls at depth
+//! 32 was extrapolated at a hundredth of its rays), and the estimate stays "at least".
 
 use crate::estimate::{Budget, CostEstimate, Extrapolated};
 
@@ -24,6 +26,10 @@ pub const TRIAL_SHARE: u64 = 8;
 /// The estimate that sets the level of the extrapolation, refined as the real one is, may cast
 /// this share of the budget (one over it).
 pub const ANCHOR_SHARE: u64 = 4;
+
+/// While the refined estimate is at most this many times the first pass's, the first pass saw
+/// what costs, and its growth is the render's.
+pub const FIRST_PASS_SEES: f64 = 2.0;
 
 /// How many bounces apart the three depths of the fit are, below the deepest whole one,
 /// `deepest`: an even number (a ray tree that alternates reflection and refraction grows
@@ -106,6 +112,13 @@ pub fn extrapolate(
         Some(refined) if !refined.at_least && last.rays > 0.0 => refined.rays / last.rays,
         _ => 1.0,
     };
+    // Refining found far more than the first pass saw (small costly objects between its
+    // samples, as a cluster of small glass balls): how those trees grow is not in the first
+    // pass's differences, and refined estimates differ by where refining stopped, not by the
+    // tree alone. Only the "at least" is known.
+    if level > FIRST_PASS_SEES {
+        return at_depth;
+    }
     let extrapolated = (level * continue_series(rays, deepest, step, depth)).max(at_depth.rays);
     // The rays past the deepest whole estimate grow in the few pixels that trap light the
     // longest, so they all fall to one thread: its time grows by all of them, at the rate
@@ -218,6 +231,29 @@ mod tests {
             (1.999..2.001).contains(&ratio),
             "{doubled:?} against {plain:?}"
         );
+    }
+
+    /// Where refining finds more than twice what the first pass sees, the first pass's growth
+    /// is not the render's: the "at least" stays. Twice is still extrapolated.
+    #[test]
+    fn refining_that_finds_far_more_than_the_first_pass_leaves_the_at_least() {
+        let rays = geometric(1.3);
+        let found = |factor: f64| {
+            let mut unrefined = estimate_of(&rays);
+            move |d, budget: Budget| {
+                let seen = unrefined(d, budget)?;
+                let found = if budget.refinements > 0 { factor } else { 1.0 };
+                Some(CostEstimate {
+                    rays: seen.rays * found,
+                    ..seen
+                })
+            }
+        };
+        let at_depth = estimate_of(&rays)(80, ESTIMATE_BUDGET).unwrap();
+        let far_more = extrapolate(80, at_depth, ESTIMATE_BUDGET, found(2.01));
+        assert_eq!(far_more, at_depth);
+        let twice = extrapolate(80, at_depth, ESTIMATE_BUDGET, found(2.0));
+        assert!(twice.extrapolated.is_some() && !twice.at_least, "{twice:?}");
     }
 
     /// A tree that stops growing past some depth (a thousand rays a pixel at most) is not
