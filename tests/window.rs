@@ -197,7 +197,7 @@ fn lesson01_scenario(report: &mut Report, display: &str, dir: &Path) {
     };
     let acne_on = |w: &mut LessonWindow| {
         let frame = headless_frame(&Mirror::default())?;
-        // Lesson 01's mirror has acne on about half its pixels: A must paint them magenta.
+        // Lesson 01's mirror has acne on many of its pixels: A must paint them magenta.
         ensure!(
             frame.acne_pixels() > 1000,
             "the headless render has only {} acne pixels",

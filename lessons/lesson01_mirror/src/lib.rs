@@ -5,7 +5,7 @@
 //!
 //! This lesson starts every new ray (reflected and shadow rays) *exactly* at the hit point.
 //! That looks right on paper and is wrong in floating point: the hit point is rounded, often
-//! lands just inside the surface (on the mirror sphere, for about half of its pixels), and the
+//! lands just inside the surface (on the mirror sphere, for many of its pixels), and the
 //! new ray hits the surface it starts on. The speckles this makes ("acne") are the subject of
 //! lesson 02.
 

@@ -1,0 +1,238 @@
+//! Every measured number a text quotes, measured again: `lessons/numbers.toml` lists each
+//! quote (the file, the words around the number, and the measurement that gives it), and this
+//! test computes each measurement ([`measured`]) and fails when a quoted number differs from it
+//! beyond the digits printed. `lessons/numbers.sh` (`UPDATE_NUMBERS=1` here) writes the
+//! measured numbers into the texts instead, as `lessons/pictures.sh` remakes the pictures.
+//!
+//! A quote's number is read as printed: its decimals and its thousands commas say how the
+//! measurement is printed to compare ("1,994", "12.2", "0.63"); `scale` turns a fraction into
+//! the percent or the millions the text gives, and `significant` rounds it first ("about
+//! 25,800": three significant digits). Times are never quoted this way: the texts give them
+//! as ratios of rays or with what they depend on.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+#[path = "numbers/measure.rs"]
+mod measure;
+
+/// One quoted number.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Quote {
+    /// The text, from the workspace's top.
+    file: String,
+    /// The words around the number, `{}` where it stands; line breaks and runs of spaces in
+    /// the text match any white space here.
+    says: String,
+    /// The measurement ([`measured`]).
+    measure: String,
+    /// The measurement times this is printed (100 for a percent, 1e-6 for millions).
+    #[serde(default = "one")]
+    scale: f64,
+    /// Rounded to this many significant digits before it is printed.
+    significant: Option<u32>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Quotes {
+    quote: Vec<Quote>,
+}
+
+/// Where a quote's number is in `text`: the byte range of the number, if the words match
+/// exactly once.
+fn find(text: &str, says: &str) -> Result<std::ops::Range<usize>, String> {
+    let (before, after) = says
+        .split_once("{}")
+        .ok_or_else(|| format!("{says:?} has no {{}} for the number"))?;
+    let found: Vec<_> = (0..text.len())
+        .filter(|&i| text.is_char_boundary(i))
+        .filter_map(|i| {
+            let start = matches_at(text, i, before)?;
+            let end = start + number_length(&text[start..]);
+            (end > start && matches_at(text, end, after).is_some()).then_some(start..end)
+        })
+        .collect();
+    match found.len() {
+        1 => Ok(found[0].clone()),
+        0 => Err(format!("not found: {says:?}")),
+        n => Err(format!("found {n} times: {says:?}")),
+    }
+}
+
+/// Whether `words` match `text` at byte `at`, any run of white space in either matching any
+/// run in the other: the end of the match.
+fn matches_at(text: &str, at: usize, words: &str) -> Option<usize> {
+    let mut t = text[at..].char_indices().peekable();
+    let mut w = words.chars().peekable();
+    let mut end = 0;
+    while let Some(&c) = w.peek() {
+        if c.is_whitespace() {
+            while w.peek().is_some_and(|c| c.is_whitespace()) {
+                w.next();
+            }
+            let mut any = false;
+            while let Some(&(i, tc)) = t.peek() {
+                if !tc.is_whitespace() {
+                    break;
+                }
+                any = true;
+                end = i + tc.len_utf8();
+                t.next();
+            }
+            if !any {
+                return None;
+            }
+            continue;
+        }
+        let (i, tc) = t.next()?;
+        if tc != c {
+            return None;
+        }
+        end = i + tc.len_utf8();
+        w.next();
+    }
+    Some(at + end)
+}
+
+/// How many bytes of a number start `text`: digits, thousands commas between digits, one
+/// decimal point.
+fn number_length(text: &str) -> usize {
+    let bytes = text.as_bytes();
+    let mut end = 0;
+    let mut point = false;
+    while end < bytes.len() {
+        let b = bytes[end];
+        let digit_follows = bytes.get(end + 1).is_some_and(u8::is_ascii_digit);
+        match b {
+            b'0'..=b'9' => end += 1,
+            b',' if end > 0 && digit_follows && !point => end += 1,
+            b'.' if end > 0 && digit_follows && !point => {
+                point = true;
+                end += 1;
+            }
+            _ => break,
+        }
+    }
+    end
+}
+
+/// `value` printed as `like` is: its decimals, and thousands commas if it has any.
+fn print_like(value: f64, like: &str) -> String {
+    let decimals = like.split_once('.').map_or(0, |(_, d)| d.len());
+    let text = format!("{value:.decimals$}");
+    if !like.contains(',') {
+        return text;
+    }
+    let (whole, fraction) = text
+        .split_once('.')
+        .map_or((text.as_str(), None), |(w, f)| (w, Some(f)));
+    let digits: Vec<char> = whole.chars().collect();
+    let mut grouped = String::new();
+    for (i, c) in digits.iter().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            grouped.push(',');
+        }
+        grouped.push(*c);
+    }
+    match fraction {
+        Some(fraction) => format!("{grouped}.{fraction}"),
+        None => grouped,
+    }
+}
+
+/// `value` rounded to `digits` significant digits.
+fn round_significant(value: f64, digits: u32) -> f64 {
+    if value == 0.0 {
+        return 0.0;
+    }
+    let magnitude = value.abs().log10().floor() as i32 + 1 - digits as i32;
+    let unit = 10f64.powi(magnitude);
+    (value / unit).round() * unit
+}
+
+#[test]
+fn every_quoted_number_is_its_measurement() {
+    let top = common::lesson::workspace_dir();
+    let registry = top.join("lessons/numbers.toml");
+    let quotes: Quotes = toml::from_str(&std::fs::read_to_string(&registry).unwrap())
+        .unwrap_or_else(|err| panic!("{}: {err}", registry.display()));
+    let update = std::env::var_os("UPDATE_NUMBERS").is_some_and(|v| !v.is_empty());
+    let mut texts: HashMap<String, String> = HashMap::new();
+    let mut wrong = Vec::new();
+    for quote in &quotes.quote {
+        let text = texts
+            .entry(quote.file.clone())
+            .or_insert_with(|| read(&top.join(&quote.file)));
+        let range = find(text, &quote.says).unwrap_or_else(|err| panic!("{}: {err}", quote.file));
+        let printed = text[range.clone()].to_string();
+        let mut value = measure::measured(&quote.measure) * quote.scale;
+        if let Some(digits) = quote.significant {
+            value = round_significant(value, digits);
+        }
+        let measured = print_like(value, &printed);
+        println!(
+            "{} {:?}: {printed} (measured {measured})",
+            quote.file, quote.measure
+        );
+        if measured != printed {
+            wrong.push(format!(
+                "{}: {:?} says {printed}, {} measures {measured}",
+                quote.file, quote.says, quote.measure
+            ));
+            if update {
+                text.replace_range(range, &measured);
+            }
+        }
+    }
+    if update {
+        for (file, text) in &texts {
+            std::fs::write(top.join(file), text).unwrap();
+        }
+        println!("rewrote {} numbers", wrong.len());
+        return;
+    }
+    assert!(
+        wrong.is_empty(),
+        "quoted numbers that are not what the workbook measures (lessons/numbers.sh writes \
+         them):\n{}",
+        wrong.join("\n")
+    );
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|err| panic!("{}: {err}", path.display()))
+}
+
+/// The reading and printing above, on texts whose answers are known.
+#[test]
+fn a_quote_is_found_in_wrapped_text_and_printed_as_it_is() {
+    let text = "about 2,050 rays hit\ntheir own surface, in 1.5 % of\n  the pixels.";
+    let range = find(text, "about {} rays hit their own").unwrap();
+    assert_eq!(&text[range], "2,050");
+    let range = find(text, "in {} % of the").unwrap();
+    assert_eq!(&text[range], "1.5");
+    assert!(find(text, "about {} rays miss").is_err());
+    assert!(
+        find("a 1 b, a 2 b", "a {} b")
+            .unwrap_err()
+            .contains("2 times")
+    );
+    assert_eq!(print_like(1994.0, "2,050"), "1,994");
+    assert_eq!(print_like(1234567.4, "1,000"), "1,234,567");
+    assert_eq!(print_like(0.1224, "12.2"), "0.1");
+    assert_eq!(print_like(12.24, "12.2"), "12.2");
+    assert_eq!(print_like(207.0, "207"), "207");
+    assert_eq!(round_significant(25_781.0, 3), 25_800.0);
+    assert_eq!(round_significant(0.012_34, 2), 0.012);
+    assert_eq!(number_length("1,994, then"), 5);
+    assert_eq!(number_length("3.27 M"), 4);
+    assert_eq!(number_length("8."), 1);
+}

@@ -1,0 +1,157 @@
+//! The measurements the texts quote, each by name (`lessons/numbers.toml` says which text
+//! quotes which). Each renders a lesson or asks the workbook's own functions, as a student
+//! running the command the text gives would see it.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use common::compare::{Shown, difference};
+use common::lesson::{Lesson, default_scene};
+use common::render::{Frame, RenderSettings};
+use common::scene::Scene;
+
+fn settings(width: u32, height: u32) -> RenderSettings {
+    RenderSettings {
+        width,
+        height,
+        spp: 1,
+    }
+}
+
+/// A lesson's default size, as `cargo run -p lessonNN_*` renders it.
+const DEFAULT: RenderSettings = RenderSettings {
+    width: 960,
+    height: 540,
+    spp: 1,
+};
+
+/// `L` with the switches `args`, rendered on its default scene at `size`.
+fn render<L: Lesson>(args: &[&str], size: RenderSettings) -> Frame {
+    let lesson = testkit::cli::<L>(args).lesson;
+    testkit::render(&lesson, &scene::<L>(), size)
+}
+
+fn scene<L: Lesson>() -> Scene {
+    testkit::load(&default_scene::<L>())
+}
+
+/// The share of the pixels showing the material `name` whose rays hit their own surface, in
+/// `L` at `size`.
+fn acne_share_on<L: Lesson + Default>(name: &str, size: RenderSettings) -> f64 {
+    let scene = scene::<L>();
+    let frame = testkit::render(&L::default(), &scene, size);
+    let object = testkit::object_with_material(&scene, name).expect("the material is shown");
+    let on = testkit::pixels_showing(&scene, object, size);
+    let shown = on.iter().filter(|&&o| o).count();
+    let acne = on
+        .iter()
+        .zip(&frame.acne)
+        .filter(|(o, a)| **o && **a)
+        .count();
+    acne as f64 / shown as f64
+}
+
+/// The share of a frame's pixels with acne.
+fn acne_share(frame: &Frame) -> f64 {
+    frame.acne_pixels() as f64 / frame.pixels.len() as f64
+}
+
+/// Rays cast a camera ray.
+fn rays_per_camera_ray(frame: &Frame) -> f64 {
+    frame.stats.total() as f64 / frame.stats.camera as f64
+}
+
+/// Lesson 05's mean absolute difference from exact Fresnel, in linear radiance, with
+/// `--fresnel model` at 480x270.
+fn fresnel_error(model: &str) -> f64 {
+    use lesson05_fresnel::Switches as L05;
+    let size = settings(480, 270);
+    let exact = render::<L05>(&[], size);
+    let approximate = render::<L05>(&["--fresnel", model], size);
+    difference(
+        &Shown::new(&exact),
+        &Shown::new(&approximate),
+        "exact",
+        model,
+    )
+    .mean_abs
+}
+
+/// The measurement called `name`, measured once however many quotes give it.
+///
+/// # Panics
+/// For a name that measures nothing: a quote must name one of these.
+pub fn measured(name: &str) -> f64 {
+    static DONE: Mutex<BTreeMap<String, f64>> = Mutex::new(BTreeMap::new());
+    if let Some(&value) = DONE.lock().unwrap().get(name) {
+        return value;
+    }
+    let value = measure(name);
+    DONE.lock().unwrap().insert(name.to_string(), value);
+    value
+}
+
+fn measure(name: &str) -> f64 {
+    use lesson01_mirror::Switches as L01;
+    use lesson02_epsilon::Switches as L02;
+    use lesson04_tir::Switches as L04;
+    use lesson05_fresnel::Switches as L05;
+    use lesson06_ray_depth::Switches as L06;
+    let small = settings(160, 90);
+    match name {
+        "lesson01.self_hits_160x90" => render::<L01>(&[], small).stats.self_hits as f64,
+        "lesson01.acne_pixels_160x90" => render::<L01>(&[], small).acne_pixels() as f64,
+        "lesson01.reflections_160x90" => render::<L01>(&[], small).stats.reflection as f64,
+        "lesson02.reflections_160x90" => render::<L02>(&[], small).stats.reflection as f64,
+        "lesson01.reflections_over_lesson02_160x90" => {
+            measured("lesson01.reflections_160x90") / measured("lesson02.reflections_160x90")
+        }
+        "lesson01.mirror_acne_160x90" => acne_share_on::<L01>("chrome", small),
+        "lesson01.mirror_acne" => acne_share_on::<L01>("chrome", DEFAULT),
+        "lesson02.acne_fixed_1e-5_at_1e3" => acne_share(&render::<L02>(
+            &["--scale", "1e3", "--offset", "fixed", "--epsilon", "1e-5"],
+            DEFAULT,
+        )),
+        "lesson02.acne_fixed_0_at_1e3" => acne_share(&render::<L02>(
+            &["--scale", "1e3", "--offset", "fixed", "--epsilon", "0"],
+            DEFAULT,
+        )),
+        "lesson02.mirror_srgb" => {
+            // The mirror's 0.9 of the sky's lower half at its darkest, 0.7.
+            common::image_io::srgb_encode(0.9 * 0.7) as f64
+        }
+        "lesson02.sweep_renders" => lesson02_epsilon::lab::sweep::run_sweep_renders() as f64,
+        "lesson02.telephoto_radius_in_ulps_at_1e5" => {
+            let source = testkit::workbook_scene(lesson02_epsilon::lab::sweep::TELEPHOTO_SCENE);
+            let scene = lesson02_epsilon::lab::sweep::telephoto(&source, 1e5);
+            // The rays start at the camera, which stays where it was: their hit points are
+            // only as fine as the camera's coordinates.
+            let largest = scene.camera.position.abs().max_element();
+            let ulp = f32::from_bits(largest.to_bits() + 1) - largest;
+            (scene.spheres[0].radius / ulp) as f64
+        }
+        // Lesson 05's text compares the two on its own scene.
+        "lesson04.rays_on_lesson05_scene" => {
+            let lesson = testkit::cli::<L04>(&[]).lesson;
+            testkit::render(&lesson, &scene::<L05>(), DEFAULT)
+                .stats
+                .total() as f64
+        }
+        "lesson05.rays" => render::<L05>(&[], DEFAULT).stats.total() as f64,
+        "lesson05.rays_at_depth_8" => render::<L05>(&[], DEFAULT).stats.by_depth[8] as f64,
+        "lesson05.rays_per_pixel_480x270" => {
+            let frame = render::<L05>(&[], settings(480, 270));
+            frame.stats.total() as f64 / frame.pixels.len() as f64
+        }
+        "lesson05.schlick_mean_abs_480x270" => fresnel_error("schlick"),
+        "lesson05.schlick_naive_mean_abs_480x270" => fresnel_error("schlick-naive"),
+        "water.n_squared" => {
+            let water = common::optics::refractive_index("water").expect("water");
+            (water * water) as f64
+        }
+        "lesson06.rays_per_camera_ray_depth_48_32x18" => {
+            rays_per_camera_ray(&render::<L06>(&["--max-depth", "48"], settings(32, 18)))
+        }
+        unknown => panic!("no measurement called {unknown:?}"),
+    }
+}
