@@ -350,7 +350,9 @@ where
     // A probe or a refining sample the budget cut short is left out of the cells, but its
     // pixel costs at least what it cast: when that alone is a large part of the estimate (the
     // centre of a small glass ball whose tree outgrew the budget, in a picture the first pass
-    // saw as sky), the estimate rests on what it could not see, and says "at least".
+    // saw as sky), the estimate rests on what it could not see, and says "at least". (At
+    // exactly a tenth either reading would do: `>=` is an equivalent mutant in effect, as no
+    // sample can be placed to cast exactly that.)
     if tracer.most_cut_short > CUT_SHORT_SHARE * rays {
         at_least = true;
         rays = rays.max(tracer.most_cut_short);
@@ -871,10 +873,18 @@ mod tests {
             "this render would cast about 2.5e9 rays, about 1.5 min on this machine, past \
              --max-rays 1e9: lower the depth, the size or --spp, or raise --max-rays to go ahead"
         );
-        let of_b = refused.of("B (--max-depth 63): this render");
+        let of_b = refused.clone().of("B (--max-depth 63): this render");
         assert!(
             of_b.to_string()
                 .starts_with("B (--max-depth 63): this render would cast about")
+        );
+        // A program without --spp says what it has.
+        let lowered = refused.lowering("the size");
+        assert!(
+            lowered
+                .to_string()
+                .ends_with("past --max-rays 1e9: lower the size, or raise --max-rays to go ahead"),
+            "{lowered}"
         );
     }
 
