@@ -27,13 +27,30 @@ struct Quote {
     /// The words around the number, `{}` where it stands; line breaks and runs of spaces in
     /// the text match any white space here.
     says: String,
-    /// The measurement ([`measured`]).
-    measure: String,
+    /// The measurement ([`measured`]), or one for each `{}`.
+    measure: Measures,
     /// The measurement times this is printed (100 for a percent, 1e-6 for millions).
     #[serde(default = "one")]
     scale: f64,
     /// Rounded to this many significant digits before it is printed.
     significant: Option<u32>,
+}
+
+/// One measurement, or a list of them, one for each `{}` of a quote in a table row.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum Measures {
+    One(String),
+    Each(Vec<String>),
+}
+
+impl Measures {
+    fn names(&self) -> Vec<&str> {
+        match self {
+            Measures::One(name) => vec![name],
+            Measures::Each(names) => names.iter().map(String::as_str).collect(),
+        }
+    }
 }
 
 fn one() -> f64 {
@@ -46,22 +63,32 @@ struct Quotes {
     quote: Vec<Quote>,
 }
 
-/// Where a quote's number is in `text`: the byte range of the number, if the words match
-/// exactly once.
-fn find(text: &str, says: &str) -> Result<std::ops::Range<usize>, String> {
-    let (before, after) = says
-        .split_once("{}")
-        .ok_or_else(|| format!("{says:?} has no {{}} for the number"))?;
-    let found: Vec<_> = (0..text.len())
+/// Where a quote's numbers are in `text`: the byte range of each `{}` of `says`, if the words
+/// match exactly once.
+fn find(text: &str, says: &str) -> Result<Vec<std::ops::Range<usize>>, String> {
+    let words: Vec<&str> = says.split("{}").collect();
+    if words.len() < 2 {
+        return Err(format!("{says:?} has no {{}} for a number"));
+    }
+    let at = |i: usize| -> Option<Vec<std::ops::Range<usize>>> {
+        let mut end = matches_at(text, i, words[0])?;
+        let mut numbers = Vec::new();
+        for after in &words[1..] {
+            let length = number_length(&text[end..]);
+            if length == 0 {
+                return None;
+            }
+            numbers.push(end..end + length);
+            end = matches_at(text, end + length, after)?;
+        }
+        Some(numbers)
+    };
+    let mut found: Vec<_> = (0..text.len())
         .filter(|&i| text.is_char_boundary(i))
-        .filter_map(|i| {
-            let start = matches_at(text, i, before)?;
-            let end = start + number_length(&text[start..]);
-            (end > start && matches_at(text, end, after).is_some()).then_some(start..end)
-        })
+        .filter_map(at)
         .collect();
     match found.len() {
-        1 => Ok(found[0].clone()),
+        1 => Ok(found.remove(0)),
         0 => Err(format!("not found: {says:?}")),
         n => Err(format!("found {n} times: {says:?}")),
     }
@@ -171,24 +198,32 @@ fn every_quoted_number_is_its_measurement() {
         let text = texts
             .entry(quote.file.clone())
             .or_insert_with(|| read(&top.join(&quote.file)));
-        let range = find(text, &quote.says).unwrap_or_else(|err| panic!("{}: {err}", quote.file));
-        let printed = text[range.clone()].to_string();
-        let mut value = measure::measured(&quote.measure) * quote.scale;
-        if let Some(digits) = quote.significant {
-            value = round_significant(value, digits);
-        }
-        let measured = print_like(value, &printed);
-        println!(
-            "{} {:?}: {printed} (measured {measured})",
-            quote.file, quote.measure
+        let ranges = find(text, &quote.says).unwrap_or_else(|err| panic!("{}: {err}", quote.file));
+        let names = quote.measure.names();
+        assert_eq!(
+            names.len(),
+            ranges.len(),
+            "{}: {:?}",
+            quote.file,
+            quote.says
         );
-        if measured != printed {
-            wrong.push(format!(
-                "{}: {:?} says {printed}, {} measures {measured}",
-                quote.file, quote.says, quote.measure
-            ));
-            if update {
-                text.replace_range(range, &measured);
+        // From the last, so that a rewritten number moves none still to be read.
+        for (range, name) in ranges.into_iter().zip(names).rev() {
+            let printed = text[range.clone()].to_string();
+            let mut value = measure::measured(name) * quote.scale;
+            if let Some(digits) = quote.significant {
+                value = round_significant(value, digits);
+            }
+            let measured = print_like(value, &printed);
+            println!("{} {name:?}: {printed} (measured {measured})", quote.file);
+            if measured != printed {
+                wrong.push(format!(
+                    "{}: {:?} says {printed}, {name} measures {measured}",
+                    quote.file, quote.says
+                ));
+                if update {
+                    text.replace_range(range, &measured);
+                }
             }
         }
     }
@@ -216,9 +251,11 @@ fn read(path: &Path) -> String {
 fn a_quote_is_found_in_wrapped_text_and_printed_as_it_is() {
     let text = "about 2,050 rays hit\ntheir own surface, in 1.5 % of\n  the pixels.";
     let range = find(text, "about {} rays hit their own").unwrap();
-    assert_eq!(&text[range], "2,050");
+    assert_eq!(&text[range[0].clone()], "2,050");
     let range = find(text, "in {} % of the").unwrap();
-    assert_eq!(&text[range], "1.5");
+    assert_eq!(&text[range[0].clone()], "1.5");
+    let row = find("| `a` | 0 | 12 | 3,456 |", "| `a` | {} | {} | {} |").unwrap();
+    assert_eq!(row, [8..9, 12..14, 17..22]);
     assert!(find(text, "about {} rays miss").is_err());
     assert!(
         find("a 1 b, a 2 b", "a {} b")

@@ -77,6 +77,23 @@ fn fresnel_error(model: &str) -> f64 {
     .mean_abs
 }
 
+/// Total internal reflections in lesson 04 at 960x540, of a glass ball floating half in
+/// water, of priority `priority` over the water's 0.
+fn tir_half_in_water(priority: i16) -> f64 {
+    let scene = testkit::ball_half_in_water(Some(("\"glass\"", priority)));
+    let frame = testkit::render(&lesson04_tir::Switches::default(), &scene, DEFAULT);
+    frame.stats.total_internal_reflections as f64
+}
+
+/// Snell's window's radius over the picture's half-height in lesson 04's default scene:
+/// `tan θc / tan(vfov / 2)`, θc of water into vacuum.
+fn snells_window_share() -> f64 {
+    let scene = scene::<lesson04_tir::Switches>();
+    let water = common::optics::refractive_index("water").expect("water");
+    let critical = common::optics::critical_angle(water, 1.0).expect("water is denser") as f64;
+    critical.tan() / (0.5 * scene.camera.vfov as f64).to_radians().tan()
+}
+
 /// The measurement called `name`, measured once however many quotes give it.
 ///
 /// # Panics
@@ -152,6 +169,35 @@ fn measure(name: &str) -> f64 {
         "lesson06.rays_per_camera_ray_depth_48_32x18" => {
             rays_per_camera_ray(&render::<L06>(&["--max-depth", "48"], settings(32, 18)))
         }
+        "lesson04.tir_half_in_water_equal_priority" => tir_half_in_water(0),
+        "lesson04.tir_half_in_water_ball_first" => tir_half_in_water(1),
+        "lesson04.tir_160x90" => render::<L04>(&[], small).stats.total_internal_reflections as f64,
+        "lesson04.tir_160x90_tir_off" => {
+            let frame = render::<L04>(&["--tir", "off"], small);
+            frame.stats.total_internal_reflections as f64
+        }
+        "lesson04.tir_160x90_more_with_tir_on" => {
+            measured("lesson04.tir_160x90") - measured("lesson04.tir_160x90_tir_off")
+        }
+        "lesson04.shadow_160x90" => render::<L04>(&[], small).stats.shadow as f64,
+        "lesson04.shadow_160x90_tir_off" => {
+            render::<L04>(&["--tir", "off"], small).stats.shadow as f64
+        }
+        offset if offset.starts_with("lesson03.refraction_offset.") => {
+            // lesson03.refraction_offset.<offset>.<count>
+            let mut parts = offset.split('.').skip(2);
+            let (offset, count) = (parts.next().unwrap(), parts.next().unwrap());
+            let frame =
+                render::<lesson03_snell::Switches>(&["--refraction-offset", offset], DEFAULT);
+            match count {
+                "self_hits" => frame.stats.self_hits as f64,
+                "acne_pixels" => frame.acne_pixels() as f64,
+                "refraction" => frame.stats.refraction as f64,
+                other => panic!("no count {other:?}"),
+            }
+        }
+        "lesson04.window_radius_share" => snells_window_share(),
+        "lesson04.window_radius_pixels_160x90" => snells_window_share() * 45.0,
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
