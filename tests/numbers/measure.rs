@@ -94,6 +94,105 @@ fn snells_window_share() -> f64 {
     critical.tan() / (0.5 * scene.camera.vfov as f64).to_radians().tan()
 }
 
+/// Angles from 0 to 90 degrees in thousandths, as cosines.
+fn angles() -> impl Iterator<Item = (f64, f32)> {
+    (0..=90_000).map(|i| {
+        let degrees = i as f64 / 1000.0;
+        (degrees, degrees.to_radians().cos() as f32)
+    })
+}
+
+/// The largest of `error` over [`angles`], and the angle in degrees where it is.
+fn largest(error: impl Fn(f32) -> f32) -> (f64, f64) {
+    angles()
+        .map(|(degrees, cos)| (error(cos) as f64, degrees))
+        .filter(|(e, _)| e.is_finite())
+        .fold((f64::MIN, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+/// A number lesson 05's text gives of the formulas in `common::optics`.
+fn optics_number(name: &str) -> f64 {
+    use common::optics::{
+        fresnel, normal_reflectance, refractive_index, schlick, schlick_naive,
+        thin_wall_fresnel, thin_wall_reflectance,
+    };
+    let ior = |name| refractive_index(name).expect("in the table");
+    let (glass, water, diamond) = (ior("glass"), ior("water"), ior("diamond"));
+    let cos = |degrees: f32| degrees.to_radians().cos();
+    let exact = |c, n1, n2| fresnel(c, n1, n2).reflectance();
+    let schlick_error = |n: f32| largest(|c| (schlick(c, 1.0, n) - exact(c, 1.0, n)).abs()).0;
+    let thin_wall_error = || {
+        largest(|c| thin_wall_reflectance(exact(c, 1.0, glass)) - thin_wall_fresnel(c, 1.0, glass))
+    };
+    // Through a ball in one plane of incidence at 80 degrees, in and out.
+    let at_80 = fresnel(cos(80.0), 1.0, glass);
+    let through_each = |f: common::optics::Fresnel| {
+        0.5 * ((1.0 - f.rs).powi(2) + (1.0 - f.rp).powi(2)) as f64
+    };
+    let through_averaged = |f: common::optics::Fresnel| (f.transmittance() as f64).powi(2);
+    let polarisation_error = || {
+        largest(|c| {
+            let f = fresnel(c, 1.0, glass);
+            (through_each(f) - through_averaged(f)) as f32
+        })
+    };
+    let head_on_shadow = |n: f32| 1.0 - (1.0 - normal_reflectance(1.0, n) as f64).powi(2);
+    match name {
+        "r0_water" => normal_reflectance(1.0, water) as f64,
+        "r0_glass" => normal_reflectance(1.0, glass) as f64,
+        "r0_diamond" => normal_reflectance(1.0, diamond) as f64,
+        "brewster_glass" => (glass as f64).atan().to_degrees(),
+        "schlick_error_glass" => schlick_error(glass),
+        "schlick_error_water" => schlick_error(water),
+        "schlick_error_diamond" => schlick_error(diamond),
+        "exact_leaving_glass_at_41" => exact(cos(41.0), glass, 1.0) as f64,
+        "naive_leaving_glass_at_41" => schlick_naive(cos(41.0), glass, 1.0) as f64,
+        "naive_error_leaving_glass" => {
+            largest(|c| exact(c, glass, 1.0) - schlick_naive(c, glass, 1.0)).0
+        }
+        "thin_wall_error_glass" => thin_wall_error().0,
+        "thin_wall_error_glass_angle" => thin_wall_error().1,
+        "rs_glass_80" => at_80.rs as f64,
+        "rp_glass_80" => at_80.rp as f64,
+        "through_each_polarisation_80" => through_each(at_80),
+        "through_averaged_80" => through_averaged(at_80),
+        "polarisation_error_80" => through_each(at_80) - through_averaged(at_80),
+        "polarisation_error_largest" => polarisation_error().0,
+        "polarisation_error_angle" => polarisation_error().1,
+        "head_on_shadow_glass" => head_on_shadow(glass),
+        "head_on_shadow_diamond" => head_on_shadow(diamond),
+        other => panic!("no optics number {other:?}"),
+    }
+}
+
+/// How lesson 05's default frame with `--fresnel model` differs from exact Fresnel's, as
+/// its PNGs show them: the share of pixels more than 2 levels apart, and of those the shares
+/// brighter and darker.
+fn differ_from_exact(model: &str) -> (f64, f64, f64) {
+    use lesson05_fresnel::Switches as L05;
+    let exact = common::image_io::to_rgb8(&render::<L05>(&[], DEFAULT), false);
+    let other = common::image_io::to_rgb8(&render::<L05>(&["--fresnel", model], DEFAULT), false);
+    let (mut differ, mut brighter, mut darker) = (0u64, 0u64, 0u64);
+    for (a, b) in exact.pixels().zip(other.pixels()) {
+        let apart = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0);
+        if apart > common::compare::DIFFER_LEVELS {
+            differ += 1;
+            let sum = |p: &image::Rgb<u8>| p.0.iter().map(|&c| c as i32).sum::<i32>();
+            match sum(b).cmp(&sum(a)) {
+                std::cmp::Ordering::Greater => brighter += 1,
+                std::cmp::Ordering::Less => darker += 1,
+                std::cmp::Ordering::Equal => {}
+            }
+        }
+    }
+    let pixels = (exact.width() * exact.height()) as f64;
+    (
+        differ as f64 / pixels,
+        brighter as f64 / differ.max(1) as f64,
+        darker as f64 / differ.max(1) as f64,
+    )
+}
+
 /// The measurement called `name`, measured once however many quotes give it.
 ///
 /// # Panics
@@ -198,6 +297,12 @@ fn measure(name: &str) -> f64 {
         }
         "lesson04.window_radius_share" => snells_window_share(),
         "lesson04.window_radius_pixels_160x90" => snells_window_share() * 45.0,
+        optics if optics.starts_with("optics.") => optics_number(&optics["optics.".len()..]),
+        "lesson05.table_rows" => lesson05_fresnel::lab::table::MAX_TABLE_ROWS as f64,
+        "lesson05.naive_differ" => differ_from_exact("schlick-naive").0,
+        "lesson05.naive_brighter" => differ_from_exact("schlick-naive").1,
+        "lesson05.naive_darker" => differ_from_exact("schlick-naive").2,
+        "lesson05.schlick_differ" => differ_from_exact("schlick").0,
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
