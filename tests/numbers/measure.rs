@@ -297,6 +297,16 @@ fn measure(name: &str) -> f64 {
         }
         "lesson04.window_radius_share" => snells_window_share(),
         "lesson04.window_radius_pixels_160x90" => snells_window_share() * 45.0,
+        ior if ior.starts_with("ior.") => {
+            common::optics::refractive_index(&ior["ior.".len()..]).expect("in the table") as f64
+        }
+        critical if critical.starts_with("critical.") => {
+            // critical.<medium>.<medium beyond>, in degrees
+            let mut media = critical["critical.".len()..].split('.');
+            let mut ior = || common::optics::refractive_index(media.next().unwrap()).unwrap();
+            let (n1, n2) = (ior(), ior());
+            common::optics::critical_angle(n1, n2).expect("denser").to_degrees() as f64
+        }
         optics if optics.starts_with("optics.") => optics_number(&optics["optics.".len()..]),
         "lesson05.table_rows" => lesson05_fresnel::lab::table::MAX_TABLE_ROWS as f64,
         "lesson05.naive_differ" => differ_from_exact("schlick-naive").0,
