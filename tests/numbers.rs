@@ -246,6 +246,85 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|err| panic!("{}: {err}", path.display()))
 }
 
+/// Every `--explain` a text shows (a ```text block that starts `$ cargo run --release -p
+/// lessonNN_* -- ... --explain X,Y`, `\` continuing a line) is what `--explain` prints: its
+/// lines, as many as the text shows, are the first lines of the lesson's own output now.
+#[test]
+fn every_explain_a_text_shows_is_what_it_prints() {
+    let top = common::lesson::workspace_dir();
+    let mut texts = vec![top.join("README.md")];
+    for entry in std::fs::read_dir(top.join("lessons")).unwrap() {
+        let readme = entry.unwrap().path().join("README.md");
+        if readme.is_file() {
+            texts.push(readme);
+        }
+    }
+    let mut shown = 0;
+    for path in texts {
+        let text = read(&path);
+        for block in text.split("```text\n").skip(1) {
+            let block = block.split("```").next().unwrap_or_default();
+            let block = block.replace("\\\n", " ");
+            let mut lines = block.lines();
+            let Some(command) = lines
+                .next()
+                .and_then(|l| l.strip_prefix("$ cargo run --release -p "))
+            else {
+                continue;
+            };
+            if !command.contains("--explain") {
+                continue;
+            }
+            let (package, args) = command.split_once(" -- ").expect("a lesson's flags");
+            let args: Vec<&str> = args.split_whitespace().collect();
+            let printed = explained(package.trim(), &args);
+            let printed: Vec<&str> = printed.lines().collect();
+            let expected: Vec<&str> = lines.collect();
+            assert!(
+                printed.len() >= expected.len() && printed[..expected.len()] == expected[..],
+                "{}: `{command}` prints\n{}\nnot\n{}",
+                path.display(),
+                printed.join("\n"),
+                expected.join("\n")
+            );
+            shown += 1;
+        }
+    }
+    assert!(shown >= 2, "the README's two examples are read");
+}
+
+/// What `--explain` prints for `package` with `args`.
+fn explained(package: &str, args: &[&str]) -> String {
+    match package {
+        "lesson01_mirror" => explain_of::<lesson01_mirror::Switches>(args),
+        "lesson02_epsilon" => explain_of::<lesson02_epsilon::Switches>(args),
+        "lesson03_snell" => explain_of::<lesson03_snell::Switches>(args),
+        "lesson04_tir" => explain_of::<lesson04_tir::Switches>(args),
+        "lesson05_fresnel" => explain_of::<lesson05_fresnel::Switches>(args),
+        "lesson06_ray_depth" => explain_of::<lesson06_ray_depth::Switches>(args),
+        other => panic!("no lesson {other:?}"),
+    }
+}
+
+fn explain_of<L: common::lesson::Lesson>(args: &[&str]) -> String {
+    let cli = testkit::cli::<L>(args);
+    let path = cli
+        .common
+        .scene
+        .clone()
+        .unwrap_or_else(common::lesson::default_scene::<L>);
+    let scene = testkit::load(&common::lesson::workspace_dir().join(path));
+    let settings = common::render::RenderSettings {
+        width: cli.common.width,
+        height: cli.common.height,
+        spp: cli.common.spp,
+    };
+    let pixel = cli.common.explain.expect("--explain X,Y");
+    common::explain::explain(&cli.lesson, &scene, settings, pixel)
+        .expect("the pixel is explained")
+        .to_string()
+}
+
 /// The reading and printing above, on texts whose answers are known.
 #[test]
 fn a_quote_is_found_in_wrapped_text_and_printed_as_it_is() {

@@ -56,6 +56,13 @@ fn acne_share(frame: &Frame) -> f64 {
     frame.acne_pixels() as f64 / frame.pixels.len() as f64
 }
 
+/// Rays of the tree (camera, reflected and refracted rays, not shadow rays) a camera ray, as
+/// lesson 06's `--chart` counts them.
+fn tree_rays_per_camera_ray(frame: &Frame) -> f64 {
+    let stats = &frame.stats;
+    (stats.camera + stats.reflection + stats.refraction) as f64 / stats.camera as f64
+}
+
 /// Rays cast a camera ray.
 fn rays_per_camera_ray(frame: &Frame) -> f64 {
     frame.stats.total() as f64 / frame.stats.camera as f64
@@ -113,8 +120,8 @@ fn largest(error: impl Fn(f32) -> f32) -> (f64, f64) {
 /// A number lesson 05's text gives of the formulas in `common::optics`.
 fn optics_number(name: &str) -> f64 {
     use common::optics::{
-        fresnel, normal_reflectance, refractive_index, schlick, schlick_naive,
-        thin_wall_fresnel, thin_wall_reflectance,
+        fresnel, normal_reflectance, refractive_index, schlick, schlick_naive, thin_wall_fresnel,
+        thin_wall_reflectance,
     };
     let ior = |name| refractive_index(name).expect("in the table");
     let (glass, water, diamond) = (ior("glass"), ior("water"), ior("diamond"));
@@ -126,9 +133,8 @@ fn optics_number(name: &str) -> f64 {
     };
     // Through a ball in one plane of incidence at 80 degrees, in and out.
     let at_80 = fresnel(cos(80.0), 1.0, glass);
-    let through_each = |f: common::optics::Fresnel| {
-        0.5 * ((1.0 - f.rs).powi(2) + (1.0 - f.rp).powi(2)) as f64
-    };
+    let through_each =
+        |f: common::optics::Fresnel| 0.5 * ((1.0 - f.rs).powi(2) + (1.0 - f.rp).powi(2)) as f64;
     let through_averaged = |f: common::optics::Fresnel| (f.transmittance() as f64).powi(2);
     let polarisation_error = || {
         largest(|c| {
@@ -305,7 +311,9 @@ fn measure(name: &str) -> f64 {
             let mut media = critical["critical.".len()..].split('.');
             let mut ior = || common::optics::refractive_index(media.next().unwrap()).unwrap();
             let (n1, n2) = (ior(), ior());
-            common::optics::critical_angle(n1, n2).expect("denser").to_degrees() as f64
+            common::optics::critical_angle(n1, n2)
+                .expect("denser")
+                .to_degrees() as f64
         }
         optics if optics.starts_with("optics.") => optics_number(&optics["optics.".len()..]),
         "lesson05.table_rows" => lesson05_fresnel::lab::table::MAX_TABLE_ROWS as f64,
@@ -313,6 +321,19 @@ fn measure(name: &str) -> f64 {
         "lesson05.naive_brighter" => differ_from_exact("schlick-naive").1,
         "lesson05.naive_darker" => differ_from_exact("schlick-naive").2,
         "lesson05.schlick_differ" => differ_from_exact("schlick").0,
+        "lesson01.reflections_1920x1080" => {
+            render::<L01>(&[], settings(1920, 1080)).stats.reflection as f64
+        }
+        "lesson02.reflections_1920x1080" => {
+            render::<L02>(&[], settings(1920, 1080)).stats.reflection as f64
+        }
+        "lesson01.reflections_over_lesson02_1920x1080" => {
+            measured("lesson01.reflections_1920x1080") / measured("lesson02.reflections_1920x1080")
+        }
+        depth if depth.starts_with("lesson06.rays_per_camera_ray_480x270_depth_") => {
+            let depth = &depth["lesson06.rays_per_camera_ray_480x270_depth_".len()..];
+            tree_rays_per_camera_ray(&render::<L06>(&["--max-depth", depth], settings(480, 270)))
+        }
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
