@@ -315,6 +315,33 @@ fn measure(name: &str) -> f64 {
                 .expect("denser")
                 .to_degrees() as f64
         }
+        "lesson04.air_for_vacuum_largest_change" => {
+            // How much each critical angle of the table grows when the far side is air.
+            let air = common::optics::refractive_index("air").unwrap();
+            common::optics::REFRACTIVE_INDICES
+                .iter()
+                .filter_map(|&(_, n)| {
+                    let into_air = common::optics::critical_angle(n, air)?;
+                    let into_vacuum = common::optics::critical_angle(n, 1.0)?;
+                    Some((into_air - into_vacuum).to_degrees() as f64)
+                })
+                .fold(0.0, f64::max)
+        }
+        "lesson04.entering_glass_sine_ratio" => {
+            1.0 / common::optics::refractive_index("glass").unwrap() as f64
+        }
+        "lesson04.bubble_mirror_radius" => {
+            let water = common::optics::refractive_index("water").unwrap();
+            common::optics::critical_angle(water, 1.0).unwrap().sin() as f64
+        }
+        "lesson04.bubble_mirror_area" => {
+            let sine = measured("lesson04.bubble_mirror_radius");
+            1.0 - sine * sine
+        }
+        "lesson04.camera_depth" => {
+            let scene = scene::<L04>();
+            (scene.planes[0].point - scene.camera.position).y as f64
+        }
         optics if optics.starts_with("optics.") => optics_number(&optics["optics.".len()..]),
         "lesson05.table_rows" => lesson05_fresnel::lab::table::MAX_TABLE_ROWS as f64,
         "lesson05.naive_differ" => differ_from_exact("schlick-naive").0,
