@@ -476,6 +476,64 @@ mod tests {
         assert!(median(Vec::new()).is_nan());
     }
 
+    crate::switches! {
+        /// A lesson of no switches, whose tracer casts one ray.
+        #[derive(clap::Args, Clone, Debug)]
+        struct OneRay {}
+    }
+
+    impl Lesson for OneRay {
+        const NAME: &'static str = "one ray";
+        const TITLE: &'static str = "a lesson for a test";
+        type Lab = NoLab;
+
+        fn trace(&self, scene: &Scene, ray: &crate::ray::Ray, stats: &mut RayStats) -> Vec3 {
+            scene.cast(ray, f32::INFINITY, stats);
+            Vec3::ZERO
+        }
+    }
+
+    /// An instrument's estimate is the sum of its renders', each as many times as it is
+    /// made: its rays, its time and its busiest thread's rays alike.
+    #[test]
+    fn a_plan_costs_the_sum_of_its_renders() {
+        let scene = Scene::from_toml(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+            "test.toml",
+        )
+        .unwrap();
+        let renderer = Renderer::new(Some(2)).unwrap();
+        let settings = |width| RenderSettings {
+            width,
+            height: 8,
+            spp: 1,
+        };
+        let planned = |width, times| Planned {
+            lesson: OneRay {},
+            scene: Cow::Borrowed(&scene),
+            settings: settings(width),
+            times,
+        };
+        let plan = [planned(8, 1), planned(16, 3)];
+        let all = estimate_plan("test", &plan, &renderer, f64::INFINITY).unwrap();
+        let one = |width| estimate_lesson(&OneRay {}, &scene, settings(width), &renderer);
+        let (small, large) = (one(8), one(16));
+        assert_eq!(all.rays, small.rays + 3.0 * large.rays);
+        assert_eq!(all.rays, 64.0 + 3.0 * 128.0);
+        assert_eq!(
+            all.busiest_rays,
+            small.busiest_rays + 3.0 * large.busiest_rays
+        );
+        assert_eq!(
+            all.busiest_rays,
+            32.0 + 3.0 * 64.0,
+            "half of each, on two threads"
+        );
+        assert!(all.seconds > 0.0 && !all.at_least && all.extrapolated.is_none());
+        let refused = estimate_plan("test", &plan, &renderer, all.rays - 1.0).unwrap_err();
+        assert_eq!(refused.what, "test (4 renders)");
+    }
+
     #[test]
     fn each_material_kind_is_announced_once() {
         assert!(first_sighting("test-kind-a"));
