@@ -122,5 +122,8 @@ pub fn comment(text: &str, first: &str) -> String {
             line.push_str(word);
         }
     }
-    lines.iter().map(|line| format!("{}\n", line.trim_end())).collect()
+    lines
+        .iter()
+        .map(|line| format!("{}\n", line.trim_end()))
+        .collect()
 }

@@ -82,7 +82,10 @@ fn gold_mirror() -> Result<Measured> {
             _ => others += 1,
         }
     }
-    ensure!(mirror > 0, "the gold tint changed none of the mirror's pixels");
+    ensure!(
+        mirror > 0,
+        "the gold tint changed none of the mirror's pixels"
+    );
     let answer = match (on_floor, others) {
         (0, 0) => "mirror",
         (_, 0) => "mirror-and-floor",

@@ -13,8 +13,8 @@ use common::scene::Scene;
 use lesson03_snell::{MAX_DEPTH, Switches};
 
 use crate::measure::{
-    ior, lesson_scene, material, middle, pixel_stats, pixels_of, plane_of, render, size,
-    sphere_of, switches, tree, visibly_different,
+    ior, lesson_scene, material, middle, pixel_stats, pixels_of, plane_of, render, size, sphere_of,
+    switches, tree, visibly_different,
 };
 use crate::question::{Expected, Kind, Measured, Question};
 

@@ -141,10 +141,7 @@ fn deeper_camera() -> Result<Measured> {
     // The surface is at y = 0: the edge's ray rises by the depth while it goes out by
     // depth × tan of its angle, which the pixel gives.
     let circle = |edge: u32, depth: f32| depth * edge as f32 / 45.0 * half;
-    let (small, large) = (
-        circle(near, -scene.camera.position.y),
-        circle(far, -DEEPER),
-    );
+    let (small, large) = (circle(near, -scene.camera.position.y), circle(far, -DEEPER));
     let picture = far > near + 1;
     let grows = large > 1.05 * small;
     let answer = match (picture, grows) {
@@ -228,7 +225,9 @@ fn ball_in_water() -> Result<Measured> {
     let (answer, inside) = tir_at(&diamond, "ball")?;
     let events = |scene: &Scene| -> Result<u64> {
         let lesson: Switches = switches(&[])?;
-        Ok(render(&lesson, scene, size(160, 90))?.stats.total_internal_reflections)
+        Ok(render(&lesson, scene, size(160, 90))?
+            .stats
+            .total_internal_reflections)
     };
     let without = events(&lesson_scene::<Switches>()?)?;
     let explanation = format!(

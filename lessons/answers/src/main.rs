@@ -7,7 +7,8 @@ use std::process::ExitCode;
 
 use answers::{Outcome, Verdict, answers_path, check_file};
 
-const USAGE: &str = "usage: answers LESSON [--file ANSWERS.toml]   check the answers (LESSON: 1 to 6)
+const USAGE: &str =
+    "usage: answers LESSON [--file ANSWERS.toml]   check the answers (LESSON: 1 to 6)
        answers LESSON --blank                   print the file unanswered, to start again";
 
 fn main() -> ExitCode {

@@ -5,8 +5,8 @@ use anyhow::{Context, Result, anyhow};
 use common::Vec3;
 use common::camera::Camera;
 use common::compare::{DIFFER_LEVELS, Shown, difference};
-use common::image_io::to_rgb8;
 use common::explain::{Explanation, explain};
+use common::image_io::to_rgb8;
 use common::lesson::{Lesson, default_scene, render_lesson, scenes_dir};
 use common::material::{Material, MaterialId};
 use common::object::ObjectId;
@@ -45,8 +45,8 @@ pub fn workbook_scene(name: &str) -> Result<Scene> {
 /// a student adds it to a copy of the file.
 pub fn lesson_scene_with<L: Lesson>(more: &str) -> Result<Scene> {
     let path = default_scene::<L>();
-    let source = std::fs::read_to_string(&path)
-        .with_context(|| format!("reading {}", path.display()))?;
+    let source =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
     let name = format!("{} with {more:?}", path.display());
     Ok(Scene::from_toml_in(
         &format!("{source}\n{more}"),

@@ -23,10 +23,7 @@ pub struct Question {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
     /// A number in `unit`, right within `tolerance` of the measured one.
-    Number {
-        unit: &'static str,
-        tolerance: f64,
-    },
+    Number { unit: &'static str, tolerance: f64 },
     /// One of `options`, written as the README names it.
     Choice { options: &'static [&'static str] },
 }

@@ -1,0 +1,279 @@
+//! Every question's right answer, measured by the workbook, is accepted; a wrong one (outside
+//! the tolerance, or another choice) is refused without being told the answer; unanswered,
+//! malformed and missing files and lessons are said so.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use answers::{
+    Expected, Kind, LESSONS, Outcome, Question, Verdict, answers_path, blank_file, check,
+    check_file, questions,
+};
+
+/// A scratch folder for one test's files.
+fn scratch(test: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("answers-{test}-"))
+        .tempdir()
+        .expect("a scratch folder")
+}
+
+/// `text` written to `name` in `dir`.
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("an answers file");
+    path
+}
+
+/// An answer as the file writes it.
+fn toml_value(answer: &Expected) -> String {
+    match answer {
+        Expected::Number(x) => format!("{x:?}"),
+        Expected::Choice(option) => format!("\"{option}\""),
+    }
+}
+
+/// A wrong answer to `question`, whose right one is `right`: outside the tolerance, or another
+/// option.
+fn wrong(question: &Question, right: &Expected) -> Expected {
+    match (question.kind, right) {
+        (Kind::Number { tolerance, .. }, Expected::Number(x)) => {
+            Expected::Number(x + 2.0 * tolerance + 1.0)
+        }
+        (Kind::Choice { options }, Expected::Choice(option)) => {
+            Expected::Choice(options.iter().find(|o| *o != option).expect("two options"))
+        }
+        _ => panic!("{}: the answer is not of the question's kind", question.key),
+    }
+}
+
+/// An answers file giving `answers[i]` to question `i`.
+fn file_of(questions: &[Question], answers: &[Expected]) -> String {
+    questions
+        .iter()
+        .zip(answers)
+        .map(|(q, a)| format!("{} = {}\n", q.key, toml_value(a)))
+        .collect()
+}
+
+fn outcomes(verdicts: &[Verdict]) -> Vec<&Outcome> {
+    verdicts.iter().map(|v| &v.outcome).collect()
+}
+
+#[test]
+fn every_right_answer_is_accepted_and_every_wrong_one_refused() {
+    let dir = scratch("right-wrong");
+    for lesson in LESSONS {
+        let questions = questions(lesson).unwrap();
+        let right: Vec<Expected> = questions
+            .iter()
+            .map(|q| q.measured().unwrap().answer)
+            .collect();
+        let path = write(dir.path(), "right.toml", &file_of(&questions, &right));
+        for verdict in check_file(lesson, &path).unwrap() {
+            assert!(
+                matches!(&verdict.outcome, Outcome::Right { explanation } if explanation.len() > 80),
+                "{}: {:?}",
+                verdict.id,
+                verdict.outcome
+            );
+        }
+        let wrong: Vec<Expected> = questions
+            .iter()
+            .zip(&right)
+            .map(|(q, r)| wrong(q, r))
+            .collect();
+        let path = write(dir.path(), "wrong.toml", &file_of(&questions, &wrong));
+        for (verdict, right) in check_file(lesson, &path).unwrap().iter().zip(&right) {
+            let Outcome::Wrong { why } = &verdict.outcome else {
+                panic!("{}: {:?}", verdict.id, verdict.outcome);
+            };
+            if let Expected::Choice(option) = right {
+                let named = format!("\"{option}\"");
+                assert!(!why.contains(&named), "{}: {why}", verdict.id);
+            }
+        }
+    }
+}
+
+/// A number just inside its tolerance is right, as the question promises; by as much again
+/// outside, it is wrong, and says by how much in the question's unit.
+#[test]
+fn a_number_is_right_within_its_tolerance_and_no_further() {
+    let dir = scratch("tolerance");
+    let lesson = 4;
+    let questions = questions(lesson).unwrap();
+    let (i, question, tolerance) = questions
+        .iter()
+        .enumerate()
+        .find_map(|(i, q)| match q.kind {
+            Kind::Number { tolerance, .. } if tolerance > 0.0 => Some((i, q, tolerance)),
+            _ => None,
+        })
+        .expect("a question with a tolerance");
+    let Expected::Number(right) = question.measured().unwrap().answer else {
+        panic!("a number question measures a number");
+    };
+    for (off, is_right) in [(0.9, true), (-0.9, true), (1.5, false), (-1.5, false)] {
+        let answer = right + off * tolerance;
+        let path = write(
+            dir.path(),
+            "near.toml",
+            &format!("{} = {answer:?}\n", question.key),
+        );
+        let outcome = &check_file(lesson, &path).unwrap()[i].outcome;
+        match outcome {
+            Outcome::Right { .. } => assert!(is_right, "{answer}: {outcome:?}"),
+            Outcome::Wrong { why } => {
+                assert!(!is_right, "{answer}: {why}");
+                let said = if off > 0.0 { "Too high" } else { "Too low" };
+                assert!(why.starts_with(said), "{why}");
+            }
+            other => panic!("{answer}: {other:?}"),
+        }
+    }
+}
+
+/// The shipped files are unanswered, and are what `--blank` writes: each question's text and
+/// kind in its comment.
+#[test]
+fn the_shipped_files_are_unanswered_and_repeat_the_questions() {
+    for lesson in LESSONS {
+        let path = answers_path(lesson).unwrap();
+        let shipped = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(shipped, blank_file(lesson).unwrap(), "{}", path.display());
+        let verdicts = check(lesson).unwrap();
+        assert_eq!(verdicts.len(), questions(lesson).unwrap().len());
+        for verdict in &verdicts {
+            assert_eq!(verdict.outcome, Outcome::NotAnswered, "{}", verdict.id);
+            assert!(verdict.id.starts_with(&format!("{lesson:02}.")));
+        }
+        for question in questions(lesson).unwrap() {
+            let first_words: String = question
+                .text
+                .split_whitespace()
+                .take(4)
+                .collect::<Vec<_>>()
+                .join(" ");
+            assert!(shipped.contains(&first_words), "{first_words}");
+            assert!(shipped.contains(&format!("\n{} = \"\"\n", question.key)));
+        }
+    }
+}
+
+#[test]
+fn a_malformed_file_is_unreadable_and_names_the_line() {
+    let dir = scratch("malformed");
+    let path = write(
+        dir.path(),
+        "broken.toml",
+        "# answers\nq1 = 0.3\nq2 = \"both\n",
+    );
+    let verdicts = check_file(4, &path).unwrap();
+    let name = path.display().to_string();
+    for outcome in outcomes(&verdicts) {
+        let Outcome::Unreadable { error } = outcome else {
+            panic!("{outcome:?}");
+        };
+        assert!(error.starts_with(&format!("{name}:3:")), "{error}");
+    }
+}
+
+#[test]
+fn an_answer_of_the_wrong_kind_is_unreadable_and_names_its_line_and_key() {
+    let dir = scratch("wrong-kind");
+    let path = write(
+        dir.path(),
+        "kinds.toml",
+        "q1 = \"0.3\"\n\nq2 = 3\nq3 = \"\"\n",
+    );
+    let verdicts = check_file(4, &path).unwrap();
+    let name = path.display().to_string();
+    let error = |i: usize| match &verdicts[i].outcome {
+        Outcome::Unreadable { error } => error.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(
+        error(0).starts_with(&format!("{name}:1:6: `q1`")),
+        "{}",
+        error(0)
+    );
+    assert!(error(0).contains("number"), "{}", error(0));
+    assert!(
+        error(1).starts_with(&format!("{name}:3:6: `q2`")),
+        "{}",
+        error(1)
+    );
+    assert!(error(1).contains("\"picture\""), "{}", error(1));
+    assert_eq!(verdicts[2].outcome, Outcome::NotAnswered);
+    assert_eq!(verdicts[3].outcome, Outcome::NotAnswered, "a key left out");
+}
+
+#[test]
+fn a_key_that_is_no_question_and_a_missing_file_are_said() {
+    let dir = scratch("unknown");
+    let path = write(dir.path(), "extra.toml", "q1 = \"\"\nq9 = 1\n");
+    for outcome in outcomes(&check_file(4, &path).unwrap()) {
+        assert!(
+            matches!(outcome, Outcome::Unreadable { error } if error.contains(":2:6: `q9`")),
+            "{outcome:?}"
+        );
+    }
+    let missing = dir.path().join("nowhere.toml");
+    for outcome in outcomes(&check_file(4, &missing).unwrap()) {
+        assert!(
+            matches!(outcome, Outcome::Unreadable { error } if error.contains("nowhere.toml")),
+            "{outcome:?}"
+        );
+    }
+}
+
+#[test]
+fn a_lesson_that_does_not_exist_is_an_error() {
+    for lesson in [0, 7, 99] {
+        let err = check(lesson).unwrap_err().to_string();
+        assert!(err.contains(&format!("no lesson {lesson}")), "{err}");
+        assert!(answers_path(lesson).is_err());
+        assert!(blank_file(lesson).is_err());
+    }
+}
+
+/// The command's exit code: 0 all right, 1 some unanswered or wrong, 2 bad input.
+#[test]
+fn the_command_exits_by_what_it_found() {
+    let dir = scratch("command");
+    let lesson = 5;
+    let questions = questions(lesson).unwrap();
+    let right: Vec<Expected> = questions
+        .iter()
+        .map(|q| q.measured().unwrap().answer)
+        .collect();
+    let all_right = write(dir.path(), "right.toml", &file_of(&questions, &right));
+    let one_left = write(
+        dir.path(),
+        "one.toml",
+        &file_of(&questions[..1], &right[..1]),
+    );
+    let unreadable = write(dir.path(), "bad.toml", "q1 = [\n");
+    let run = |args: &[&str]| {
+        let output = Command::new(env!("CARGO_BIN_EXE_answers"))
+            .args(args)
+            .output()
+            .expect("the command runs");
+        (
+            output.status.code(),
+            String::from_utf8_lossy(&output.stdout).into_owned(),
+        )
+    };
+    let file = |path: &Path| path.display().to_string();
+    let (code, out) = run(&["05", "--file", &file(&all_right)]);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("05.1 right"), "{out}");
+    assert_eq!(run(&["5", "--file", &file(&one_left)]).0, Some(1));
+    assert_eq!(run(&["5", "--file", &file(&unreadable)]).0, Some(2));
+    assert_eq!(run(&["7"]).0, Some(2));
+    assert_eq!(run(&["five"]).0, Some(2));
+    assert_eq!(run(&[]).0, Some(2));
+    let (code, blank) = run(&["5", "--blank"]);
+    assert_eq!((code, blank), (Some(0), blank_file(5).unwrap()));
+}
