@@ -277,3 +277,74 @@ fn the_command_exits_by_what_it_found() {
     let (code, blank) = run(&["5", "--blank"]);
     assert_eq!((code, blank), (Some(0), blank_file(5).unwrap()));
 }
+
+/// Each lesson's "Exercises" say where the answers go and how to check them, and ask each
+/// question as the answers file takes it: every option named in backticks, every tolerance
+/// stated ("to 0.5°", or "exactly").
+#[test]
+fn each_lesson_text_asks_the_questions_the_answers_file_takes() {
+    let root = common::lesson::workspace_dir();
+    let mut lessons = 0;
+    for entry in std::fs::read_dir(root.join("lessons")).unwrap() {
+        let dir = entry.unwrap().path();
+        let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+        let Some(lesson) = name
+            .strip_prefix("lesson")
+            .and_then(|rest| rest.get(..2))
+            .and_then(|digits| digits.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        lessons += 1;
+        let text = std::fs::read_to_string(dir.join("README.md")).unwrap();
+        let section = text
+            .split("\n## Exercises\n")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{name}: no Exercises"));
+        let section = section.split("\n## ").next().unwrap();
+        let pointer = format!(
+            "`lessons/answers/lesson{lesson:02}.toml` and check them with\n`cargo run --release -p answers -- {lesson:02}`"
+        );
+        assert!(section.contains(&pointer), "{name}: {pointer}");
+        let items = numbered_items(section);
+        let questions = questions(lesson).unwrap();
+        assert_eq!(items.len(), questions.len(), "{name}: {items:#?}");
+        for (item, question) in items.iter().zip(&questions) {
+            match question.kind {
+                Kind::Choice { options } => {
+                    for option in options {
+                        let named = format!("`{option}`");
+                        assert!(item.contains(&named), "{name} {}: {named}", question.key);
+                    }
+                }
+                Kind::Number { tolerance, .. } if tolerance == 0.0 => {
+                    assert!(item.contains("exactly"), "{name} {}", question.key);
+                }
+                Kind::Number { tolerance, .. } => {
+                    let stated = format!("to {tolerance}");
+                    assert!(item.contains(&stated), "{name} {}: {stated}", question.key);
+                }
+            }
+        }
+    }
+    assert_eq!(lessons, LESSONS.count());
+}
+
+/// The items of a numbered list (`1. ...` and the lines indented under it), each on one line.
+fn numbered_items(section: &str) -> Vec<String> {
+    let mut items: Vec<String> = Vec::new();
+    for line in section.lines() {
+        let starts_item = line
+            .split_once(". ")
+            .is_some_and(|(n, _)| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()));
+        if starts_item {
+            items.push(line.to_string());
+        } else if line.starts_with("   ")
+            && let Some(item) = items.last_mut()
+        {
+            *item += " ";
+            *item += line.trim();
+        }
+    }
+    items
+}
