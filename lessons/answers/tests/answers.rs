@@ -317,7 +317,7 @@ fn each_lesson_text_asks_the_questions_the_answers_file_takes() {
                         assert!(item.contains(&named), "{name} {}: {named}", question.key);
                     }
                 }
-                Kind::Number { tolerance, .. } if tolerance == 0.0 => {
+                Kind::Number { tolerance: 0.0, .. } => {
                     assert!(item.contains("exactly"), "{name} {}", question.key);
                 }
                 Kind::Number { tolerance, .. } => {
