@@ -4,6 +4,8 @@ use anyhow::{Result, anyhow, ensure};
 use common::Vec3;
 use common::camera::Camera;
 use common::material::Material;
+use common::object::ObjectId;
+use common::scene::Scene;
 use lesson01_mirror::{MAX_DEPTH, Switches};
 
 use crate::measure::{
@@ -106,8 +108,7 @@ fn gold_mirror() -> Result<Measured> {
 }
 
 /// The material index of `object`'s material.
-fn scene_material(scene: &common::scene::Scene, object: common::object::ObjectId) -> u32 {
-    use common::object::ObjectId;
+fn scene_material(scene: &Scene, object: ObjectId) -> u32 {
     match object {
         ObjectId::Sphere(i) => scene.spheres[i as usize].material.0,
         ObjectId::Plane(i) => scene.planes[i as usize].material.0,

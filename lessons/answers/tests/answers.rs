@@ -348,3 +348,43 @@ fn numbered_items(section: &str) -> Vec<String> {
     }
     items
 }
+
+/// Two answers measured against the picture another way: lesson 04's window under diamond,
+/// from the formula, is where a render with `--tir off` ends it on the centre row; and the
+/// window's middle is brighter than the sky by the water's n², the lesson 03 factor.
+#[test]
+fn lesson_04_s_answers_are_true_of_its_picture() {
+    use common::lesson::{default_scene, render_lesson};
+    use common::render::{RenderSettings, Renderer};
+    type Lesson = lesson04_tir::Switches;
+    let answer = |key: &str| {
+        let questions = questions(4).unwrap();
+        let question = questions.iter().find(|q| q.key == key).unwrap();
+        match question.measured().unwrap().answer {
+            Expected::Number(x) => x,
+            other => panic!("{other:?}"),
+        }
+    };
+    let scene = common::cli::load_scene(&default_scene::<Lesson>()).unwrap();
+    let argv = ["lesson04_tir", "--tir", "off", "--ior", "diamond"];
+    let lesson = common::cli::parse::<Lesson, _, _>(argv).unwrap().lesson;
+    let settings = RenderSettings {
+        width: 320,
+        height: 180,
+        spp: 1,
+    };
+    let frame = render_lesson(&lesson, &scene, settings, &Renderer::new(None).unwrap());
+    let row = &frame.pixels[(90 * 320)..][..320];
+    let lit = row.iter().filter(|p| p.max_element() > 0.0).count() as f64;
+    let radius = answer("q1") * 90.0;
+    assert!(
+        (lit / 2.0 - radius).abs() <= 1.5,
+        "{lit} lit, radius {radius}"
+    );
+    let water = f64::from(common::optics::refractive_index("water").unwrap());
+    assert!(
+        (answer("q3") - water * water).abs() < 1e-3,
+        "{}",
+        answer("q3")
+    );
+}
