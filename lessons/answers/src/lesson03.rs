@@ -171,8 +171,9 @@ fn incident_offset() -> Result<Measured> {
          crosses, meets that surface again at once, and each such crossing flips its medium \
          back: it never gets inside. The chain goes on, one ray deeper each time, until \
          MAX_DEPTH = {MAX_DEPTH} ends it in black (pixel {centre:?} of 160x90 comes back \
-         {value:?}). Rounding plays no part: every ray of the ball does the same, so {black} of \
+         {:.3}). Rounding plays no part: every ray of the ball does the same, so {black} of \
          its {} pixels are black, not speckled.",
+        value.max_element(),
         pixels.len()
     );
     Ok(Measured {

@@ -236,8 +236,8 @@ fn ball_in_water() -> Result<Measured> {
          from the water enters bent to θt, below the critical angle of diamond into water, and \
          a chord of a sphere meets it at the same angle at both ends: the way out is always \
          open. tir_events at 160x90 moves from {without} without the ball to {} with the glass \
-         one and {} with the diamond only because the ball moves the rays that meet the water \
-         surface. To see TIR the light must start in the denser medium, or meet surfaces that \
+         one and {} with the diamond because the ball changes which rays meet the water surface, \
+         and where. To see TIR the light must start in the denser medium, or meet surfaces that \
          are not one sphere.",
         events(&glass)?,
         events(&diamond)?

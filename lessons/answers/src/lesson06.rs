@@ -192,8 +192,8 @@ fn roulette() -> Result<Measured> {
     let explanation = format!(
         "The head-on reflection off glass weighs R0 = {r0:.4}, under W = {THRESHOLD}: it survives \
          with probability w/W = {survive:.3}, and a survivor is multiplied by W/w = {:.2}. On \
-         average it brings back (w/W)(W/w) = 1 times its light: right on average, with no \
-         branch of weight under W traced in most pixels. The price is noise, which many samples \
+         average it brings back (w/W)(W/w) = 1 times its light, so the image is right on \
+         average, though most such branches are never traced. The price is noise, which many samples \
          per pixel average away; --min-weight W instead drops those branches and is wrong by \
          what they carry, without noise.",
         1.0 / survive
