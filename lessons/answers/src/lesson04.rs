@@ -282,3 +282,22 @@ fn trapped_in_diamond() -> Result<Measured> {
         explanation,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The balls measured are the ones the README tells the student to add.
+    #[test]
+    fn the_balls_are_the_readme_s() {
+        let readme = include_str!("../../lesson04_tir/README.md");
+        for scene in [BALL, DIAMOND] {
+            for line in scene
+                .lines()
+                .filter(|l| l.starts_with("center") || l.starts_with("radius"))
+            {
+                assert!(readme.contains(&format!("`{line}`")), "{line}");
+            }
+        }
+    }
+}

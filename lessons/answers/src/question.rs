@@ -70,7 +70,7 @@ pub struct Measured {
 
 /// What the answers file holds for one question.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Given {
+pub(crate) enum Given {
     /// Empty, or not there.
     Nothing,
     Number(f64),
@@ -86,7 +86,7 @@ impl Question {
     }
 
     /// How the answer `given` fares. Measures the right answer only when there is one to judge.
-    pub fn judge(&self, given: Given) -> Result<Outcome> {
+    pub(crate) fn judge(&self, given: Given) -> Result<Outcome> {
         let outcome = match given {
             Given::Nothing => Outcome::NotAnswered,
             Given::Unreadable(error) => Outcome::Unreadable { error },
