@@ -131,31 +131,27 @@ impl Question {
         if off.abs() <= tolerance * (1.0 + 1e-6) + 1e-9 {
             return Outcome::Right { explanation };
         }
-        let decimals = decimals_of(tolerance);
+        // Which way, and whether it is near: never by how much, which would give it away.
         let direction = if off > 0.0 { "Too high" } else { "Too low" };
+        let near = if off.abs() <= NEAR * tolerance {
+            ", but near"
+        } else {
+            ""
+        };
         let within = if tolerance == 0.0 {
             "it must be exact".to_string()
         } else {
             format!("right is within {tolerance}{}", spaced(unit))
         };
         Outcome::Wrong {
-            why: format!(
-                "{direction} by {:.decimals$}{} ({within}). {}",
-                off.abs(),
-                spaced(unit),
-                self.hint
-            ),
+            why: format!("{direction}{near} ({within}). {}", self.hint),
         }
     }
 }
 
-/// Decimals enough to show a difference on the scale of `tolerance`: one more than it has.
-fn decimals_of(tolerance: f64) -> usize {
-    if tolerance <= 0.0 || tolerance >= 1.0 {
-        return if tolerance == 0.0 { 0 } else { 1 };
-    }
-    (-tolerance.log10()).ceil() as usize + 1
-}
+/// A wrong number off by at most this many tolerances is told it is near (by how much is never
+/// said: that would be the answer).
+const NEAR: f64 = 5.0;
 
 /// A unit as it follows a number: `°` close up, a word after a space.
 fn spaced(unit: &str) -> String {
@@ -163,18 +159,5 @@ fn spaced(unit: &str) -> String {
         "" => String::new(),
         "°" => "°".to_string(),
         word => format!(" {word}"),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_difference_is_shown_one_decimal_finer_than_the_tolerance() {
-        assert_eq!(decimals_of(0.5), 2);
-        assert_eq!(decimals_of(0.01), 3);
-        assert_eq!(decimals_of(0.0), 0);
-        assert_eq!(decimals_of(2.0), 1);
     }
 }

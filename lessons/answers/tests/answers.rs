@@ -126,8 +126,13 @@ fn a_number_is_right_within_its_tolerance_and_no_further() {
             Outcome::Right { .. } => assert!(is_right, "{answer}: {outcome:?}"),
             Outcome::Wrong { why } => {
                 assert!(!is_right, "{answer}: {why}");
-                let said = if off > 0.0 { "Too high" } else { "Too low" };
+                let said = if off > 0.0 {
+                    "Too high, but near"
+                } else {
+                    "Too low, but near"
+                };
                 assert!(why.starts_with(said), "{why}");
+                assert!(!why.contains(&format!("{right}")), "gives it away: {why}");
             }
             other => panic!("{answer}: {other:?}"),
         }
