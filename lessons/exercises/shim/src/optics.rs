@@ -1,0 +1,49 @@
+//! `common::optics`, with reflection, refraction, the TIR test, Fresnel and Schlick
+//! switchable to the student's.
+
+pub use common::optics::*;
+
+use common::Vec3;
+
+use crate::swap::{Swap, in_use};
+use crate::yours;
+
+/// [`common::optics::reflect`], or the student's.
+pub fn reflect(incident: Vec3, normal: Vec3) -> Vec3 {
+    if in_use(Swap::Reflect) {
+        return yours::reflect(incident, normal);
+    }
+    common::optics::reflect(incident, normal)
+}
+
+/// [`common::optics::refract`], or the student's. With only the student's TIR test switched
+/// on, that test decides when there is no refracted ray, and the workbook's formula gives the
+/// direction otherwise.
+pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Option<Vec3> {
+    if in_use(Swap::Refract) {
+        return yours::refract(incident, normal, eta);
+    }
+    if in_use(Swap::TotalInternalReflection) {
+        let cos_i = incident.dot(normal).abs().min(1.0);
+        if yours::total_internal_reflection(cos_i, eta) {
+            return None;
+        }
+    }
+    common::optics::refract(incident, normal, eta)
+}
+
+/// [`common::optics::fresnel`], or the student's.
+pub fn fresnel(cos_i: f32, n1: f32, n2: f32) -> Fresnel {
+    if in_use(Swap::Fresnel) {
+        return yours::fresnel(cos_i, n1, n2);
+    }
+    common::optics::fresnel(cos_i, n1, n2)
+}
+
+/// [`common::optics::schlick`], or the student's.
+pub fn schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
+    if in_use(Swap::Schlick) {
+        return yours::schlick(cos_i, n1, n2);
+    }
+    common::optics::schlick(cos_i, n1, n2)
+}

@@ -1,0 +1,24 @@
+//! `common::ray`, with the fixed and the scaled offset switchable to the student's.
+
+pub use common::ray::*;
+
+use common::Vec3;
+
+use crate::swap::{Swap, in_use};
+use crate::yours;
+
+/// [`common::ray::offset_fixed`], or the student's.
+pub fn offset_fixed(point: Vec3, normal: Vec3, dir: Vec3, epsilon: f32) -> Vec3 {
+    if in_use(Swap::OffsetFixed) {
+        return yours::offset_fixed(point, normal, dir, epsilon);
+    }
+    common::ray::offset_fixed(point, normal, dir, epsilon)
+}
+
+/// [`common::ray::offset_scaled`], or the student's.
+pub fn offset_scaled(point: Vec3, normal: Vec3, dir: Vec3, ray_origin: Vec3) -> Vec3 {
+    if in_use(Swap::OffsetScaled) {
+        return yours::offset_scaled(point, normal, dir, ray_origin);
+    }
+    common::ray::offset_scaled(point, normal, dir, ray_origin)
+}

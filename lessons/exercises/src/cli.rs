@@ -1,0 +1,243 @@
+//! The checker's command line: `check [NN]`, `watch [NN]`.
+
+use std::path::PathBuf;
+use std::process::{Command, ExitCode};
+use std::time::{Duration, SystemTime};
+
+use exercises_shim::swap::Swap;
+
+use crate::checks::{EXERCISES, Exercise, LESSONS, Place, Verdict};
+use crate::functions::Functions;
+use crate::render::{self, Comparison};
+
+const USAGE: &str = "usage: cargo run --release -p exercises -- check [NN] | watch [NN]
+  check      run every exercise's checks (NN: only lesson NN's, 01 to 06), render each lesson
+             whose exercises all pass with your functions beside the workbook's
+  watch      the same, again each time lessons/exercises/src/yours.rs is saved";
+
+/// The student's file, as the checker watches it.
+pub fn yours_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/yours.rs")
+}
+
+/// Runs the command line `args` (without the program's name).
+pub fn main(args: &[String]) -> ExitCode {
+    let words: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (command, lesson) = match words.as_slice() {
+        [command] => (*command, None),
+        [command, lesson] => match parse_lesson(lesson) {
+            Ok(lesson) => (*command, Some(lesson)),
+            Err(message) => return bad_input(&message),
+        },
+        _ => ("", None),
+    };
+    match command {
+        "check" => check(lesson),
+        "watch" => watch(lesson),
+        "-h" | "--help" | "help" => {
+            println!("{USAGE}");
+            ExitCode::SUCCESS
+        }
+        _ => bad_input("expected check or watch, and at most a lesson number"),
+    }
+}
+
+fn bad_input(message: &str) -> ExitCode {
+    eprintln!("error: {message}\n{USAGE}");
+    ExitCode::from(2)
+}
+
+/// A lesson number as a student types it: `3` or `03`, from 1 to [`LESSONS`].
+pub fn parse_lesson(text: &str) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(lesson) if (1..=LESSONS).contains(&lesson) => Ok(lesson),
+        Ok(_) => Err(format!(
+            "there is no lesson {text}: the lessons are 01 to {LESSONS:02}"
+        )),
+        Err(_) => Err(format!(
+            "expected a lesson number from 01 to {LESSONS:02}, found {text:?}"
+        )),
+    }
+}
+
+/// Checks lesson `only` (or every lesson), prints what each check found, renders each
+/// checked lesson whose exercises all pass, and ends with the progress over every lesson.
+pub fn check(only: Option<u32>) -> ExitCode {
+    let yours = Functions::yours();
+    let verdicts: Vec<Verdict> = EXERCISES.iter().map(|e| e.run(&yours)).collect();
+    let passed_swaps: Vec<Swap> = EXERCISES
+        .iter()
+        .zip(&verdicts)
+        .filter_map(|(exercise, verdict)| match (&exercise.place, verdict) {
+            (Place::Swapped(swap), Verdict::Passed) => Some(*swap),
+            _ => None,
+        })
+        .collect();
+    let mut all_pass = true;
+    for lesson in (1..=LESSONS).filter(|l| only.is_none_or(|only| only == *l)) {
+        println!("Lesson {lesson:02}");
+        let mine: Vec<(&Exercise, &Verdict)> = EXERCISES
+            .iter()
+            .zip(&verdicts)
+            .filter(|(e, _)| e.lesson == lesson)
+            .collect();
+        for (exercise, verdict) in &mine {
+            print_verdict(exercise, verdict);
+        }
+        if mine.iter().all(|(_, verdict)| **verdict == Verdict::Passed) {
+            print_render(lesson, &mine, &passed_swaps);
+        } else {
+            all_pass = false;
+            println!("  render: once every exercise of lesson {lesson:02} passes");
+        }
+        for line in answers_of(lesson) {
+            println!("  README question: {line}");
+        }
+    }
+    println!("{}", progress(&verdicts));
+    if all_pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn print_verdict(exercise: &Exercise, verdict: &Verdict) {
+    let name = exercise.function;
+    match verdict {
+        Verdict::Passed => println!("  {name}: passes"),
+        Verdict::NotStarted => println!("  {name}: not started (still todo!())"),
+        Verdict::Wrong(failure) => println!("  {name}: wrong: {failure}"),
+    }
+}
+
+/// The render of `lesson` with `swaps` in place, and what it says.
+fn print_render(lesson: u32, mine: &[(&Exercise, &Verdict)], swaps: &[Swap]) {
+    for (exercise, _) in mine {
+        if let Place::TestsAlone(why) = exercise.place {
+            println!(
+                "  {}: checked by its tests alone ({why})",
+                exercise.function
+            );
+        }
+    }
+    let out = render::picture_path(lesson);
+    match render::compare_lesson(lesson, swaps, render::SIZE, &out) {
+        Ok(comparison) => print_comparison(&comparison, mine, &out),
+        Err(err) => println!("  render: failed: {err:#}"),
+    }
+}
+
+fn print_comparison(
+    comparison: &Comparison,
+    mine: &[(&Exercise, &Verdict)],
+    out: &std::path::Path,
+) {
+    let own: Vec<Swap> = mine
+        .iter()
+        .filter_map(|(exercise, _)| match exercise.place {
+            Place::Swapped(swap) => Some(swap),
+            Place::TestsAlone(_) => None,
+        })
+        .collect();
+    let used: Vec<String> = comparison
+        .calls
+        .iter()
+        .filter(|(swap, calls)| *calls > 0 || own.contains(swap))
+        .map(|(swap, calls)| format!("{} ({calls} calls)", name_of(*swap)))
+        .collect();
+    let (width, height) = render::SIZE;
+    println!(
+        "  render: {} at {width}x{height}, the workbook's beside yours with the heat-map: {}",
+        comparison.package,
+        out.display()
+    );
+    println!(
+        "    your functions in the render: {}",
+        if used.is_empty() {
+            "none".to_string()
+        } else {
+            used.join(", ")
+        }
+    );
+    let d = &comparison.difference;
+    println!(
+        "    mean_abs {:.6}, max_abs {:.6}, max_levels {}, frac_differ {:.6}",
+        d.mean_abs, d.max_abs, d.max_levels, d.frac_differ
+    );
+    match comparison.worst {
+        None => println!("    the same picture as the workbook's"),
+        Some((x, y, levels)) => println!(
+            "    most different at pixel {x},{y} ({levels} levels); how the workbook traces it: \
+             cargo run --release -p {} -- --width {width} --height {height} --explain {x},{y}",
+            comparison.package
+        ),
+    }
+}
+
+fn name_of(swap: Swap) -> &'static str {
+    EXERCISES
+        .iter()
+        .find(|e| matches!(e.place, Place::Swapped(s) if s == swap))
+        .map_or("?", |e| e.function)
+}
+
+/// "7 of 13 done; next: 04 critical angle".
+pub fn progress(verdicts: &[Verdict]) -> String {
+    let done = verdicts.iter().filter(|v| **v == Verdict::Passed).count();
+    let next = EXERCISES
+        .iter()
+        .zip(verdicts)
+        .find(|(_, v)| **v != Verdict::Passed);
+    match next {
+        Some((exercise, _)) => format!(
+            "{done} of {} done; next: {:02} {}",
+            EXERCISES.len(),
+            exercise.lesson,
+            exercise.title
+        ),
+        None => format!("{done} of {} done: every exercise passes", EXERCISES.len()),
+    }
+}
+
+/// The verdicts on lesson `lesson`'s README questions, one line each. The answers are checked
+/// by `lessons/answers`; until it is wired in, there are none.
+pub fn answers_of(lesson: u32) -> Vec<String> {
+    let _ = lesson;
+    Vec::new()
+}
+
+/// Checks, then again each time `yours.rs` is saved: each run is a fresh `cargo run`, so that
+/// it checks the file as saved, rebuilt.
+pub fn watch(only: Option<u32>) -> ExitCode {
+    let path = yours_path();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let mut args = vec![
+        "run",
+        "--release",
+        "--quiet",
+        "-p",
+        "exercises",
+        "--",
+        "check",
+    ];
+    let lesson = only.map(|l| format!("{l:02}"));
+    args.extend(lesson.as_deref());
+    let mut seen: Option<SystemTime> = None;
+    loop {
+        let modified = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
+        if modified != seen {
+            seen = modified;
+            let status = Command::new(&cargo).args(&args).status();
+            if let Err(err) = status {
+                eprintln!("error: cannot run {cargo}: {err}");
+                return ExitCode::from(1);
+            }
+            println!(
+                "watching {}: save it to check again (Ctrl-C stops)",
+                path.display()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(500));
+    }
+}
