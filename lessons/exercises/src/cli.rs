@@ -105,7 +105,12 @@ pub fn check(only: Option<u32>) -> ExitCode {
 fn print_verdict(exercise: &Exercise, verdict: &Verdict) {
     let name = exercise.function;
     match verdict {
-        Verdict::Passed => println!("  {name}: passes"),
+        Verdict::Passed => match exercise.place {
+            Place::Swapped(_) => println!("  {name}: passes"),
+            Place::TestsAlone(why) => {
+                println!("  {name}: passes (checked by its tests alone: {why})")
+            }
+        },
         Verdict::NotStarted => println!("  {name}: not started (still todo!())"),
         Verdict::Wrong(failure) => println!("  {name}: wrong: {failure}"),
     }
@@ -113,14 +118,6 @@ fn print_verdict(exercise: &Exercise, verdict: &Verdict) {
 
 /// The render of `lesson` with `swaps` in place, and what it says.
 fn print_render(lesson: u32, mine: &[(&Exercise, &Verdict)], swaps: &[Swap]) {
-    for (exercise, _) in mine {
-        if let Place::TestsAlone(why) = exercise.place {
-            println!(
-                "  {}: checked by its tests alone ({why})",
-                exercise.function
-            );
-        }
-    }
     let out = render::picture_path(lesson);
     match render::compare_lesson(lesson, swaps, render::SIZE, &out) {
         Ok(comparison) => print_comparison(&comparison, mine, &out),
@@ -144,7 +141,13 @@ fn print_comparison(
         .calls
         .iter()
         .filter(|(swap, calls)| *calls > 0 || own.contains(swap))
-        .map(|(swap, calls)| format!("{} ({calls} calls)", name_of(*swap)))
+        .map(|(swap, calls)| match calls {
+            0 => format!(
+                "{} (not called: the default switches do not use it)",
+                name_of(*swap)
+            ),
+            _ => format!("{} ({calls} calls)", name_of(*swap)),
+        })
         .collect();
     let (width, height) = render::SIZE;
     println!(

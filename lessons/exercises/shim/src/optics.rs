@@ -16,18 +16,19 @@ pub fn reflect(incident: Vec3, normal: Vec3) -> Vec3 {
     common::optics::reflect(incident, normal)
 }
 
-/// [`common::optics::refract`], or the student's. With only the student's TIR test switched
-/// on, that test decides when there is no refracted ray, and the workbook's formula gives the
-/// direction otherwise.
+/// [`common::optics::refract`], or the student's. The student's TIR test, when switched on,
+/// decides first when there is no refracted ray (so that lesson 04's render uses it even once
+/// the student's `refract` is in too); the direction is the student's `refract`'s, or the
+/// workbook's.
 pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Option<Vec3> {
-    if in_use(Swap::Refract) {
-        return yours::refract(incident, normal, eta);
-    }
     if in_use(Swap::TotalInternalReflection) {
         let cos_i = incident.dot(normal).abs().min(1.0);
         if yours::total_internal_reflection(cos_i, eta) {
             return None;
         }
+    }
+    if in_use(Swap::Refract) {
+        return yours::refract(incident, normal, eta);
     }
     common::optics::refract(incident, normal, eta)
 }

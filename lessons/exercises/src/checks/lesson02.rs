@@ -128,16 +128,16 @@ fn offset_scaled(f: &Functions) -> Outcome {
                 ""
             };
             return Err(format!(
-                "{given}: it moves {distance:e}, but the numbers the point was computed from \
-                 reach {magnitude:e}, where one unit in the last place is {ulp:e}: move at \
-                 least 64 of them ({:e}), in proportion to that magnitude{hint}",
+                "{given}: it moves {distance:.2e}, but the numbers the point was computed from \
+                 reach {magnitude:.0e}, where one unit in the last place is {ulp:.2e}: move at \
+                 least 64 of them ({:.2e}), in proportion to that magnitude{hint}",
                 64.0 * ulp
             ));
         }
         if distance > magnitude / 1024.0 {
             return Err(format!(
-                "{given}: it moves {distance:e}, more than a thousandth of the scene's numbers \
-                 ({magnitude:e}): a new ray would jump over thin features"
+                "{given}: it moves {distance:.2e}, more than a thousandth of the scene's numbers \
+                 ({magnitude:.0e}): a new ray would jump over thin features"
             ));
         }
     }

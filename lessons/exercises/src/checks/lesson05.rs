@@ -120,41 +120,49 @@ fn unpolarised(f: &Functions) -> Outcome {
 /// and the formula itself (the workbook's `schlick`).
 fn schlick(f: &Functions) -> Outcome {
     let critical = critical_angle(GLASS, 1.0).unwrap_or_default().to_degrees();
+    let mut cases = Vec::new();
     for (n1, n2) in [(1.0, GLASS), (GLASS, 1.0)] {
-        for step in 0..=89 {
-            let degrees = step as f32;
-            if (degrees - critical).abs() < 0.2 {
-                continue;
-            }
-            let got = (f.schlick)(cos(degrees), n1, n2);
-            let exact = common::optics::fresnel(cos(degrees), n1, n2).reflectance();
-            let situation = format!(
-                "at {degrees}° from index {n1} into {n2} your Schlick gives {got:.4}, Fresnel's \
-                 R is {exact:.4}"
-            );
-            if n1 > n2 && degrees > critical && got != 1.0 {
-                return Err(format!(
-                    "{situation}: past the critical angle ({critical:.2}°) everything is \
-                     reflected; Schlick must say 1"
-                ));
-            }
-            if (got - exact).abs() > 0.04 {
-                let hint = if n1 > n2 {
-                    ". Leaving glass, the incident cosine knows nothing of the critical angle: \
-                     use the cosine on the less dense side, cos θt from Snell's law"
-                } else {
-                    ""
-                };
-                return Err(format!("{situation}, more than 0.04 apart{hint}"));
-            }
-            let want = common::optics::schlick(cos(degrees), n1, n2);
-            if (got - want).abs() > 1e-4 {
-                return Err(format!(
-                    "{situation}; R0 + (1 − R0)(1 − cos θ)⁵ with R0 = ((n1 − n2)/(n1 + n2))² = \
-                     {:.4} gives {want:.4}",
-                    common::optics::normal_reflectance(n1, n2)
-                ));
-            }
+        let angles = (0..=89).map(|step| step as f32);
+        cases.extend(
+            angles
+                .filter(|a| (a - critical).abs() > 0.2)
+                .map(|a| (a, n1, n2)),
+        );
+    }
+    // First what the approximation must do, then the formula itself.
+    for (degrees, n1, n2) in cases.iter().copied() {
+        let got = (f.schlick)(cos(degrees), n1, n2);
+        let exact = common::optics::fresnel(cos(degrees), n1, n2).reflectance();
+        let situation = format!(
+            "at {degrees}° from index {n1} into {n2} your Schlick gives {got:.4}, Fresnel's R \
+             is {exact:.4}"
+        );
+        if n1 > n2 && degrees > critical && got != 1.0 {
+            return Err(format!(
+                "{situation}: past the critical angle ({critical:.2}°) everything is \
+                 reflected; Schlick must say 1"
+            ));
+        }
+        if (got - exact).abs() > 0.04 {
+            let hint = if n1 > n2 {
+                ". Leaving glass, the incident cosine knows nothing of the critical angle: use \
+                 the cosine on the less dense side, cos θt from Snell's law"
+            } else {
+                ""
+            };
+            return Err(format!("{situation}, more than 0.04 apart{hint}"));
+        }
+    }
+    for (degrees, n1, n2) in cases {
+        let got = (f.schlick)(cos(degrees), n1, n2);
+        let want = common::optics::schlick(cos(degrees), n1, n2);
+        if (got - want).abs() > 1e-4 {
+            return Err(format!(
+                "at {degrees}° from index {n1} into {n2} your Schlick gives {got:.4}; R0 + (1 − \
+                 R0)(1 − cos θ)⁵ with R0 = ((n1 − n2)/(n1 + n2))² = {:.4} and θ on the less \
+                 dense side gives {want:.4}",
+                common::optics::normal_reflectance(n1, n2)
+            ));
         }
     }
     Ok(())

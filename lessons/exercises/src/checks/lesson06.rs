@@ -35,16 +35,17 @@ fn within_depth(f: &Functions) -> Outcome {
                     }
                     let said = if got { "goes on" } else { "stops" };
                     let one_counter = reflections + refractions;
-                    let hint = if !got && reflections > 0 && refractions > 0 {
+                    let hint = if !got && one_counter > reflect_limit.min(refract_limit) {
                         format!(
                             ": one depth counter for both kinds counts {one_counter} bounces; \
                              each kind has its own ({reflections} ≤ {reflect_limit} and \
                              {refractions} ≤ {refract_limit}), so it goes on"
                         )
-                    } else if got
-                        && (reflections == reflect_limit + 1 || refractions == refract_limit + 1)
-                    {
+                    } else if got {
                         ": a limit of n allows n bounces of its kind, not one more".to_string()
+                    } else if reflections == reflect_limit || refractions == refract_limit {
+                        ": a limit of n allows n bounces of its kind; at the limit it goes on"
+                            .to_string()
                     } else {
                         String::new()
                     };
