@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 use std::time::{Duration, SystemTime};
 
+use common::compare::DIFFER_LEVELS;
 use exercises_shim::swap::Swap;
 
 use crate::checks::{EXERCISES, Exercise, LESSONS, Place, Verdict};
@@ -85,7 +86,7 @@ pub fn check(only: Option<u32>) -> ExitCode {
             print_verdict(exercise, verdict);
         }
         if mine.iter().all(|(_, verdict)| **verdict == Verdict::Passed) {
-            print_render(lesson, &mine, &passed_swaps);
+            print_render(lesson, &yours, &mine, &passed_swaps);
         } else {
             all_pass = false;
             println!("  render: once every exercise of lesson {lesson:02} passes");
@@ -117,9 +118,9 @@ fn print_verdict(exercise: &Exercise, verdict: &Verdict) {
 }
 
 /// The render of `lesson` with `swaps` in place, and what it says.
-fn print_render(lesson: u32, mine: &[(&Exercise, &Verdict)], swaps: &[Swap]) {
+fn print_render(lesson: u32, yours: &Functions, mine: &[(&Exercise, &Verdict)], swaps: &[Swap]) {
     let out = render::picture_path(lesson);
-    match render::compare_lesson(lesson, swaps, render::SIZE, &out) {
+    match render::compare_lesson(lesson, yours, swaps, render::SIZE, &out) {
         Ok(comparison) => print_comparison(&comparison, mine, &out),
         Err(err) => println!("  render: failed: {err:#}"),
     }
@@ -169,7 +170,10 @@ fn print_comparison(
         d.mean_abs, d.max_abs, d.max_levels, d.frac_differ
     );
     match comparison.worst {
-        None => println!("    the same picture as the workbook's"),
+        None if d.max_levels == 0 => println!("    the same picture as the workbook's"),
+        None => {
+            println!("    no pixel more than {DIFFER_LEVELS} levels from the workbook's (rounding)")
+        }
         Some((x, y, levels)) => println!(
             "    most different at pixel {x},{y} ({levels} levels); how the workbook traces it: \
              cargo run --release -p {} -- --width {width} --height {height} --explain {x},{y}",
@@ -215,15 +219,11 @@ pub fn answers_of(lesson: u32) -> Vec<String> {
 pub fn watch(only: Option<u32>) -> ExitCode {
     let path = yours_path();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let mut args = vec![
-        "run",
-        "--release",
-        "--quiet",
-        "-p",
-        "exercises",
-        "--",
-        "check",
-    ];
+    // The workspace found from this package, whatever folder the student runs it in (where
+    // `out/` goes).
+    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
+    let mut args = vec!["run", "--release", "--quiet", "--manifest-path", manifest];
+    args.extend(["-p", "exercises", "--", "check"]);
     let lesson = only.map(|l| format!("{l:02}"));
     args.extend(lesson.as_deref());
     let mut seen: Option<SystemTime> = None;

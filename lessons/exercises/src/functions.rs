@@ -7,8 +7,10 @@ use common::material::Mirror;
 use common::medium::{Media, Medium};
 use common::object::ObjectId;
 use common::optics::Fresnel;
-use exercises_shim::yours;
+use exercises_shim::swap::StandIns;
 use lesson06_ray_depth::{Bounce, Branch, DEEPEST, Switches as Depth};
+
+use crate::yours;
 
 /// One implementation of every exercise, each with the signature of its stub in `yours.rs`.
 #[derive(Clone, Copy)]
@@ -90,6 +92,19 @@ impl Functions {
                 let longer = Depth::default().extend(branch, Bounce::Reflection, factor);
                 longer.weight >= min_weight
             },
+        }
+    }
+
+    /// The ones a swapped tracer can call in the workbook's place.
+    pub fn stand_ins(&self) -> StandIns {
+        StandIns {
+            reflect: self.reflect,
+            offset_fixed: self.offset_fixed,
+            offset_scaled: self.offset_scaled,
+            refract: self.refract,
+            total_internal_reflection: self.total_internal_reflection,
+            fresnel: self.fresnel,
+            schlick: self.schlick,
         }
     }
 }

@@ -13,6 +13,8 @@ use common::lesson::{Lesson, default_scene, render_lesson};
 use common::render::{RenderSettings, Renderer};
 use exercises_shim::swap::{self, Swap};
 
+use crate::functions::Functions;
+
 /// The size the checker renders at: enough to see an artifact, quick on two cores.
 pub const SIZE: (u32, u32) = (320, 180);
 
@@ -29,10 +31,12 @@ pub struct Comparison {
     pub calls: Vec<(Swap, u64)>,
 }
 
-/// Renders lesson `lesson` (1 to 6) at `size` with `swaps` in place, and writes the workbook's
-/// render, yours and their heat-map side by side to `out`.
+/// Renders lesson `lesson` (1 to 6) at `size` with the `swaps` of `functions` in the
+/// workbook's place, and writes the workbook's render, that one and their heat-map side by
+/// side to `out`.
 pub fn compare_lesson(
     lesson: u32,
+    functions: &Functions,
     swaps: &[Swap],
     size: (u32, u32),
     out: &Path,
@@ -40,12 +44,12 @@ pub fn compare_lesson(
     use {swapped_lesson01 as s1, swapped_lesson02 as s2, swapped_lesson03 as s3};
     use {swapped_lesson04 as s4, swapped_lesson05 as s5, swapped_lesson06 as s6};
     match lesson {
-        1 => compare::<lesson01_mirror::Switches, s1::Switches>(swaps, size, out),
-        2 => compare::<lesson02_epsilon::Switches, s2::Switches>(swaps, size, out),
-        3 => compare::<lesson03_snell::Switches, s3::Switches>(swaps, size, out),
-        4 => compare::<lesson04_tir::Switches, s4::Switches>(swaps, size, out),
-        5 => compare::<lesson05_fresnel::Switches, s5::Switches>(swaps, size, out),
-        6 => compare::<lesson06_ray_depth::Switches, s6::Switches>(swaps, size, out),
+        1 => compare::<lesson01_mirror::Switches, s1::Switches>(functions, swaps, size, out),
+        2 => compare::<lesson02_epsilon::Switches, s2::Switches>(functions, swaps, size, out),
+        3 => compare::<lesson03_snell::Switches, s3::Switches>(functions, swaps, size, out),
+        4 => compare::<lesson04_tir::Switches, s4::Switches>(functions, swaps, size, out),
+        5 => compare::<lesson05_fresnel::Switches, s5::Switches>(functions, swaps, size, out),
+        6 => compare::<lesson06_ray_depth::Switches, s6::Switches>(functions, swaps, size, out),
         _ => Err(anyhow!("there is no lesson {lesson:02}")),
     }
 }
@@ -58,6 +62,7 @@ pub fn picture_path(lesson: u32) -> PathBuf {
 static QUIET_RENDER: AtomicBool = AtomicBool::new(false);
 
 fn compare<W: Lesson + Default, S: Lesson + Default>(
+    functions: &Functions,
     swaps: &[Swap],
     (width, height): (u32, u32),
     out: &Path,
@@ -70,10 +75,10 @@ fn compare<W: Lesson + Default, S: Lesson + Default>(
     };
     let renderer = Renderer::new(None)?;
     let workbook = render_lesson(&W::default(), &scene, settings, &renderer);
-    swap::switch_on(swaps);
+    swap::switch_on(functions.stand_ins(), swaps);
     let yours = quiet_everywhere(|| render_lesson(&S::default(), &scene, settings, &renderer));
     let calls = swaps.iter().map(|&s| (s, swap::calls(s))).collect();
-    swap::switch_on(&[]);
+    swap::switch_off();
     let yours =
         yours.map_err(|message| anyhow!("your functions panicked in the render: {message}"))?;
     let (a, b) = (Shown::new(&workbook), Shown::new(&yours));

@@ -108,47 +108,73 @@ fn progress_names_the_first_exercise_not_done() {
 
 /// With nothing swapped in, each swapped tracer (the lesson's `lib.rs` built against the
 /// shim) renders exactly the lesson's pixels, and the picture holds the three side by side.
+/// With the workbook's own functions swapped in, it still does, and each was called.
 #[test]
-fn the_swapped_tracers_are_the_lessons_when_nothing_is_swapped_in() {
+fn the_swapped_tracers_are_the_lessons_with_the_workbook_s_functions() {
     let _rendering = RENDERING
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     let folder = tempfile::tempdir().unwrap();
     let (width, height) = (48, 27);
+    let workbook = Functions::workbook();
+    let mut called = Vec::new();
     for lesson in 1..=6 {
         let out = folder.path().join(format!("exercises_{lesson:02}.png"));
-        let comparison = compare_lesson(lesson, &[], (width, height), &out).unwrap();
-        assert_eq!(comparison.difference.max_abs, 0.0, "lesson {lesson}");
-        assert_eq!(comparison.worst, None, "lesson {lesson}");
-        let picture = image::open(&out).unwrap();
-        let gap = common::compare::GAP;
-        assert_eq!(
-            (picture.width(), picture.height()),
-            (3 * width + 2 * gap, height)
-        );
+        for swaps in [&[][..], &Swap::ALL] {
+            let comparison = compare_lesson(lesson, &workbook, swaps, (width, height), &out);
+            let comparison = comparison.unwrap();
+            assert_eq!(
+                comparison.difference.max_abs, 0.0,
+                "lesson {lesson}, {swaps:?}"
+            );
+            assert_eq!(comparison.worst, None, "lesson {lesson}");
+            let picture = image::open(&out).unwrap();
+            let gap = common::compare::GAP;
+            assert_eq!(
+                (picture.width(), picture.height()),
+                (3 * width + 2 * gap, height)
+            );
+            called.extend(
+                comparison
+                    .calls
+                    .iter()
+                    .filter(|(_, n)| *n > 0)
+                    .map(|(s, _)| *s),
+            );
+        }
     }
-    assert!(compare_lesson(7, &[], (width, height), &folder.path().join("x.png")).is_err());
+    // Schlick is only called with `--fresnel schlick`, which no default sets.
+    for swap in Swap::ALL.into_iter().filter(|s| *s != Swap::Schlick) {
+        assert!(called.contains(&swap), "{swap:?} never called");
+    }
+    let out = folder.path().join("x.png");
+    assert!(compare_lesson(7, &workbook, &[], (width, height), &out).is_err());
 }
 
-/// A swap is live: the render calls the student's function, and a stub's panic in a render
-/// thread comes back as words.
+/// A function swapped in is what the render calls: one polarisation only changes lesson 05's
+/// picture, and a stub's panic in a render thread comes back as words.
 #[test]
 fn a_swapped_in_function_is_what_the_render_calls() {
     let _rendering = RENDERING
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     let folder = tempfile::tempdir().unwrap();
-    let out = folder.path().join("exercises_01.png");
-    let reflect = EXERCISES.iter().find(|e| e.function == "reflect").unwrap();
-    let result = compare_lesson(1, &[Swap::Reflect], (32, 18), &out);
-    match reflect.run(&Functions::yours()) {
-        Verdict::NotStarted => {
-            let err = result.err().expect("a todo!() reflect rendered");
-            assert!(format!("{err}").contains("panicked"), "{err}");
-        }
-        _ => {
-            let comparison = result.unwrap();
-            assert!(comparison.calls[0].1 > 0, "{:?}", comparison.calls);
-        }
-    }
+    let out = folder.path().join("exercises_05.png");
+    let mut wrong = Functions::workbook();
+    wrong.fresnel = |cos_i, n1, n2| {
+        let rs = common::optics::fresnel(cos_i, n1, n2).rs;
+        common::optics::Fresnel { rs, rp: rs }
+    };
+    let comparison = compare_lesson(5, &wrong, &[Swap::Fresnel], (64, 36), &out).unwrap();
+    assert!(comparison.difference.frac_differ > 0.0);
+    let (x, y, levels) = comparison.worst.expect("a pixel that differs");
+    assert!(x < 64 && y < 36 && levels > common::compare::DIFFER_LEVELS);
+    let mut stub = Functions::workbook();
+    stub.reflect = |_, _| todo!();
+    let err = compare_lesson(1, &stub, &[Swap::Reflect], (32, 18), &out).err();
+    let err = format!("{:#}", err.expect("a todo!() reflect rendered"));
+    assert!(
+        err.contains("panicked") && err.contains("not yet implemented"),
+        "{err}"
+    );
 }

@@ -5,13 +5,12 @@ pub use common::optics::*;
 
 use common::Vec3;
 
-use crate::swap::{Swap, in_use};
-use crate::yours;
+use crate::swap::{Swap, stand_in};
 
 /// [`common::optics::reflect`], or the student's.
 pub fn reflect(incident: Vec3, normal: Vec3) -> Vec3 {
-    if in_use(Swap::Reflect) {
-        return yours::reflect(incident, normal);
+    if let Some(yours) = stand_in(Swap::Reflect) {
+        return (yours.reflect)(incident, normal);
     }
     common::optics::reflect(incident, normal)
 }
@@ -21,30 +20,30 @@ pub fn reflect(incident: Vec3, normal: Vec3) -> Vec3 {
 /// the student's `refract` is in too); the direction is the student's `refract`'s, or the
 /// workbook's.
 pub fn refract(incident: Vec3, normal: Vec3, eta: f32) -> Option<Vec3> {
-    if in_use(Swap::TotalInternalReflection) {
+    if let Some(yours) = stand_in(Swap::TotalInternalReflection) {
         let cos_i = incident.dot(normal).abs().min(1.0);
-        if yours::total_internal_reflection(cos_i, eta) {
+        if (yours.total_internal_reflection)(cos_i, eta) {
             return None;
         }
     }
-    if in_use(Swap::Refract) {
-        return yours::refract(incident, normal, eta);
+    if let Some(yours) = stand_in(Swap::Refract) {
+        return (yours.refract)(incident, normal, eta);
     }
     common::optics::refract(incident, normal, eta)
 }
 
 /// [`common::optics::fresnel`], or the student's.
 pub fn fresnel(cos_i: f32, n1: f32, n2: f32) -> Fresnel {
-    if in_use(Swap::Fresnel) {
-        return yours::fresnel(cos_i, n1, n2);
+    if let Some(yours) = stand_in(Swap::Fresnel) {
+        return (yours.fresnel)(cos_i, n1, n2);
     }
     common::optics::fresnel(cos_i, n1, n2)
 }
 
 /// [`common::optics::schlick`], or the student's.
 pub fn schlick(cos_i: f32, n1: f32, n2: f32) -> f32 {
-    if in_use(Swap::Schlick) {
-        return yours::schlick(cos_i, n1, n2);
+    if let Some(yours) = stand_in(Swap::Schlick) {
+        return (yours.schlick)(cos_i, n1, n2);
     }
     common::optics::schlick(cos_i, n1, n2)
 }
