@@ -1,8 +1,7 @@
 //! The checker's command line: `check [NN]`, `watch [NN]`.
 
 use std::path::PathBuf;
-use std::process::{Command, ExitCode};
-use std::time::{Duration, SystemTime};
+use std::process::ExitCode;
 
 use common::compare::DIFFER_LEVELS;
 use exercises_shim::swap::Swap;
@@ -34,7 +33,7 @@ pub fn main(args: &[String]) -> ExitCode {
     };
     match command {
         "check" => check(lesson),
-        "watch" => watch(lesson),
+        "watch" => crate::watch::watch(lesson),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             ExitCode::SUCCESS
@@ -212,35 +211,4 @@ pub fn progress(verdicts: &[Verdict]) -> String {
 pub fn answers_of(lesson: u32) -> Vec<String> {
     let _ = lesson;
     Vec::new()
-}
-
-/// Checks, then again each time `yours.rs` is saved: each run is a fresh `cargo run`, so that
-/// it checks the file as saved, rebuilt.
-pub fn watch(only: Option<u32>) -> ExitCode {
-    let path = yours_path();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    // The workspace found from this package, whatever folder the student runs it in (where
-    // `out/` goes).
-    let manifest = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
-    let mut args = vec!["run", "--release", "--quiet", "--manifest-path", manifest];
-    args.extend(["-p", "exercises", "--", "check"]);
-    let lesson = only.map(|l| format!("{l:02}"));
-    args.extend(lesson.as_deref());
-    let mut seen: Option<SystemTime> = None;
-    loop {
-        let modified = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
-        if modified != seen {
-            seen = modified;
-            let status = Command::new(&cargo).args(&args).status();
-            if let Err(err) = status {
-                eprintln!("error: cannot run {cargo}: {err}");
-                return ExitCode::from(1);
-            }
-            println!(
-                "watching {}: save it to check again (Ctrl-C stops)",
-                path.display()
-            );
-        }
-        std::thread::sleep(Duration::from_millis(500));
-    }
 }

@@ -11,4 +11,5 @@ pub mod checks;
 pub mod cli;
 pub mod functions;
 pub mod render;
+pub mod watch;
 pub mod yours;

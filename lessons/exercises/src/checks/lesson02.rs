@@ -25,6 +25,9 @@ pub const SCALED: Exercise = Exercise {
 /// Checks that `moved` lies off `point` along the line of `n`, on the side `dir` travels into;
 /// returns the distance moved.
 fn to_the_side(given: &str, point: Vec3, moved: Vec3, n: Vec3, dir: Vec3) -> Result<f32, String> {
+    if !moved.is_finite() {
+        return Err(format!("{given}: not a finite point"));
+    }
     let step = moved - point;
     let across = step.dot(n);
     if step.cross(n).length() > 1e-3 * step.length().max(1e-30) {

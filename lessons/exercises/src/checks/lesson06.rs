@@ -1,6 +1,6 @@
 //! Lesson 06: a depth limit for each kind of bounce, and a minimum weight.
 
-use super::{Exercise, Outcome, Place};
+use super::{Exercise, Outcome, Place, count};
 use crate::functions::Functions;
 
 pub const DEPTH: Exercise = Exercise {
@@ -37,9 +37,10 @@ fn within_depth(f: &Functions) -> Outcome {
                     let one_counter = reflections + refractions;
                     let hint = if !got && one_counter > reflect_limit.min(refract_limit) {
                         format!(
-                            ": one depth counter for both kinds counts {one_counter} bounces; \
+                            ": one depth counter for both kinds counts {} against one limit; \
                              each kind has its own ({reflections} ≤ {reflect_limit} and \
-                             {refractions} ≤ {refract_limit}), so it goes on"
+                             {refractions} ≤ {refract_limit}), so it goes on",
+                            count(one_counter, "bounce")
                         )
                     } else if got {
                         ": a limit of n allows n bounces of its kind, not one more".to_string()
@@ -50,9 +51,10 @@ fn within_depth(f: &Functions) -> Outcome {
                         String::new()
                     };
                     return Err(format!(
-                        "after {reflections} reflections and {refractions} refractions, under \
-                         --reflect-depth {reflect_limit} and --refract-depth {refract_limit}, \
-                         your branch {said}; it should {}{hint}",
+                        "after {} and {}, under --reflect-depth {reflect_limit} and \
+                         --refract-depth {refract_limit}, your branch {said}; it should {}{hint}",
+                        count(reflections, "reflection"),
+                        count(refractions, "refraction"),
                         if want { "go on" } else { "stop" }
                     ));
                 }

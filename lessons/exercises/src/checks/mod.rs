@@ -117,9 +117,19 @@ pub fn quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
     })
 }
 
-/// A vector as the messages write it.
+/// A vector as the messages write it (a zero as 0, whatever its sign).
 pub fn v(x: Vec3) -> String {
+    let x = x + Vec3::ZERO;
     format!("({:.4}, {:.4}, {:.4})", x.x, x.y, x.z)
+}
+
+/// "1 reflection", "3 reflections".
+pub fn count(n: u32, what: &str) -> String {
+    if n == 1 {
+        format!("1 {what}")
+    } else {
+        format!("{n} {what}s")
+    }
 }
 
 /// The unit direction at `degrees` from straight down (`-y`), leaning towards `+x`: a ray
