@@ -28,6 +28,7 @@ pub struct Functions {
     pub schlick: fn(f32, f32, f32) -> f32,
     pub within_depth: fn(u32, u32, u32, u32) -> bool,
     pub worth_tracing: fn(f32, f32, f32) -> bool,
+    pub russian_roulette: fn(f32, f32, f32) -> Option<f32>,
 }
 
 impl Functions {
@@ -47,6 +48,7 @@ impl Functions {
             schlick: yours::schlick,
             within_depth: yours::within_depth,
             worth_tracing: yours::worth_tracing,
+            russian_roulette: yours::russian_roulette,
         }
     }
 
@@ -91,6 +93,14 @@ impl Functions {
                 };
                 let longer = Depth::default().extend(branch, Bounce::Reflection, factor);
                 longer.weight >= min_weight
+            },
+            // Lesson 06 cuts, it plays no roulette: this is the stretch's answer.
+            russian_roulette: |weight, min_weight, u| {
+                if weight >= min_weight {
+                    return Some(1.0);
+                }
+                let p = weight / min_weight;
+                (u < p).then(|| 1.0 / p)
             },
         }
     }

@@ -113,3 +113,12 @@ pub fn within_depth(
 pub fn worth_tracing(weight: f32, factor: f32, min_weight: f32) -> bool {
     todo!()
 }
+
+/// A stretch: Russian roulette instead of a hard cut. A branch of `weight` at or above
+/// `min_weight` goes on unchanged: `Some(1.0)`. One below it goes on only by chance, with
+/// probability `p = weight / min_weight` (when `u`, a uniform random number in `[0, 1)`, is below
+/// `p`), and then carries `1 / p` times its light, so that on average none is lost; `None` when
+/// it is cut.
+pub fn russian_roulette(weight: f32, min_weight: f32, u: f32) -> Option<f32> {
+    todo!()
+}

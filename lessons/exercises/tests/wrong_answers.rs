@@ -147,6 +147,10 @@ fn the_other_classic_slips_are_named() {
         f.total_internal_reflection = |cos_i, eta| eta * (1.0 - cos_i * cos_i).sqrt() >= eta
     });
     rejected("total_internal_reflection", f, &["no refracted ray exists"]);
+    let f = with(|f| {
+        f.russian_roulette = |weight, min, u| (weight >= min || u < weight / min).then_some(1.0)
+    });
+    rejected("russian_roulette", f, &["a survivor carries 1/p"]);
     let f = with(|f| f.worth_tracing = |_, factor, min_weight| factor >= min_weight);
     rejected("worth_tracing", f, &["factor alone"]);
 }

@@ -11,6 +11,14 @@ pub const DEPTH: Exercise = Exercise {
     place: Place::TestsAlone("it is `Switches::within_depth` in lesson 06's own `lib.rs`"),
 };
 
+pub const ROULETTE: Exercise = Exercise {
+    lesson: 6,
+    function: "russian_roulette",
+    title: "Russian roulette (a stretch)",
+    check: russian_roulette,
+    place: Place::TestsAlone("lesson 06 cuts a light branch; it plays no roulette"),
+};
+
 pub const WEIGHT: Exercise = Exercise {
     lesson: 6,
     function: "worth_tracing",
@@ -102,6 +110,55 @@ fn worth_tracing(f: &Functions) -> Outcome {
             if got { "trace it" } else { "cut it" },
             if want { "traced" } else { "cut" }
         ));
+    }
+    Ok(())
+}
+
+/// Above the minimum weight a branch always goes on, unscaled; below it, it survives with
+/// probability `weight / min_weight` and then carries `1 / p`: on average, over `u`, nothing lost.
+fn russian_roulette(f: &Functions) -> Outcome {
+    let grid = 1000;
+    let us = (0..grid).map(|i| (i as f32 + 0.5) / grid as f32);
+    for (weight, min_weight) in [(0.5, 0.1), (0.1, 0.1), (0.3, 0.0)] {
+        for u in [0.0, 0.5, 0.999] {
+            let got = (f.russian_roulette)(weight, min_weight, u);
+            if got != Some(1.0) {
+                return Err(format!(
+                    "a branch of weight {weight} under --min-weight {min_weight}, u = {u}: yours \
+                     gives {got:?}; at or above the minimum a branch goes on unchanged, Some(1.0)"
+                ));
+            }
+        }
+    }
+    for (weight, min_weight) in [(0.05, 0.1), (0.01, 0.1), (0.0, 0.1), (0.3, 0.4)] {
+        let outcomes: Vec<Option<f32>> = us
+            .clone()
+            .map(|u| (f.russian_roulette)(weight, min_weight, u))
+            .collect();
+        let survived = outcomes.iter().flatten().count() as f32 / grid as f32;
+        let p = weight / min_weight;
+        let given = format!("a branch of weight {weight} under --min-weight {min_weight}");
+        if (survived - p).abs() > 2.0 / grid as f32 {
+            return Err(format!(
+                "{given} survives {:.1} % of your draws of u; it should survive with probability \
+                 weight / min_weight = {:.1} %",
+                100.0 * survived,
+                100.0 * p
+            ));
+        }
+        let mean = outcomes.iter().flatten().sum::<f32>() / grid as f32;
+        if p > 0.0 && (mean - 1.0).abs() > 1e-2 {
+            let hint = if outcomes.iter().flatten().all(|&scale| scale == 1.0) {
+                ": your survivors carry only their own light, and what the cut ones would have \
+                 brought is lost (the picture darkens); a survivor carries 1/p"
+            } else {
+                ""
+            };
+            return Err(format!(
+                "{given}: on average over u your roulette keeps {mean:.3} of the light; it must \
+                 keep all of it (1){hint}"
+            ));
+        }
     }
     Ok(())
 }

@@ -63,6 +63,7 @@ pub const EXERCISES: &[Exercise] = &[
     lesson05::SCHLICK,
     lesson06::DEPTH,
     lesson06::WEIGHT,
+    lesson06::ROULETTE,
 ];
 
 /// The number of the last lesson.
