@@ -35,8 +35,8 @@ pub fn main(args: &[String]) -> ExitCode {
         "check" => check(lesson),
         "watch" => crate::watch::watch(lesson),
         "-h" | "--help" | "help" => {
-            println!("{USAGE}");
-            ExitCode::SUCCESS
+            let printed = common::console::print_lines([USAGE]);
+            ExitCode::from(u8::from(printed.is_err()))
         }
         _ => bad_input("expected check or watch, and at most a lesson number"),
     }
@@ -63,6 +63,22 @@ pub fn parse_lesson(text: &str) -> Result<u32, String> {
 /// Checks lesson `only` (or every lesson), prints what each check found, renders each
 /// checked lesson whose exercises all pass, and ends with the progress over every lesson.
 pub fn check(only: Option<u32>) -> ExitCode {
+    let (lines, all_pass) = report(only);
+    if let Err(err) = common::console::print_lines(&lines) {
+        eprintln!("error: {err:#}");
+        return ExitCode::from(1);
+    }
+    if all_pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+/// What [`check`] prints, line by line, and whether every exercise checked passed (and its
+/// lesson rendered).
+pub fn report(only: Option<u32>) -> (Vec<String>, bool) {
+    let mut out = Vec::new();
     let yours = Functions::yours();
     let verdicts: Vec<Verdict> = EXERCISES.iter().map(|e| e.run(&yours)).collect();
     let passed_swaps: Vec<Swap> = EXERCISES
@@ -75,60 +91,71 @@ pub fn check(only: Option<u32>) -> ExitCode {
         .collect();
     let mut all_pass = true;
     for lesson in (1..=LESSONS).filter(|l| only.is_none_or(|only| only == *l)) {
-        println!("Lesson {lesson:02}");
+        out.push(format!("Lesson {lesson:02}"));
         let mine: Vec<(&Exercise, &Verdict)> = EXERCISES
             .iter()
             .zip(&verdicts)
             .filter(|(e, _)| e.lesson == lesson)
             .collect();
         for (exercise, verdict) in &mine {
-            print_verdict(exercise, verdict);
+            print_verdict(&mut out, exercise, verdict);
         }
         if mine.iter().all(|(_, verdict)| **verdict == Verdict::Passed) {
-            print_render(lesson, &yours, &mine, &passed_swaps);
+            all_pass &= print_render(&mut out, lesson, &yours, &mine, &passed_swaps);
         } else {
             all_pass = false;
-            println!("  render: once every exercise of lesson {lesson:02} passes");
+            out.push(format!(
+                "  render: once every exercise of lesson {lesson:02} passes"
+            ));
         }
         for line in answers_of(lesson) {
-            println!("  README question: {line}");
+            out.push(format!("  README question: {line}"));
         }
     }
-    println!("{}", progress(&verdicts));
-    if all_pass {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    }
+    out.push(progress(&verdicts));
+    (out, all_pass)
 }
 
-fn print_verdict(exercise: &Exercise, verdict: &Verdict) {
+fn print_verdict(out: &mut Vec<String>, exercise: &Exercise, verdict: &Verdict) {
     let name = exercise.function;
     match verdict {
         Verdict::Passed => match exercise.place {
-            Place::Swapped(_) => println!("  {name}: passes"),
-            Place::TestsAlone(why) => {
-                println!("  {name}: passes (checked by its tests alone: {why})")
-            }
+            Place::Swapped(_) => out.push(format!("  {name}: passes")),
+            Place::TestsAlone(why) => out.push(format!(
+                "  {name}: passes (checked by its tests alone: {why})"
+            )),
         },
-        Verdict::NotStarted => println!("  {name}: not started (still todo!())"),
-        Verdict::Wrong(failure) => println!("  {name}: wrong: {failure}"),
+        Verdict::NotStarted => out.push(format!("  {name}: not started (still todo!())")),
+        Verdict::Wrong(failure) => out.push(format!("  {name}: wrong: {failure}")),
     }
 }
 
-/// The render of `lesson` with `swaps` in place, and what it says.
-fn print_render(lesson: u32, yours: &Functions, mine: &[(&Exercise, &Verdict)], swaps: &[Swap]) {
-    let out = render::picture_path(lesson);
-    match render::compare_lesson(lesson, yours, swaps, render::SIZE, &out) {
-        Ok(comparison) => print_comparison(&comparison, mine, &out),
-        Err(err) => println!("  render: failed: {err:#}"),
+/// The render of `lesson` with `swaps` in place, and what it says; false when it failed.
+fn print_render(
+    out: &mut Vec<String>,
+    lesson: u32,
+    yours: &Functions,
+    mine: &[(&Exercise, &Verdict)],
+    swaps: &[Swap],
+) -> bool {
+    let picture = render::picture_path(lesson);
+    match render::compare_lesson(lesson, yours, swaps, render::SIZE, &picture) {
+        Ok(comparison) => {
+            print_comparison(out, &comparison, mine, &picture);
+            true
+        }
+        Err(err) => {
+            out.push(format!("  render: failed: {err:#}"));
+            false
+        }
     }
 }
 
 fn print_comparison(
+    out: &mut Vec<String>,
     comparison: &Comparison,
     mine: &[(&Exercise, &Verdict)],
-    out: &std::path::Path,
+    picture: &std::path::Path,
 ) {
     let own: Vec<Swap> = mine
         .iter()
@@ -150,34 +177,34 @@ fn print_comparison(
         })
         .collect();
     let (width, height) = render::SIZE;
-    println!(
+    out.push(format!(
         "  render: {} at {width}x{height}, the workbook's beside yours with the heat-map: {}",
         comparison.package,
-        out.display()
-    );
-    println!(
+        picture.display()
+    ));
+    out.push(format!(
         "    your functions in the render: {}",
         if used.is_empty() {
             "none".to_string()
         } else {
             used.join(", ")
         }
-    );
+    ));
     let d = &comparison.difference;
-    println!(
+    out.push(format!(
         "    mean_abs {:.6}, max_abs {:.6}, max_levels {}, frac_differ {:.6}",
         d.mean_abs, d.max_abs, d.max_levels, d.frac_differ
-    );
+    ));
     match comparison.worst {
-        None if d.max_levels == 0 => println!("    the same picture as the workbook's"),
-        None => {
-            println!("    no pixel more than {DIFFER_LEVELS} levels from the workbook's (rounding)")
-        }
-        Some((x, y, levels)) => println!(
+        None if d.max_levels == 0 => out.push("    the same picture as the workbook's".to_string()),
+        None => out.push(format!(
+            "    no pixel more than {DIFFER_LEVELS} levels from the workbook's (rounding)"
+        )),
+        Some((x, y, levels)) => out.push(format!(
             "    most different at pixel {x},{y} ({levels} levels); how the workbook traces it: \
              cargo run --release -p {} -- --width {width} --height {height} --explain {x},{y}",
             comparison.package
-        ),
+        )),
     }
 }
 

@@ -27,7 +27,7 @@ pub fn watch(only: Option<u32>) -> ExitCode {
                 eprintln!("error: cannot run {cargo}: {err}");
                 return ExitCode::from(1);
             }
-            println!(
+            common::note!(
                 "watching {}: save it to check again (Ctrl-C stops)",
                 path.display()
             );
