@@ -178,3 +178,25 @@ fn a_swapped_in_function_is_what_the_render_calls() {
         "{err}"
     );
 }
+
+/// A report that cannot be written (`> /dev/full`) is an error with exit code 1, not a panic.
+#[test]
+fn a_full_stdout_is_an_error_not_a_panic() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_exercises"))
+        .args(["check", "01"])
+        .current_dir(tempfile::tempdir().unwrap().path())
+        .stdout(full)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot write to standard output"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
