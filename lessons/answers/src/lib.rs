@@ -39,10 +39,31 @@ pub enum Outcome {
     NotAnswered,
     /// Right: why it is so.
     Right { explanation: String },
-    /// Wrong: by how much, or that this choice is not it, and a hint; never the answer.
+    /// Wrong: which way and whether near, or that this choice is not it, and a hint; never the
+    /// answer.
     Wrong { why: String },
     /// The answer (or the whole file) cannot be read: the file, line and key, and what is wrong.
     Unreadable { error: String },
+}
+
+impl Verdict {
+    /// What a person reads of it: "04.3 right: the question", then what the outcome says,
+    /// indented.
+    pub fn lines(&self) -> Vec<String> {
+        let (word, text) = match &self.outcome {
+            Outcome::NotAnswered => ("not answered", None),
+            Outcome::Right { explanation } => ("right", Some(explanation)),
+            Outcome::Wrong { why } => ("wrong", Some(why)),
+            Outcome::Unreadable { error } => ("unreadable", Some(error)),
+        };
+        let mut lines = vec![format!("{} {word}: {}", self.id, self.question)];
+        lines.extend(
+            text.into_iter()
+                .flat_map(|t| t.lines())
+                .map(|l| format!("    {l}")),
+        );
+        lines
+    }
 }
 
 /// The lessons that have exercises.

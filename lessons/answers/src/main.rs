@@ -69,18 +69,13 @@ fn parse_lesson(text: &str) -> anyhow::Result<u32> {
 
 /// Prints one verdict; an unreadable file's message, the same for every question, once.
 fn print_verdict(verdict: &Verdict, before: Option<&Outcome>) {
-    let (word, text) = match &verdict.outcome {
-        Outcome::NotAnswered => ("not answered", None),
-        Outcome::Right { explanation } => ("right", Some(explanation)),
-        Outcome::Wrong { why } => ("wrong", Some(why)),
-        Outcome::Unreadable { error } => ("unreadable", Some(error)),
-    };
-    println!("\n{} {word}: {}", verdict.id, verdict.question);
+    let lines = verdict.lines();
+    println!("\n{}", lines[0]);
     if before == Some(&verdict.outcome) && matches!(verdict.outcome, Outcome::Unreadable { .. }) {
         println!("    (as above)");
-    } else if let Some(text) = text {
-        for line in text.lines() {
-            println!("    {line}");
+    } else {
+        for line in &lines[1..] {
+            println!("{line}");
         }
     }
 }

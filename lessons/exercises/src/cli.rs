@@ -90,6 +90,7 @@ pub fn report(only: Option<u32>) -> (Vec<String>, bool) {
         })
         .collect();
     let mut all_pass = true;
+    let (mut questions_right, mut questions) = (0, 0);
     for lesson in (1..=LESSONS).filter(|l| only.is_none_or(|only| only == *l)) {
         out.push(format!("Lesson {lesson:02}"));
         let mine: Vec<(&Exercise, &Verdict)> = EXERCISES
@@ -108,11 +109,20 @@ pub fn report(only: Option<u32>) -> (Vec<String>, bool) {
                 "  render: once every exercise of lesson {lesson:02} passes"
             ));
         }
-        for line in answers_of(lesson) {
-            out.push(format!("  README question: {line}"));
-        }
+        let (lines, right, asked) = answers_of(lesson);
+        out.push(format!(
+            "  README questions ({right} of {asked} right; answers in \
+             lessons/answers/lesson{lesson:02}.toml):"
+        ));
+        out.extend(lines.into_iter().map(|line| format!("    {line}")));
+        questions_right += right;
+        questions += asked;
+        all_pass &= right == asked;
     }
-    out.push(progress(&verdicts));
+    out.push(format!(
+        "{}; README questions: {questions_right} of {questions} right",
+        progress(&verdicts)
+    ));
     (out, all_pass)
 }
 
@@ -233,9 +243,22 @@ pub fn progress(verdicts: &[Verdict]) -> String {
     }
 }
 
-/// The verdicts on lesson `lesson`'s README questions, one line each. The answers are checked
-/// by `lessons/answers`; until it is wired in, there are none.
-pub fn answers_of(lesson: u32) -> Vec<String> {
-    let _ = lesson;
-    Vec::new()
+/// What `lessons/answers` says of lesson `lesson`'s README questions (its answers file,
+/// `lessons/answers/lessonNN.toml`), line by line, and how many are right of how many.
+pub fn answers_of(lesson: u32) -> (Vec<String>, usize, usize) {
+    match answers::check(lesson) {
+        Ok(verdicts) => {
+            let right = verdicts
+                .iter()
+                .filter(|v| matches!(v.outcome, answers::Outcome::Right { .. }))
+                .count();
+            let lines = verdicts.iter().flat_map(answers::Verdict::lines).collect();
+            (lines, right, verdicts.len())
+        }
+        Err(err) => (
+            vec![format!("the answers cannot be checked: {err:#}")],
+            0,
+            0,
+        ),
+    }
 }

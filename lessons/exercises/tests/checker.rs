@@ -47,11 +47,26 @@ fn the_checker_says_not_started_for_a_stub_and_never_prints_a_panic() {
         };
         assert!(line.contains(said), "{line}");
     }
+    // The last line: the exercises' progress, then the README questions' (each lesson's
+    // answers file, as shipped unanswered).
+    let last = stdout.lines().last().unwrap_or_default();
+    assert!(last.starts_with(&progress(&verdicts)), "{stdout}");
+    let asked: usize = (1..=6).map(|l| answers::check(l).unwrap().len()).sum();
+    let right: usize = (1..=6)
+        .flat_map(|l| answers::check(l).unwrap())
+        .filter(|v| matches!(v.outcome, answers::Outcome::Right { .. }))
+        .count();
     assert!(
-        stdout.ends_with(&format!("{}\n", progress(&verdicts))),
+        last.ends_with(&format!("; README questions: {right} of {asked} right")),
+        "{last}"
+    );
+    assert!(
+        stdout.contains(
+            "  README questions (0 of 5 right; answers in lessons/answers/lesson04.toml):"
+        ),
         "{stdout}"
     );
-    let all = verdicts.iter().all(|v| *v == Verdict::Passed);
+    let all = verdicts.iter().all(|v| *v == Verdict::Passed) && right == asked;
     assert_eq!(
         output.status.code(),
         Some(if all { 0 } else { 1 }),
