@@ -60,12 +60,16 @@ fn the_checker_says_not_started_for_a_stub_and_never_prints_a_panic() {
         last.ends_with(&format!("; README questions: {right} of {asked} right")),
         "{last}"
     );
-    assert!(
-        stdout.contains(
-            "  README questions (0 of 5 right; answers in lessons/answers/lesson04.toml):"
-        ),
-        "{stdout}"
+    let fourth = answers::check(4).unwrap();
+    let fourth_right = fourth
+        .iter()
+        .filter(|v| matches!(v.outcome, answers::Outcome::Right { .. }))
+        .count();
+    let heading = format!(
+        "  README questions ({fourth_right} of {} right; answers in lessons/answers/lesson04.toml):",
+        fourth.len()
     );
+    assert!(stdout.contains(&heading), "{stdout}");
     let all = verdicts.iter().all(|v| *v == Verdict::Passed) && right == asked;
     assert_eq!(
         output.status.code(),
