@@ -239,6 +239,81 @@ mod tests {
         assert_eq!(watch.percent_done(settings(7, 3, 1)), 14, "3 of 21");
     }
 
+    crate::switches! {
+        /// A lesson of no switches, whose tracer casts one ray.
+        #[derive(clap::Args, Clone, Debug)]
+        struct OneRay {}
+    }
+
+    impl Lesson for OneRay {
+        const NAME: &'static str = "one ray";
+        const TITLE: &'static str = "a lesson for a test";
+        type Lab = crate::lesson::NoLab;
+
+        fn trace(
+            &self,
+            scene: &Scene,
+            ray: &crate::ray::Ray,
+            stats: &mut crate::stats::RayStats,
+        ) -> Vec3 {
+            scene.cast(ray, f32::INFINITY, stats);
+            Vec3::ONE
+        }
+    }
+
+    /// A render in the window counts its full pass's pixels and rays into the watch, against
+    /// its estimate, and hands over every pass; one past `--max-rays` is refused before any.
+    #[test]
+    fn the_full_pass_is_counted_against_its_estimate() {
+        let scene = Scene::from_toml(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+            "test.toml",
+        )
+        .unwrap();
+        let renderer = Renderer::new(Some(2)).unwrap();
+        let frame = settings(40, 20, 4);
+        let watch = Watch::default();
+        let mut passes = Vec::new();
+        render(
+            &OneRay {},
+            &scene,
+            frame,
+            &renderer,
+            f64::INFINITY,
+            &watch,
+            |update| {
+                if let Update::Frame { pass, frame } = update {
+                    passes.push((pass, frame.width));
+                }
+            },
+        );
+        assert_eq!(passes.last().map(|p| p.0), Some(Pass::Full), "{passes:?}");
+        assert!(passes.iter().all(|&(_, width)| width == 40), "{passes:?}");
+        assert_eq!(watch.full_pixels_done.load(Ordering::Relaxed), 800);
+        assert_eq!(
+            watch.full_rays_done.load(Ordering::Relaxed),
+            3200,
+            "4 rays a pixel"
+        );
+        assert_eq!(watch.full_rays_expected.load(Ordering::Relaxed), 3200);
+        assert_eq!(watch.percent_done(frame), 100);
+        let refused = Watch::default();
+        let mut updates = Vec::new();
+        render(
+            &OneRay {},
+            &scene,
+            frame,
+            &renderer,
+            100.0,
+            &refused,
+            |update| {
+                updates.push(matches!(update, Update::Refused(_)));
+            },
+        );
+        assert_eq!(updates, [true]);
+        assert_eq!(refused.full_pixels_done.load(Ordering::Relaxed), 0);
+    }
+
     /// With an estimate the share is of its rays, as the terminal's: 78 % of the pixels done
     /// but a tenth of the rays is 10 %; all the rays but not all the pixels is 99 %, and every
     /// pixel 100 % however few rays were counted.
