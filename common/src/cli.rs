@@ -497,6 +497,9 @@ pub struct StatsReport {
     pub out_of_depth: u64,
     /// Rays a bounce would have spawned below `--min-weight`, never cast (lesson 06).
     pub below_min_weight: u64,
+    /// Rays a bounce would have spawned with a factor of exactly 0, which could add nothing,
+    /// never cast (lessons 05 and 06).
+    pub zero_weight: u64,
     /// Rays cast inside more than 8 media at once, the outermost forgotten (a nesting the
     /// scene loader could not see).
     pub forgotten_media: u64,
@@ -523,6 +526,7 @@ impl StatsReport {
             tir_events: frame.stats.total_internal_reflections,
             out_of_depth: frame.stats.out_of_depth,
             below_min_weight: frame.stats.below_min_weight,
+            zero_weight: frame.stats.zero_weight,
             forgotten_media: frame.stats.forgotten_media,
             acne_pixels: frame.acne_pixels(),
             nan_pixels: frame.nan_pixels(),

@@ -35,6 +35,11 @@ pub struct RayStats {
     /// Rays a bounce would have spawned carrying less than the minimum weight of a branch
     /// (lesson 06's `--min-weight`), so never cast.
     pub below_min_weight: u64,
+    /// Rays a bounce would have spawned with a factor of exactly 0 (R = 0 where both sides of
+    /// a surface have the same index, T = 0, a black tint: lessons 05 and 06), which could add
+    /// nothing to the picture, so never cast. A ray past a depth limit or below the minimum
+    /// weight is counted there instead.
+    pub zero_weight: u64,
     /// Rays cast inside more than [`crate::medium::MAX_NESTING`] media at once, which have
     /// forgotten the outermost ([`crate::medium::Media::forgot_one`]): the scene nests or
     /// overlaps more media than the loader's check could see.
@@ -62,6 +67,7 @@ impl Default for RayStats {
             total_internal_reflections: 0,
             out_of_depth: 0,
             below_min_weight: 0,
+            zero_weight: 0,
             forgotten_media: 0,
             ray_limit: u64::MAX,
             observed: false,
@@ -93,13 +99,15 @@ impl RayStats {
     }
 
     /// Counts `ray`, which a bounce would have spawned, as not cast, and why
-    /// ([`RayStats::out_of_depth`], [`RayStats::below_min_weight`]), and hands back `light`,
+    /// ([`RayStats::out_of_depth`], [`RayStats::below_min_weight`],
+    /// [`RayStats::zero_weight`]), and hands back `light`,
     /// what the lesson has it bring back instead. (Handed through here so that `--explain`
     /// can weigh that light as it weighs a traced ray's: [`crate::explain`].)
     pub fn not_cast(&mut self, ray: &Ray, why: NotCast, light: Vec3) -> Vec3 {
         match why {
             NotCast::OutOfDepth => self.out_of_depth += 1,
             NotCast::BelowMinWeight => self.below_min_weight += 1,
+            NotCast::ZeroWeight => self.zero_weight += 1,
         }
         if self.observed {
             return crate::watch::watch_not_cast(ray, why, light, self.total_internal_reflections);
@@ -149,6 +157,7 @@ impl RayStats {
         self.total_internal_reflections += other.total_internal_reflections;
         self.out_of_depth += other.out_of_depth;
         self.below_min_weight += other.below_min_weight;
+        self.zero_weight += other.zero_weight;
         self.forgotten_media += other.forgotten_media;
         self.ray_limit = self.ray_limit.min(other.ray_limit);
         self.observed |= other.observed;
@@ -219,6 +228,7 @@ mod tests {
         a.total_internal_reflections = 1;
         a.out_of_depth = 10;
         a.below_min_weight = 100;
+        a.zero_weight = 1000;
         let mut b = RayStats::default();
         b.count(&ray(RayKind::Reflection, 1));
         b.count(&ray(RayKind::Refraction, 2));
@@ -227,6 +237,7 @@ mod tests {
         b.total_internal_reflections = 3;
         b.out_of_depth = 20;
         b.below_min_weight = 200;
+        b.zero_weight = 2000;
         let sum = a.merge(b);
         assert_eq!(
             (sum.camera, sum.reflection, sum.refraction, sum.shadow),
@@ -235,7 +246,10 @@ mod tests {
         assert_eq!(sum.depths(), [1, 2, 2]);
         assert_eq!(sum.self_hits, 7);
         assert_eq!(sum.total_internal_reflections, 4);
-        assert_eq!((sum.out_of_depth, sum.below_min_weight), (30, 300));
+        assert_eq!(
+            (sum.out_of_depth, sum.below_min_weight, sum.zero_weight),
+            (30, 300, 3000)
+        );
     }
 
     #[test]

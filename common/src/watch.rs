@@ -27,6 +27,9 @@ pub enum NotCast {
     OutOfDepth,
     /// Its branch would carry less than the minimum weight.
     BelowMinWeight,
+    /// The bounce would weigh it by exactly 0 (R = 0 where both sides have the same index,
+    /// T = 0, a black tint): whatever it found, it would add nothing.
+    ZeroWeight,
 }
 
 /// What a query answers, when a replay replaces it.

@@ -114,6 +114,9 @@ impl Node {
             Reached::NotCast(NotCast::BelowMinWeight) => {
                 Some("not cast: its branch weighs less than --min-weight")
             }
+            Reached::NotCast(NotCast::ZeroWeight) => {
+                Some("not cast: weighed by 0, it could add nothing")
+            }
             Reached::Surface(s) if s.material_kind == "diffuse" => {
                 Some("a matte surface: lit by the lights it sees, no further bounce")
             }
@@ -198,6 +201,7 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
         }
         Reached::NotCast(NotCast::OutOfDepth) => line.push_str("not cast (depth)"),
         Reached::NotCast(NotCast::BelowMinWeight) => line.push_str("not cast (min weight)"),
+        Reached::NotCast(NotCast::ZeroWeight) => line.push_str("not cast (weight 0)"),
     }
     match &node.fresnel {
         Some(fresnel) if fresnel.model == "total internal reflection" => {
@@ -214,7 +218,8 @@ fn write_node(f: &mut fmt::Formatter<'_>, node: &Node, indent: usize) -> fmt::Re
     if node.children.is_empty() {
         // What the lesson gave a ray it did not cast; what the others brought back is the
         // scene's own light, in the JSON.
-        if let Reached::NotCast(_) = node.reached {
+        // (A ray of weight 0 brought nothing: what it found is not asked.)
+        if let Reached::NotCast(NotCast::OutOfDepth | NotCast::BelowMinWeight) = node.reached {
             let brought = node.radiance().map(|c| c.unwrap_or(f32::NAN));
             let _ = write!(line, "; brought {}", channels(Vec3::from(brought)));
         }

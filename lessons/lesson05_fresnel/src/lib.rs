@@ -31,7 +31,7 @@ use common::optics::{
 };
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
-use common::stats::RayStats;
+use common::stats::{NotCast, RayStats};
 use common::switch::{Cycle, Flip, Indices, Toggle, number_in};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
@@ -275,8 +275,9 @@ impl Switches {
             let r = self.thin_wall_reflectance(cos_i, n1, glass.ior);
             let origin = self.refraction_origin(ray, hit, ray.dir);
             let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
-            let transmitted = (1.0 - r) * glass.tint * self.radiance(scene, &through, stats);
-            return transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats);
+            let transmitted = self.weighed(scene, &through, (1.0 - r) * glass.tint, stats);
+            let reflected = self.reflected_ray(ray, hit);
+            return transmitted + self.weighed(scene, &reflected, Vec3::splat(r), stats);
         }
         // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
         let media = ray.media.crossing(hit.object, glass.medium());
@@ -296,8 +297,19 @@ impl Switches {
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
         let scale = self.radiance_scale(n1, n2);
-        let transmitted = (1.0 - r) * glass.tint * scale * self.radiance(scene, &refracted, stats);
-        transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats)
+        let transmitted = self.weighed(scene, &refracted, (1.0 - r) * glass.tint * scale, stats);
+        let reflected = self.reflected_ray(ray, hit);
+        transmitted + self.weighed(scene, &reflected, Vec3::splat(r), stats)
+    }
+
+    /// The light along `next` times `factor` (R, or T and the tint): a ray weighed by exactly
+    /// 0 (R = 0 where both sides have the same index, T = 0, a black tint) could add nothing,
+    /// so it is not cast, and counted as such.
+    fn weighed(&self, scene: &Scene, next: &Ray, factor: Vec3, stats: &mut RayStats) -> Vec3 {
+        if factor == Vec3::ZERO {
+            return stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
+        }
+        factor * self.radiance(scene, next, stats)
     }
 
     /// The mirror reflection of `ray` at `hit`, which stays in the medium the ray is in.

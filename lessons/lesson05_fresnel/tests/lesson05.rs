@@ -216,7 +216,8 @@ fn glass_shadows_change_the_shadows_of_glass_only() {
 }
 
 /// Every ray that meets the glass ball (no total internal reflection can happen in a ball)
-/// spawns one reflected and one refracted ray; lesson 04 spawned the refracted one only.
+/// spawns one reflected and one refracted ray; lesson 04 spawned the refracted one only. This
+/// ball lets nothing through, so each refracted ray would weigh 0: it is counted, not cast.
 #[test]
 fn glass_spawns_both_a_reflected_and_a_refracted_ray() {
     let scene = scene(BLACK_GLASS_BALL);
@@ -229,19 +230,20 @@ fn glass_spawns_both_a_reflected_and_a_refracted_ray() {
         let fresnel = render_lesson(&lesson, &scene, SMALL, &renderer);
         let stats = fresnel.stats;
         assert!(stats.reflection > 1000, "{stats:?}");
+        assert_eq!(stats.refraction, 0, "thin walled {thin_walled}");
         assert_eq!(
-            stats.reflection, stats.refraction,
+            stats.zero_weight, stats.reflection,
             "thin walled {thin_walled}"
         );
         assert_eq!(stats.total_internal_reflections, 0);
-        assert_eq!(stats.by_depth[1] % 2, 0, "two rays per hit");
         let tir = Tir {
             thin_walled,
             ..Tir::default()
         };
         let snell = render_lesson(&tir, &scene, SMALL, &renderer).stats;
         assert_eq!(snell.reflection, 0, "lesson 04 reflects nothing off a ball");
-        assert_eq!(2 * snell.by_depth[1], stats.by_depth[1]);
+        assert_eq!(snell.by_depth[1], stats.by_depth[1], "one ray cast per hit");
+        assert_eq!(snell.by_depth[1], stats.zero_weight, "and one not cast");
     }
 }
 
@@ -989,4 +991,26 @@ fn the_tint_weighs_each_crossing_of_the_light_through_glass() {
 #[test]
 fn the_scene_is_prepared_at_the_scale_and_intersection_asked() {
     testkit::assert_prepares_scale_and_intersection::<Fresnel>();
+}
+
+/// A ball of the index around it reflects nothing (R = 0 at every angle): the reflected ray it
+/// would spawn at each crossing could add nothing, so it is not cast but counted in
+/// `zero_weight`, one per refracted ray; and the ball does not show: the picture is the one
+/// without it, to rounding (its refracted rays go on in their own directions).
+#[test]
+fn rays_of_weight_zero_are_counted_not_cast_and_change_nothing() {
+    let lesson = Fresnel::default();
+    let with = testkit::render(&lesson, &testkit::invisible_ball(true), SMALL);
+    let without = testkit::render(&lesson, &testkit::invisible_ball(false), SMALL);
+    assert!(with.stats.refraction > 0, "the ball is in view");
+    assert_eq!(with.stats.reflection, 0);
+    assert_eq!(with.stats.zero_weight, with.stats.refraction);
+    assert_eq!(without.stats.zero_weight, 0);
+    let off = testkit::largest_difference(&with, &without);
+    assert!(off < 1e-5, "the ball shows: {off}");
+    // In the glass of water the air above the water is of vacuum's index: a ray crossing its
+    // surface from the room reflects nothing there.
+    let water = testkit::workbook_scene("glass_of_water.toml");
+    let frame = testkit::render(&lesson, &water, SMALL);
+    assert!(frame.stats.zero_weight > 0, "{:?}", frame.stats);
 }

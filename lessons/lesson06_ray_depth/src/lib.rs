@@ -335,7 +335,8 @@ impl Switches {
     /// The radiance along `next`, spawned by a bounce of kind `bounce` at the tip of
     /// `branch` and carrying `factor` of its weight: traced when the depth limits allow and the
     /// branch weighs at least `--min-weight`, otherwise what `--on-depth-exhausted` says,
-    /// counted (and handed back by `stats`, so that `--explain` can weigh it).
+    /// counted (and handed back by `stats`, so that `--explain` can weigh it). A ray whose
+    /// factor is exactly 0 could add nothing: it is not cast either, and counted as such.
     fn follow(
         &self,
         scene: &Scene,
@@ -351,6 +352,10 @@ impl Switches {
         }
         if branch.weight < self.min_weight {
             return stats.not_cast(next, NotCast::BelowMinWeight, self.exhausted(scene, next));
+        }
+        if factor == 0.0 {
+            // R = 0 (the same index on both sides), T = 0 or a black tint: it adds nothing.
+            return stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
         }
         self.radiance(scene, next, branch, stats)
     }

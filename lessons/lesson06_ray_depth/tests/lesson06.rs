@@ -1121,3 +1121,27 @@ fn a_render_of_days_is_refused_before_it_starts() {
 fn the_scene_is_prepared_at_the_scale_and_intersection_asked() {
     testkit::assert_prepares_scale_and_intersection::<Depth>();
 }
+
+/// A ball of the index around it reflects nothing: `follow` casts no ray of factor 0, counts
+/// each in `zero_weight` (one per refracted ray), and the ball does not show. A ray of weight
+/// 0 past the depth limit is counted there, as before: at depth 1 the reflected rays the ball
+/// would spawn inside it are out of depth, not of weight 0.
+#[test]
+fn rays_of_weight_zero_are_counted_not_cast_and_change_nothing() {
+    use testkit::{SMALL, invisible_ball, largest_difference, render};
+    let lesson = Depth::default();
+    let with = render(&lesson, &invisible_ball(true), SMALL);
+    let without = render(&lesson, &invisible_ball(false), SMALL);
+    assert!(with.stats.refraction > 0, "the ball is in view");
+    assert_eq!(with.stats.reflection, 0);
+    assert_eq!(with.stats.zero_weight, with.stats.refraction);
+    let off = largest_difference(&with, &without);
+    assert!(off < 1e-5, "the ball shows: {off}");
+    let shallow = Depth {
+        max_depth: 1,
+        ..Depth::default()
+    };
+    let frame = render(&shallow, &invisible_ball(true), SMALL);
+    assert_eq!(frame.stats.zero_weight, frame.stats.refraction);
+    assert_eq!(frame.stats.out_of_depth, 2 * frame.stats.refraction);
+}

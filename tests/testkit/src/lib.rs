@@ -123,6 +123,58 @@ pub fn ball_half_in_water(ball: Option<(&str, i16)>) -> Scene {
     scene_from(&source)
 }
 
+/// A ball of vacuum's index, untinted, in vacuum, over a matte floor lit by ambient light
+/// alone, in front of a sky gradient: it reflects nothing at any angle (R = 0 where both
+/// sides have the same index) and bends nothing, so it must not show. `ball: false` leaves it
+/// out.
+pub fn invisible_ball(ball: bool) -> Scene {
+    let mut source = String::from(
+        r#"
+        ambient = [0.5, 0.5, 0.5]
+        [camera]
+        position = [0.0, 1.0, 5.0]
+        look_at  = [0.0, 0.5, 0.0]
+        vfov     = 40.0
+        [background]
+        kind   = "gradient"
+        bottom = [1.0, 1.0, 1.0]
+        top    = [0.45, 0.65, 1.0]
+        [[plane]]
+        point    = [0.0, 0.0, 0.0]
+        normal   = [0.0, 1.0, 0.0]
+        material = "floor"
+        [materials.floor]
+        kind  = "diffuse"
+        color = [0.8, 0.7, 0.6]
+        "#,
+    );
+    if ball {
+        source += r#"
+            [[sphere]]
+            center   = [0.0, 1.0, 0.0]
+            radius   = 1.0
+            material = "nothing"
+            [materials.nothing]
+            kind = "dielectric"
+            ior  = "vacuum"
+            "#;
+    }
+    scene_from(&source)
+}
+
+/// The largest difference of any channel of any pixel between two frames of one size.
+pub fn largest_difference(a: &Frame, b: &Frame) -> f32 {
+    assert_eq!(
+        (a.width, a.height),
+        (b.width, b.height),
+        "frames of one size"
+    );
+    let pairs = a.pixels.iter().zip(&b.pixels);
+    pairs
+        .map(|(p, q)| (*p - *q).abs().max_element())
+        .fold(0.0, f32::max)
+}
+
 /// `lesson` rendered on `scene` at `settings`, on every core.
 pub fn render<L: Lesson>(lesson: &L, scene: &Scene, settings: RenderSettings) -> Frame {
     let renderer = Renderer::new(None).expect("render threads");
