@@ -7,7 +7,7 @@
 
 use common::Vec3;
 use common::cli::{exit_code, run};
-use common::explain::{CannotExplain, Explanation, MAX_QUERIES, Node, Reached, explain};
+use common::explain::{CannotExplain, Explanation, MAX_QUERIES, Node, Reached, Surface, explain};
 use common::lesson::{Lesson, default_scene, render_lesson};
 use common::material::Material;
 use common::ray::RayKind;
@@ -776,4 +776,117 @@ fn a_material_name_reaches_the_terminal_escaped_in_text_and_json() {
     let parsed: serde_json::Value = serde_json::from_str(&line).unwrap();
     assert_eq!(parsed["pixel"], serde_json::json!([8, 4]));
     assert_eq!(parsed["tree"]["hit"]["material"], name.as_str());
+}
+
+/// What a lesson multiplies a ray's light by for the bounce at `parent` that spawned `child`,
+/// by the formulas, leaving out the tint: with `fresnel_weighs` (lessons 05 and 06) R for the
+/// reflected ray (1 past the critical angle) and `T = 1 − R` for the refracted one; without
+/// (lessons 03 and 04) all the light goes on. A refracted ray's light also scales by
+/// `(n1/n2)²`.
+fn bounce_factor(fresnel_weighs: bool, at: &Node, parent: &Surface, child: &Node) -> f32 {
+    let cos = parent.angle_degrees.to_radians().cos();
+    let (n1, n2) = (parent.ior_before, parent.ior_after);
+    let r = match (at.total_internal_reflection, fresnel_weighs) {
+        (true, _) => 1.0,
+        (false, true) => common::optics::fresnel(cos, n1, n2).reflectance(),
+        (false, false) => 0.0,
+    };
+    match child.kind {
+        RayKind::Reflection => r,
+        _ => (1.0 - r) * (n1 / n2).powi(2),
+    }
+}
+
+/// Checks, below `node`, that each reflected or refracted ray carries its parent's weight
+/// times the bounce's factor times the tint of the medium it travels in, once; and notes, of
+/// each ray that travels in `water`, the material of the surface it got in by.
+fn tinted_once_by_its_medium(
+    node: &Node,
+    fresnel_weighs: bool,
+    water: Vec3,
+    ways_in: &mut std::collections::BTreeSet<String>,
+    at: &str,
+) {
+    let Reached::Surface(surface) = &node.reached else {
+        return;
+    };
+    for child in &node.children {
+        if !matches!(child.kind, RayKind::Reflection | RayKind::Refraction) {
+            continue;
+        }
+        let tint = match &child.reached {
+            Reached::Surface(next) => next.tint_before,
+            Reached::Background => Vec3::ONE, // out in the room
+            _ => continue,
+        };
+        if child.weight.max_element() > 1e-3 {
+            let factor = bounce_factor(fresnel_weighs, node, surface, child);
+            let expected = node.weight * factor * tint;
+            let off = (child.weight - expected).abs().max_element();
+            assert!(
+                off <= 1e-6 + 1e-3 * expected.max_element(),
+                "{at}: a {:?} ray off {} weighs {}, expected {expected}",
+                child.kind,
+                surface.material,
+                child.weight
+            );
+            if tint == water && child.kind == RayKind::Refraction {
+                ways_in.insert(surface.material.clone());
+            }
+        }
+        tinted_once_by_its_medium(child, fresnel_weighs, water, ways_in, at);
+    }
+}
+
+/// A tint is the medium's (`scenes/README.md`): each ray that travels in a medium brings its
+/// light back times the medium's tint, once, however it got in. In the glass of water, light
+/// gets into the water by the water line (the surface of the air above it, `--explain 400,330`
+/// at 960 × 540) and by the water's sphere inside the bowl's glass (`480,230`): each ray in
+/// the water carries the water's tint once whichever way it came in, and each ray in the
+/// bowl's glass the bowl's.
+fn each_ray_is_tinted_once_by_the_medium_it_travels_in<L: Lesson>(lesson: L, fresnel: bool) {
+    let scene = testkit::workbook_scene("glass_of_water.toml");
+    let named = scene.material_names.iter().position(|name| name == "water");
+    let Material::Dielectric(water) = &scene.materials[named.expect("the water")] else {
+        unreachable!("the water is a dielectric");
+    };
+    let water = water.tint;
+    let settings = testkit::settings(48, 27);
+    let mut ways_in = std::collections::BTreeSet::new();
+    for (x, y) in [
+        (20, 11),
+        (24, 11),
+        (24, 13),
+        (20, 15),
+        (24, 17),
+        (28, 19),
+        (24, 20),
+    ] {
+        let why = explain(&lesson, &scene, settings, (x, y)).unwrap();
+        let at = format!("{} pixel {x},{y}", L::NAME);
+        tinted_once_by_its_medium(&why.tree, fresnel, water, &mut ways_in, &at);
+    }
+    for way in ["air", "water"] {
+        assert!(ways_in.contains(way), "{}: {ways_in:?}", L::NAME);
+    }
+}
+
+#[test]
+fn lesson03_tints_each_ray_once_by_its_medium() {
+    each_ray_is_tinted_once_by_the_medium_it_travels_in(Snell::default(), false);
+}
+
+#[test]
+fn lesson04_tints_each_ray_once_by_its_medium() {
+    each_ray_is_tinted_once_by_the_medium_it_travels_in(Tir::default(), false);
+}
+
+#[test]
+fn lesson05_tints_each_ray_once_by_its_medium() {
+    each_ray_is_tinted_once_by_the_medium_it_travels_in(Fresnel::default(), true);
+}
+
+#[test]
+fn lesson06_tints_each_ray_once_by_its_medium() {
+    each_ray_is_tinted_once_by_the_medium_it_travels_in(Depth::default(), true);
 }

@@ -64,9 +64,11 @@ pub struct Dielectric {
     /// Where this object overlaps another transparent one, the medium of the higher priority
     /// fills the overlap (see [`crate::medium`]); 0 unless the scene says otherwise.
     pub priority: i16,
-    /// Multiplies the light that crosses each interface, per channel in [0, 1]: refracted
-    /// light, and light through a thin wall. Light reflected off the surface, by Fresnel or
-    /// totally, crosses nothing and is not tinted: the one rule in every lesson. Once per
+    /// The medium's colour, per channel in [0, 1]: what light keeps for crossing the medium
+    /// once, that is for each stretch a ray travels inside it, however it got in
+    /// ([`crate::scene::Scene::medium_tint`]); a thin wall's multiplies the light through the
+    /// wall. Light reflected off the outside crosses nothing and is not tinted; light
+    /// reflected inside crosses the medium again: the one rule in every lesson. Once per
     /// crossing, not as absorption over the distance travelled inside (Beer–Lambert), so the
     /// thickness of the glass does not matter.
     pub tint: Vec3,

@@ -264,8 +264,10 @@ impl Scene {
     /// normal|` there (a sphere crossed through counts twice, at its near and far side, at the
     /// same angle) and `n_outside` the index of the medium around `glass` there, tracked from
     /// the ray's media as a camera ray's are (a glass ball under water has water around it). A
-    /// boundary inside a medium of higher priority is no interface and weighs nothing. With
-    /// nothing in the way the result is `Vec3::ONE`.
+    /// boundary inside a medium of higher priority is no interface and weighs nothing. Each
+    /// stretch of the ray in one medium, up to an interface or to the light, is multiplied
+    /// by that medium's tint ([`Scene::medium_tint`]); a thin wall's own tint is `weight`'s to
+    /// give. With nothing in the way the result is `Vec3::ONE`.
     ///
     /// This is the Whitted shortcut for shadows behind glass: the ray to the light goes on
     /// straight, where the refracted light would have been bent (and focused) elsewhere. The
@@ -329,11 +331,13 @@ impl Scene {
                 } else {
                     &media
                 };
-                through *= weight(glass, cos, outside.ior());
+                // The stretch in the medium before ends here.
+                through *= self.medium_tint(&media) * weight(glass, cos, outside.ior());
             }
             media = after;
         }
-        through
+        // The last stretch, to the light.
+        through * self.medium_tint(&media)
     }
 
     /// [`Scene::cast`] while `--explain` watches ([`RayStats::observed`]): the same query,
@@ -434,6 +438,25 @@ impl Scene {
             .fold(Media::VACUUM, |media, (_, object, medium)| {
                 media.entering(object, medium)
             })
+    }
+
+    /// The tint of the medium a ray inside `media` travels through ([`Media::current`]): that
+    /// of the solid dielectric whose medium it is, white in vacuum. A tint is the medium's:
+    /// light that crosses the medium is multiplied by it once per crossing, that is once for
+    /// each stretch a ray travels in it, from the surface where the ray got in (or last turned
+    /// back) to the next surface it meets, whatever its length (`scenes/README.md`).
+    pub fn medium_tint(&self, media: &Media) -> Vec3 {
+        let Some((object, _)) = media.current() else {
+            return Vec3::ONE;
+        };
+        let material = match object {
+            ObjectId::Sphere(i) => self.spheres[i as usize].material,
+            ObjectId::Plane(i) => self.planes[i as usize].material,
+        };
+        match self.material(material) {
+            Material::Dielectric(glass) => glass.tint,
+            _ => Vec3::ONE,
+        }
     }
 
     pub fn material(&self, id: MaterialId) -> &Material {

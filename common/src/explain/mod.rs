@@ -132,6 +132,9 @@ pub struct Surface {
     /// The index of refraction the ray arrives in, and (at an interface) the one beyond.
     pub ior_before: f32,
     pub ior_after: f32,
+    /// The tint of the medium the ray arrives in ([`Scene::medium_tint`]), which a ray
+    /// reflected here travels in too and is tinted by.
+    pub tint_before: Vec3,
 }
 
 /// The reflectance a transparent surface reflected with, as the weights of the rays it
@@ -502,6 +505,7 @@ fn surface(scene: &Scene, ray: &Ray, hit: &Hit) -> Surface {
         angle_degrees: ray.dir.dot(hit.normal).abs().min(1.0).acos().to_degrees(),
         ior_before: before,
         ior_after: after,
+        tint_before: scene.medium_tint(&arriving.media),
     }
 }
 
@@ -547,11 +551,13 @@ fn fresnel_at(scene: &Scene, node: &Node) -> Option<FresnelAt> {
             model: "total internal reflection",
         });
     }
-    let weight = node.weight;
+    // What a reflected ray's weight is beside this ray's, but for R: the tint of the medium
+    // both travel in, which tints the reflected ray's light again.
+    let weight = node.weight * surface.tint_before;
     let of_kind = |kind| node.children.iter().find(|c| c.kind == kind);
     let reflected = of_kind(RayKind::Reflection).map(|c| c.weight);
     let refracted = of_kind(RayKind::Refraction);
-    // The channel carrying most weight: reflection is not tinted, so every channel agrees.
+    // The channel carrying most weight: R is the same in every channel.
     let channel = weight.max_position();
     let r = match (reflected, refracted) {
         (Some(reflected), _) if weight[channel] > 0.0 => reflected[channel] / weight[channel],

@@ -320,6 +320,7 @@ mod tests {
             angle_degrees: 30.0,
             ior_before,
             ior_after,
+            tint_before: Vec3::ONE,
         })
     }
 

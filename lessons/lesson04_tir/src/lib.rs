@@ -131,8 +131,14 @@ impl Lesson for Switches {
 
 impl Switches {
     /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
-    /// ray a surface spawns brings back.
+    /// ray a surface spawns brings back: what it finds, tinted by the medium it crossed to get
+    /// there.
     fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        scene.medium_tint(&ray.media) * self.found(scene, ray, stats)
+    }
+
+    /// What `ray` finds: the background, or the surface it meets, shaded.
+    fn found(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -194,7 +200,8 @@ impl Switches {
     }
 
     /// A transparent surface: the ray goes on through it, bent by Snell's law (or straight,
-    /// through a thin wall), and what it finds is tinted by the material.
+    /// through a thin wall, which tints what it lets through). A solid's tint is its
+    /// medium's: `radiance` tints the light that crosses it.
     fn shade_dielectric(
         &self,
         scene: &Scene,
@@ -230,7 +237,7 @@ impl Switches {
         let refracted = ray
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
-        glass.tint * self.radiance_scale(n1, n2) * self.radiance(scene, &refracted, stats)
+        self.radiance_scale(n1, n2) * self.radiance(scene, &refracted, stats)
     }
 
     /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.

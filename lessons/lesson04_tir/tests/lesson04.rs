@@ -128,8 +128,8 @@ fn with_tir_off_every_ray_beyond_the_critical_angle_is_black() {
     );
 }
 
-/// The default scene with its water tinted: light that crosses the surface is tinted, light
-/// totally reflected by it is not (it crosses nothing).
+/// The default scene with its water tinted: the tint is the water's, so all light that
+/// travels in it is tinted, whether it came through the surface or was totally reflected.
 fn tinted_pool() -> String {
     let source = std::fs::read_to_string(default_scene::<Tir>()).unwrap();
     let water = "ior  = \"water\"\n";
@@ -160,8 +160,8 @@ intensity = 1.0
 /// Wherever `--tir off` turns the picture black, total internal reflection must show exactly
 /// what a perfect, untinted mirror in the water surface's place shows: the pool floor (and the
 /// ball on it, and the bubble) reflected by r = d − 2(d·n)n, from a ray that stays in the
-/// water. The water is tinted, and the reflection is not: a totally reflected ray crosses no
-/// interface (lesson 04 tinted it once).
+/// water. The water is tinted, and tints the reflected light as it tints the mirror's (both
+/// travel in it); the reflection itself adds no tint.
 #[test]
 fn total_internal_reflection_shows_what_an_untinted_mirror_in_the_surface_shows() {
     let source = tinted_pool();

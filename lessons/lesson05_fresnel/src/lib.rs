@@ -173,8 +173,14 @@ impl Lesson for Switches {
 
 impl Switches {
     /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
-    /// ray a surface spawns brings back.
+    /// ray a surface spawns brings back: what it finds, tinted by the medium it crossed to get
+    /// there.
     fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        scene.medium_tint(&ray.media) * self.found(scene, ray, stats)
+    }
+
+    /// What `ray` finds: the background, or the surface it meets, shaded.
+    fn found(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -256,7 +262,8 @@ impl Switches {
 
     /// A transparent surface: it reflects the fraction `R` of the light and lets `T = 1 − R`
     /// through, bent by Snell's law (or straight, through a thin wall); both rays are traced.
-    /// The tint multiplies the light that crosses, not the light reflected.
+    /// A thin wall tints the light it lets through; a solid's tint is its medium's, which
+    /// `radiance` applies to the light that crosses it, reflected inside or not.
     fn shade_dielectric(
         &self,
         scene: &Scene,
@@ -297,16 +304,16 @@ impl Switches {
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
         let scale = self.radiance_scale(n1, n2);
-        let transmitted = self.weighed(scene, &refracted, (1.0 - r) * glass.tint * scale, stats);
+        let transmitted = self.weighed(scene, &refracted, Vec3::splat((1.0 - r) * scale), stats);
         let reflected = self.reflected_ray(ray, hit);
         transmitted + self.weighed(scene, &reflected, Vec3::splat(r), stats)
     }
 
-    /// The light along `next` times `factor` (R, or T and the tint): a ray weighed by exactly
-    /// 0 (R = 0 where both sides have the same index, T = 0, a black tint) could add nothing,
-    /// so it is not cast, and counted as such.
+    /// The light along `next` times `factor` (R, or T and a thin wall's tint): a ray weighed
+    /// by exactly 0 (R = 0 where both sides have the same index, T = 0, a black tint, its
+    /// medium's included) could add nothing, so it is not cast, and counted as such.
     fn weighed(&self, scene: &Scene, next: &Ray, factor: Vec3, stats: &mut RayStats) -> Vec3 {
-        if factor == Vec3::ZERO {
+        if factor * scene.medium_tint(&next.media) == Vec3::ZERO {
             return stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
         }
         factor * self.radiance(scene, next, stats)
@@ -322,15 +329,13 @@ impl Switches {
     /// What a shadow ray keeps of a light's radiance crossing a surface of `glass` at `cos`
     /// with the medium of index `outside` around it (`--glass-shadows transmit`): `T` of a
     /// solid dielectric, taken from outside into it at both its sides (the straight ray stands
-    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall, times
-    /// the tint.
+    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall times
+    /// its tint. (A solid's tint is its medium's: the scene tints each stretch in it.)
     fn shadow_weight(&self, glass: &Dielectric, cos: f32, outside: f32) -> Vec3 {
-        let r = if glass.thin_walled {
-            self.thin_wall_reflectance(cos, outside, glass.ior)
-        } else {
-            self.reflectance(cos, outside, glass.ior)
-        };
-        (1.0 - r) * glass.tint
+        if glass.thin_walled {
+            return (1.0 - self.thin_wall_reflectance(cos, outside, glass.ior)) * glass.tint;
+        }
+        Vec3::splat(1.0 - self.reflectance(cos, outside, glass.ior))
     }
 
     /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.

@@ -1,9 +1,9 @@
 //! Lesson 05, Fresnel: what the lesson teaches, measured on its renders and its tracer, its
 //! `--table`, and its snapshots.
 //!
-//! The concept tests use a trick: a dielectric with a black tint lets nothing through, so in
-//! front of a constant white background a pixel's radiance *is* the reflectance `R` the
-//! tracer applied at that angle.
+//! The concept tests use a trick: a dielectric with a black tint lets nothing through (and
+//! under water, a black ceiling above the surface), so in front of a constant white background
+//! a pixel's radiance *is* the reflectance `R` the tracer applied at that angle.
 
 use common::Vec3;
 use common::cli::parse;
@@ -38,9 +38,9 @@ const BLACK_GLASS_BALL: &str = r#"
     tint = [0.0, 0.0, 0.0]
 "#;
 
-/// Under a water surface (1.333, a half-space below y = 0) that transmits nothing, in an
-/// endless pool in front of a constant white background.
-const BLACK_WATER_SURFACE: &str = r#"
+/// Under a water surface (1.333, a half-space below y = 0), in an endless pool in front of a
+/// constant white background.
+const WATER_SURFACE: &str = r#"
     [camera]
     position = [0.0, -1.0, 0.0]
     look_at  = [0.0, 0.0, 0.0]
@@ -56,8 +56,23 @@ const BLACK_WATER_SURFACE: &str = r#"
     [materials.water]
     kind = "dielectric"
     ior  = 1.333
-    tint = [0.0, 0.0, 0.0]
 "#;
+
+/// [`WATER_SURFACE`] under a black ceiling: nothing comes in through the surface, so from
+/// under water a pixel's radiance is the reflectance `R` (a black tint would not do: the tint
+/// is the water's, and the camera is in it).
+fn black_water_surface() -> String {
+    WATER_SURFACE.to_string()
+        + r#"
+    [[plane]]
+    point    = [0.0, 1.0, 0.0]
+    normal   = [0.0, -1.0, 0.0]
+    material = "ceiling"
+    [materials.ceiling]
+    kind  = "diffuse"
+    color = [0.0, 0.0, 0.0]
+"#
+}
 
 fn default_lesson_scene() -> Scene {
     lesson_scene::<Fresnel>()
@@ -109,7 +124,7 @@ fn the_rim_brightens_towards_grazing_angles() {
 /// R0 = 2 % right up to it, so just inside Snell's window it reflects far too little.
 #[test]
 fn naive_schlick_is_wrong_just_below_the_critical_angle() {
-    let scene = scene(BLACK_WATER_SURFACE);
+    let scene = scene(&black_water_surface());
     let origin = Vec3::new(0.0, -1.0, 0.0);
     let at = |lesson: &Fresnel, degrees: f32| {
         let theta = degrees.to_radians();
@@ -894,9 +909,7 @@ fn make_envmap_writes_each_format_and_refuses_others() {
 #[test]
 fn radiance_through_a_surface_scales_by_the_square_of_the_indices() {
     let sky = Vec3::new(0.25, 0.5, 0.125);
-    let source = BLACK_WATER_SURFACE
-        .replace("color = [1.0, 1.0, 1.0]", "color = [0.25, 0.5, 0.125]")
-        .replace("tint = [0.0, 0.0, 0.0]\n", "");
+    let source = WATER_SURFACE.replace("color = [1.0, 1.0, 1.0]", "color = [0.25, 0.5, 0.125]");
     let pool = scene(&source);
     let t = 1.0 - ((1.333f32 - 1.0) / 2.333).powi(2);
     let up = |lesson: &Fresnel| trace(lesson, &pool, Vec3::new(0.0, -1.0, 0.0), Vec3::Y);
@@ -921,12 +934,14 @@ fn radiance_through_a_surface_scales_by_the_square_of_the_indices() {
     assert!(near(through(&Fresnel::default()), through(&off)));
 }
 
-/// The tint colours the light that crosses glass, once per interface, and not the light it
-/// reflects. Straight through the middle of a ball in front of a white sky, every path that
-/// goes in comes out again, so it crosses twice: tinted (0.5, 1, 1), red brings back what the
-/// black ball reflects plus a quarter of what the clear ball lets through, solid or thin
-/// walled. And the floor in the glass ball's shadow (`--glass-shadows transmit`) gets a
-/// quarter of the red light it gets through clear glass.
+/// The tint is the medium's: it colours the light that crosses the glass, once for each
+/// crossing, and not the light reflected off the outside. Straight through the middle of a
+/// ball in front of a white sky, a path in a solid ball crosses it once and once more for each
+/// bounce inside: tinted (0.5, 1, 1), red brings back what the black ball reflects plus
+/// `T² Σ R^k 0.5^(k+1)` over the k bounces inside (up to the depth limit), where the clear
+/// ball gives `T² Σ R^k`. A thin wall tints at each wall: a quarter of what the clear ball lets
+/// through. And the floor in the glass ball's shadow (`--glass-shadows transmit`) gets half
+/// the red light it gets through clear glass: the straight shadow ray crosses the glass once.
 #[test]
 fn the_tint_weighs_each_crossing_of_the_light_through_glass() {
     let half_red = Vec3::new(0.5, 1.0, 1.0);
@@ -939,6 +954,11 @@ fn the_tint_weighs_each_crossing_of_the_light_through_glass() {
         }
         scene
     };
+    // Head-on at 1.5, the same R in and out; the ray inside at depth d meets a surface at
+    // depth d < MAX_DEPTH only, so it bounces inside at most MAX_DEPTH − 2 times.
+    let r = common::optics::fresnel(1.0, 1.0, 1.5).reflectance();
+    let bounces = 0..=lesson05_fresnel::MAX_DEPTH as i32 - 2;
+    let series = |t: f32| -> f32 { bounces.clone().map(|k| r.powi(k) * t.powi(k + 1)).sum() };
     for thin_walled in [false, true] {
         let lesson = Fresnel {
             thin_walled,
@@ -956,7 +976,12 @@ fn the_tint_weighs_each_crossing_of_the_light_through_glass() {
             "thin walled {thin_walled}: {clear}"
         );
         assert_eq!(red.y, clear.y, "thin walled {thin_walled}");
-        let expected = reflected.x + 0.25 * (clear.x - reflected.x);
+        let kept = if thin_walled {
+            0.25
+        } else {
+            series(0.5) / series(1.0)
+        };
+        let expected = reflected.x + kept * (clear.x - reflected.x);
         assert!(
             (red.x - expected).abs() < 1e-5,
             "thin walled {thin_walled}: {red} against {expected}"
@@ -982,8 +1007,8 @@ fn the_tint_weighs_each_crossing_of_the_light_through_glass() {
     let (through_clear, through_red) = (lit_red(&clear) - ambient, lit_red(&red_glass) - ambient);
     assert!(through_clear > 0.02, "{through_clear}");
     assert!(
-        (through_red - 0.25 * through_clear).abs() < 1e-4 * through_clear.max(1.0),
-        "{through_red} against a quarter of {through_clear}"
+        (through_red - 0.5 * through_clear).abs() < 1e-4 * through_clear.max(1.0),
+        "{through_red} against half of {through_clear}"
     );
 }
 

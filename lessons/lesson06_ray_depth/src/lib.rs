@@ -306,8 +306,14 @@ impl Switches {
         lines
     }
 
-    /// The radiance arriving along `ray`, the tip of `branch`.
+    /// The radiance arriving along `ray`, the tip of `branch`: what it finds, tinted by the
+    /// medium it crossed to get there.
     fn radiance(&self, scene: &Scene, ray: &Ray, branch: Branch, stats: &mut RayStats) -> Vec3 {
+        scene.medium_tint(&ray.media) * self.found(scene, ray, branch, stats)
+    }
+
+    /// What `ray` finds: the background, or the surface it meets, shaded.
+    fn found(&self, scene: &Scene, ray: &Ray, branch: Branch, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -346,16 +352,20 @@ impl Switches {
         factor: f32,
         stats: &mut RayStats,
     ) -> Vec3 {
+        // What it brings back crosses the medium it travels in: `radiance` tints it.
+        let tint = scene.medium_tint(&next.media);
+        let factor = factor * tint.max_element();
         let branch = self.extend(branch, bounce, factor);
         if !self.within_depth(next.depth, branch) {
-            return stats.not_cast(next, NotCast::OutOfDepth, self.exhausted(scene, next));
+            return tint * stats.not_cast(next, NotCast::OutOfDepth, self.exhausted(scene, next));
         }
         if branch.weight < self.min_weight {
-            return stats.not_cast(next, NotCast::BelowMinWeight, self.exhausted(scene, next));
+            let exhausted = self.exhausted(scene, next);
+            return tint * stats.not_cast(next, NotCast::BelowMinWeight, exhausted);
         }
         if factor == 0.0 {
             // R = 0 (the same index on both sides), T = 0 or a black tint: it adds nothing.
-            return stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
+            return tint * stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
         }
         self.radiance(scene, next, branch, stats)
     }
@@ -447,7 +457,8 @@ impl Switches {
     /// A transparent surface: it reflects the fraction `R` of the light and lets `T = 1 − R`
     /// through, bent by Snell's law (or straight, through a thin wall); both rays are
     /// followed, each as far as the depth limits allow.
-    /// The tint multiplies the light that crosses, not the light reflected.
+    /// A thin wall tints the light it lets through; a solid's tint is its medium's, which
+    /// `radiance` applies to the light that crosses it, reflected inside or not.
     fn shade_dielectric(
         &self,
         scene: &Scene,
@@ -494,12 +505,11 @@ impl Switches {
         let refracted = ray
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
-        let t = (1.0 - r) * glass.tint;
+        let t = 1.0 - r;
         // The weight leaves out the n² scale, which a ray that comes back out undoes.
-        let weight = t.max_element();
         let scale = self.radiance_scale(n1, n2);
         let transmitted =
-            t * scale * self.follow(scene, &refracted, branch, Bounce::Refraction, weight, stats);
+            t * scale * self.follow(scene, &refracted, branch, Bounce::Refraction, t, stats);
         let reflected = self.reflected_ray(ray, hit);
         transmitted + r * self.follow(scene, &reflected, branch, Bounce::Reflection, r, stats)
     }
@@ -514,15 +524,13 @@ impl Switches {
     /// What a shadow ray keeps of a light's radiance crossing a surface of `glass` at `cos`
     /// with the medium of index `outside` around it (`--glass-shadows transmit`): `T` of a
     /// solid dielectric, taken from outside into it at both its sides (the straight ray stands
-    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall, times
-    /// the tint.
+    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall times
+    /// its tint. (A solid's tint is its medium's: the scene tints each stretch in it.)
     fn shadow_weight(&self, glass: &Dielectric, cos: f32, outside: f32) -> Vec3 {
-        let r = if glass.thin_walled {
-            self.thin_wall_reflectance(cos, outside, glass.ior)
-        } else {
-            self.reflectance(cos, outside, glass.ior)
-        };
-        (1.0 - r) * glass.tint
+        if glass.thin_walled {
+            return (1.0 - self.thin_wall_reflectance(cos, outside, glass.ior)) * glass.tint;
+        }
+        Vec3::splat(1.0 - self.reflectance(cos, outside, glass.ior))
     }
 
     /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.
