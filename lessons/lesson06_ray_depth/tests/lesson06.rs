@@ -1031,8 +1031,16 @@ fn the_reference_s_own_error_is_measured_and_small() {
     measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[1e-2]);
     let renders = lesson06_ray_depth::lab::charts::chart_renders(0, 1);
     assert_eq!(renderer.task_renders(), Some(renders));
-    let uncertainty = measured.reference_uncertainty;
-    assert!(uncertainty > 0.0 && uncertainty < 1e-4, "{uncertainty}");
+    let weight_change = measured.reference_weight_change;
+    assert!(
+        weight_change > 0.0 && weight_change < 1e-4,
+        "{weight_change}"
+    );
+    // What the rays it cuts off bring back changes it too (light trapped round the diamond's
+    // bubble); the error bar is the larger of the two.
+    assert!(measured.reference_cut_off > 0.0, "{measured:?}");
+    let bar = weight_change.max(measured.reference_cut_off);
+    assert_eq!(measured.reference_uncertainty, bar);
     // Depth 0 sees no mirror and no glass: a large error.
     assert!(measured.depths[0].error > 0.1, "{:?}", measured.depths[0]);
     assert!(measured.reference.below_min_weight > 0);
@@ -1144,4 +1152,48 @@ fn rays_of_weight_zero_are_counted_not_cast_and_change_nothing() {
     let frame = render(&shallow, &invisible_ball(true), SMALL);
     assert_eq!(frame.stats.zero_weight, frame.stats.refraction);
     assert_eq!(frame.stats.out_of_depth, 2 * frame.stats.refraction);
+}
+
+/// The reference's error bar as the text gives it, at the chart's size: the rays the reference
+/// cuts off (light trapped by total internal reflection round the diamond's bubble) bringing
+/// back the background instead of black move it by more than a tenth of its minimum weight
+/// does; `--min-weight 0.001` comes within that bar, and depth 16 stays far outside it.
+#[test]
+fn the_reference_s_error_bar_is_what_the_text_says() {
+    use lesson06_ray_depth::lab::charts::{
+        REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, RENDER_SIZE, cut_off_switched, relative_error,
+    };
+    let scene = common::cli::load_scene(&common::lesson::default_scene::<Depth>()).unwrap();
+    let with = |max_depth: u32, min_weight: f32| Depth {
+        max_depth,
+        min_weight,
+        ..Depth::default()
+    };
+    let render = |lesson: &Depth| testkit::render(lesson, &scene, RENDER_SIZE);
+    let reference = with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT);
+    let black = render(&reference);
+    let background = render(&cut_off_switched(&reference));
+    let finer = render(&with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0));
+    let cut_off = relative_error(&background, &black);
+    let largest = testkit::largest_difference(&background, &black);
+    assert!(
+        relative_error(&finer, &black) < cut_off,
+        "the larger of the two"
+    );
+    let weighted = relative_error(&render(&with(REFERENCE_DEPTH, 0.001)), &black);
+    let deep = relative_error(&render(&with(16, 0.0)), &black);
+    assert!(weighted < cut_off, "{weighted} within {cut_off}");
+    assert!(deep > 4.0 * (weighted + cut_off), "depth 16: {deep}");
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    let text = text
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for said in [
+        format!("the reference moves by {cut_off:.1e} of its mean ({largest:.2} at the pixel"),
+        format!("within the reference's own error bar ({cut_off:.1e})"),
+    ] {
+        assert!(text.contains(&said), "README: {said:?}");
+    }
 }

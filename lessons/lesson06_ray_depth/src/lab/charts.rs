@@ -10,12 +10,15 @@
 //! tiny minimum weight [`REFERENCE_MIN_WEIGHT`]: without one, the default scene's tree grows
 //! about 1.3 times with every bounce (25 800 rays per camera ray at depth 48, a hundred
 //! seconds), nearly all of them carrying nothing visible. How much that weight changes the
-//! reference is measured, by rendering it again with a tenth of it, and printed.
+//! reference is measured, by rendering it again with a tenth of it, and printed; and so is how
+//! much the rays it cuts off change it (light that total internal reflection traps, which is
+//! still inside after [`REFERENCE_DEPTH`] bounces), by rendering it again with those rays
+//! bringing back the background instead of black. The larger is the reference's error bar.
 //!
 //! One PNG, beside `--out` and named after it with `_depth` added, or
 //! `out/lesson06_ray_depth_depth.png`:
-//! 1. error against depth, as a fraction of the reference's mean radiance, beside how much
-//!    the reference itself moves: error falls, and past the knee more depth buys no picture;
+//! 1. error against depth, as a fraction of the reference's mean radiance, beside the
+//!    reference's own error bar: error falls, and past the knee more depth buys no picture;
 //! 2. the rays each camera ray spawns against depth, beside 2^(depth+1) − 1, the full binary
 //!    tree that a surface splitting every ray in two would grow;
 //! 3. error against those rays, for the fixed depths and for the minimum weights: the cost as
@@ -39,7 +42,7 @@ use common::lesson::{
 use common::render::{Frame, RenderSettings, Renderer};
 use common::scene::Scene;
 
-use crate::{Switches, full_tree_rays};
+use crate::{OnDepthExhausted, Switches, full_tree_rays};
 
 /// The depths charted: 0 to this.
 pub const DEPTHS_CHARTED: u32 = 16;
@@ -135,13 +138,35 @@ fn point(lesson: &Switches, seconds: f64, frame: &Frame, reference: &Frame) -> D
 pub struct DepthChart {
     /// The reference, measured against itself (its time and rays).
     pub reference: DepthPoint,
-    /// How far the reference moves when its minimum weight is divided by ten: the error
-    /// below which the other points cannot be told apart from it.
+    /// How far the reference moves when its minimum weight is divided by ten.
+    pub reference_weight_change: f64,
+    /// How far the reference moves when the rays it cuts off (past its depth, or below its
+    /// minimum weight) bring back something else ([`cut_off_switched`]): above all light that
+    /// total internal reflection traps, still inside after [`REFERENCE_DEPTH`] bounces.
+    pub reference_cut_off: f64,
+    /// The same, at the pixel it moves most: the largest difference of one channel, in
+    /// linear radiance.
+    pub reference_cut_off_largest: f32,
+    /// The larger of the two: the reference's error bar, below which the other points cannot
+    /// be told apart from it.
     pub reference_uncertainty: f64,
     /// `--max-depth` 0, 1, ...
     pub depths: Vec<DepthPoint>,
     /// Each minimum weight, at the reference's depth.
     pub weighted: Vec<DepthPoint>,
+}
+
+/// The reference's switches with what a ray cut off brings back switched: the background
+/// where it brought black, black otherwise.
+pub fn cut_off_switched(reference: &Switches) -> Switches {
+    let on_depth_exhausted = match reference.on_depth_exhausted {
+        OnDepthExhausted::Black => OnDepthExhausted::Background,
+        _ => OnDepthExhausted::Black,
+    };
+    Switches {
+        on_depth_exhausted,
+        ..reference.clone()
+    }
 }
 
 /// Measures `switches` on `scene` at every depth from 0 to `deepest` and at every minimum
@@ -164,9 +189,22 @@ pub fn measure_depths(
     let (seconds, reference) = timed(&reference_lesson, &scene, settings, renderer);
     let finer = with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0);
     let finer = render_lesson(&finer, &scene, settings, renderer);
+    let cut_off = render_lesson(
+        &cut_off_switched(&reference_lesson),
+        &scene,
+        settings,
+        renderer,
+    );
+    let reference_weight_change = relative_error(&finer, &reference);
+    let reference_cut_off = relative_error(&cut_off, &reference);
+    let pairs = cut_off.pixels.iter().zip(&reference.pixels);
+    let largest = pairs.map(|(a, b)| (*a - *b).abs().max_element());
     DepthChart {
         reference: point(&reference_lesson, seconds, &reference, &reference),
-        reference_uncertainty: relative_error(&reference, &finer),
+        reference_weight_change,
+        reference_cut_off,
+        reference_cut_off_largest: largest.fold(0.0, f32::max),
+        reference_uncertainty: reference_weight_change.max(reference_cut_off),
         depths: (0..=deepest)
             .map(|d| measure(&with(d, 0.0), &scene, settings, renderer, &reference))
             .collect(),
@@ -200,6 +238,7 @@ pub fn chart_rows(measured: &DepthChart) -> Vec<Vec<Chart>> {
         reference_uncertainty,
         depths,
         weighted,
+        ..
     } = measured;
     let depth_axis = "--max-depth";
     let error_axis = "error, fraction of the mean (0 at the floor)";
@@ -207,7 +246,7 @@ pub fn chart_rows(measured: &DepthChart) -> Vec<Vec<Chart>> {
         depths.iter().map(|p| (p.max_depth as f64, f(p))).collect()
     };
     let knee = Chart {
-        title: format!("error against depth (the reference moves {reference_uncertainty:.0e})"),
+        title: format!("error against depth (the reference's own: {reference_uncertainty:.0e})"),
         x_label: depth_axis.to_string(),
         y_label: error_axis.to_string(),
         x_axis: Axis::Linear,
@@ -304,11 +343,11 @@ pub fn csv_row(kind: &str, point: &DepthPoint) -> String {
 }
 
 /// How many renders [`measure_depths`] makes up to `deepest` and at `weights` minimum
-/// weights: the reference, timed, and one with a tenth of its minimum weight, then each depth
-/// and each minimum weight, timed.
+/// weights: the reference, timed, one with a tenth of its minimum weight and one with its cut
+/// off rays switched, then each depth and each minimum weight, timed.
 pub fn chart_renders(deepest: u32, weights: usize) -> u64 {
     let timed = 1 + (deepest as usize + 1) + weights;
-    (timed * RENDER_REPEATS + 1) as u64
+    (timed * RENDER_REPEATS + 2) as u64
 }
 
 /// Every render [`measure_depths`] makes up to `deepest` and at `weights`, with how many
@@ -330,9 +369,16 @@ pub fn planned_renders<'a>(
         settings,
         times: times as u64,
     };
+    let reference = planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, RENDER_REPEATS);
+    let cut_off = Planned {
+        lesson: cut_off_switched(&reference.lesson),
+        times: 1,
+        ..planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, 1)
+    };
     let mut plan = vec![
-        planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, RENDER_REPEATS),
+        reference,
         planned(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0, 1),
+        cut_off,
     ];
     plan.extend((0..=deepest).map(|depth| planned(depth, 0.0, RENDER_REPEATS)));
     plan.extend(
@@ -370,8 +416,17 @@ pub fn run_charts(switches: &Switches, context: &RunContext<'_>) -> Result<()> {
     save_chart_rows(&chart_rows(&measured), &path)?;
     common::note!("{}: wrote {}", Switches::NAME, display_path(&path));
     common::note!(
-        "{}: the reference moves by {:.1e} of its mean with a tenth of its minimum weight",
+        "{}: the reference moves by {:.1e} of its mean with a tenth of its minimum weight, \
+         and by {:.1e} ({:.2} at the pixel where most) with the rays it cuts off bringing back \
+         {}: errors below {:.1e} are its own",
         Switches::NAME,
+        measured.reference_weight_change,
+        measured.reference_cut_off,
+        measured.reference_cut_off_largest,
+        match cut_off_switched(switches).on_depth_exhausted {
+            OnDepthExhausted::Background => "the background instead of black",
+            _ => "black instead",
+        },
         measured.reference_uncertainty
     );
     let mut lines = vec![
@@ -466,6 +521,9 @@ mod tests {
     fn the_charts_plot_what_was_measured() {
         let measured = DepthChart {
             reference: point(63, 1e-6, 2.0, 0.0),
+            reference_weight_change: 1e-7,
+            reference_cut_off: 1e-6,
+            reference_cut_off_largest: 1e-3,
             reference_uncertainty: 1e-6,
             depths: vec![point(0, 0.0, 0.5, 0.1), point(1, 0.0, 1.0, 0.01)],
             weighted: vec![point(63, 0.01, 0.7, 0.001)],
