@@ -40,11 +40,30 @@ pub fn with_dielectrics(scene: &Scene, ior: Option<f32>, thin_walled: bool) -> C
     Cow::Owned(scene)
 }
 
+/// What lessons 04 to 06 print when they start: [`CRITICAL_ANGLES_HEADING`], then the lines
+/// of [`critical_angles`] (nothing when the scene has no pair of media).
+pub fn critical_angles_listed(scene: &Scene) -> Vec<String> {
+    let lines = critical_angles(scene);
+    if lines.is_empty() {
+        return lines;
+    }
+    std::iter::once(CRITICAL_ANGLES_HEADING.to_string())
+        .chain(lines)
+        .collect()
+}
+
+/// Says what [`critical_angles`] lists, and what it does not look at.
+pub const CRITICAL_ANGLES_HEADING: &str =
+    "critical angles of each pair of the scene's indices, whether or not the two media meet:";
+
 /// "water (1.333) -> vacuum (1): critical angle 48.6 degrees" for every pair of distinct
 /// indices among the solid dielectrics that the scene's objects are made of, and vacuum,
-/// denser first (the other way round has none). Thin walls bend nothing and are left out,
-/// and so are materials no object uses. At most [`MAX_CRITICAL_ANGLES`] lines: past them,
-/// one more says how many pairs were left out (a scene of 6,000 media has 18 million).
+/// denser first (the other way round has none). Where the objects are is not looked at: a
+/// pair is listed whether or not the two media meet anywhere in the scene (two balls apart in
+/// vacuum, a bubble that only the diamond around it touches), as
+/// [`CRITICAL_ANGLES_HEADING`] says. Thin walls bend nothing and are left out, and so are
+/// materials no object uses. At most [`MAX_CRITICAL_ANGLES`] lines: past them, one more says
+/// how many pairs were left out (a scene of 6,000 media has 18 million).
 pub fn critical_angles(scene: &Scene) -> Vec<String> {
     let used = |id: MaterialId| {
         scene.spheres.iter().any(|sphere| sphere.material == id)

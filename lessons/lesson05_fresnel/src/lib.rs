@@ -22,7 +22,7 @@ use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::{Hit, SphereIntersection};
-use common::lab::{critical_angles, scaled, with_dielectrics};
+use common::lab::{critical_angles_listed, scaled, with_dielectrics};
 use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::optics::{
@@ -158,10 +158,10 @@ impl Lesson for Switches {
         Cow::Owned(with_dielectrics(&scene, self.ior, self.thin_walled).into_owned())
     }
 
-    /// Lists the critical angle of every pair of media in the scene, denser first. (It only
+    /// Lists the critical angle of every pair of indices in the scene, denser first. (It only
     /// prints; what it prints, `lab::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
-        for line in critical_angles(scene) {
+        for line in critical_angles_listed(scene) {
             common::note!("{}: {line}", Self::NAME);
         }
     }

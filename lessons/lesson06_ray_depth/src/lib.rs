@@ -27,7 +27,7 @@ use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::{Hit, SphereIntersection};
-use common::lab::{critical_angles, scaled, with_dielectrics};
+use common::lab::{critical_angles_listed, scaled, with_dielectrics};
 use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::medium::VACUUM_IOR;
@@ -293,10 +293,10 @@ pub fn full_tree_rays(depth: u32) -> u64 {
 }
 
 impl Switches {
-    /// What the lesson says when it starts: the critical angles of the scene's media, and how
+    /// What the lesson says when it starts: the critical angles of the scene's indices, and how
     /// many rays the tree of one camera ray could hold at `--max-depth`.
     pub fn introduction(&self, scene: &Scene) -> Vec<String> {
-        let mut lines = critical_angles(scene);
+        let mut lines = critical_angles_listed(scene);
         lines.push(format!(
             "max-depth {}: a tree that split in two at every surface would hold up to {} \
              ray(s) per camera ray",

@@ -701,6 +701,7 @@ fn the_lesson_says_how_large_the_tree_could_grow() {
     assert_eq!(
         lines,
         [
+            common::lab::CRITICAL_ANGLES_HEADING,
             "ball (1.5) -> vacuum (1): critical angle 41.8 degrees",
             "max-depth 8: a tree that split in two at every surface would hold up to 511 ray(s) \
              per camera ray",
