@@ -890,3 +890,39 @@ fn lesson05_tints_each_ray_once_by_its_medium() {
 fn lesson06_tints_each_ray_once_by_its_medium() {
     each_ray_is_tinted_once_by_the_medium_it_travels_in(Depth::default(), true);
 }
+
+/// A ray a bounce would weigh by exactly 0 is not cast, and the tree says so: the camera ray
+/// of pixel 400,330 of the glass of water (at 960 × 540) crosses the water line from the air
+/// above, where both sides have vacuum's index and nothing is reflected.
+#[test]
+fn a_ray_of_weight_zero_shows_as_not_cast() {
+    use common::stats::NotCast;
+    let scene = testkit::workbook_scene("glass_of_water.toml");
+    let settings = testkit::settings(960, 540);
+    for (name, why) in [
+        (
+            "lesson05",
+            explain(&Fresnel::default(), &scene, settings, (400, 330)),
+        ),
+        (
+            "lesson06",
+            explain(&Depth::default(), &scene, settings, (400, 330)),
+        ),
+    ] {
+        let why = why.unwrap();
+        let root = &why.tree;
+        let zero = root
+            .children
+            .iter()
+            .find(|c| matches!(c.reached, Reached::NotCast(NotCast::ZeroWeight)));
+        let zero =
+            zero.unwrap_or_else(|| panic!("{name}: no ray of weight 0 under the camera ray"));
+        assert_eq!(zero.kind, RayKind::Reflection, "{name}");
+        assert_eq!((zero.weight, zero.contribution), (Vec3::ZERO, Vec3::ZERO));
+        let text = why.to_string();
+        assert!(
+            text.contains("reflection d1: not cast (weight 0); w 0; adds 0"),
+            "{name}: {text}"
+        );
+    }
+}

@@ -313,8 +313,10 @@ impl Switches {
     /// by exactly 0 (R = 0 where both sides have the same index, T = 0, a black tint, its
     /// medium's included) could add nothing, so it is not cast, and counted as such.
     fn weighed(&self, scene: &Scene, next: &Ray, factor: Vec3, stats: &mut RayStats) -> Vec3 {
-        if factor * scene.medium_tint(&next.media) == Vec3::ZERO {
-            return stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
+        let weight = factor * scene.medium_tint(&next.media);
+        if weight == Vec3::ZERO {
+            // Weighed as if traced, so that `--explain` measures its weight: 0.
+            return weight * stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
         }
         factor * self.radiance(scene, next, stats)
     }
