@@ -22,7 +22,7 @@ use std::borrow::Cow;
 
 use common::Vec3;
 use common::geometry::{Hit, SphereIntersection};
-use common::lab::{critical_angles, scaled, with_dielectrics};
+use common::lab::{critical_angles_listed, scaled, with_dielectrics};
 use common::lesson::{Lesson, not_taught_yet};
 use common::material::{Dielectric, Diffuse, Material};
 use common::optics::{
@@ -31,7 +31,7 @@ use common::optics::{
 };
 use common::ray::{Ray, RayKind, offset_fixed, offset_scaled, offset_ulps};
 use common::scene::Scene;
-use common::stats::RayStats;
+use common::stats::{NotCast, RayStats};
 use common::switch::{Cycle, Flip, Indices, Toggle, number_in};
 
 /// How many surfaces a path may bounce off before it gives up and returns black. Lesson 06 is
@@ -158,10 +158,10 @@ impl Lesson for Switches {
         Cow::Owned(with_dielectrics(&scene, self.ior, self.thin_walled).into_owned())
     }
 
-    /// Lists the critical angle of every pair of media in the scene, denser first. (It only
+    /// Lists the critical angle of every pair of indices in the scene, denser first. (It only
     /// prints; what it prints, `lab::critical_angles`, is what `tests/lesson04.rs` tests.)
     fn introduce(&self, scene: &Scene) {
-        for line in critical_angles(scene) {
+        for line in critical_angles_listed(scene) {
             common::note!("{}: {line}", Self::NAME);
         }
     }
@@ -173,8 +173,14 @@ impl Lesson for Switches {
 
 impl Switches {
     /// The radiance arriving along `ray`: what the renderer asks `trace` for, and what every
-    /// ray a surface spawns brings back.
+    /// ray a surface spawns brings back: what it finds, tinted by the medium it crossed to get
+    /// there.
     fn radiance(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
+        scene.medium_tint(&ray.media) * self.found(scene, ray, stats)
+    }
+
+    /// What `ray` finds: the background, or the surface it meets, shaded.
+    fn found(&self, scene: &Scene, ray: &Ray, stats: &mut RayStats) -> Vec3 {
         let Some(hit) = scene.cast(ray, f32::INFINITY, stats) else {
             return scene.background.radiance(ray.dir);
         };
@@ -256,7 +262,8 @@ impl Switches {
 
     /// A transparent surface: it reflects the fraction `R` of the light and lets `T = 1 − R`
     /// through, bent by Snell's law (or straight, through a thin wall); both rays are traced.
-    /// The tint multiplies the light that crosses, not the light reflected.
+    /// A thin wall tints the light it lets through; a solid's tint is its medium's, which
+    /// `radiance` applies to the light that crosses it, reflected inside or not.
     fn shade_dielectric(
         &self,
         scene: &Scene,
@@ -275,8 +282,9 @@ impl Switches {
             let r = self.thin_wall_reflectance(cos_i, n1, glass.ior);
             let origin = self.refraction_origin(ray, hit, ray.dir);
             let through = ray.spawn(RayKind::Refraction, origin, ray.dir, hit.object);
-            let transmitted = (1.0 - r) * glass.tint * self.radiance(scene, &through, stats);
-            return transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats);
+            let transmitted = self.weighed(scene, &through, (1.0 - r) * glass.tint, stats);
+            let reflected = self.reflected_ray(ray, hit);
+            return transmitted + self.weighed(scene, &reflected, Vec3::splat(r), stats);
         }
         // n1 is the medium the ray is in; n2 the one it is in after crossing this surface.
         let media = ray.media.crossing(hit.object, glass.medium());
@@ -296,8 +304,21 @@ impl Switches {
             .spawn(RayKind::Refraction, origin, direction, hit.object)
             .into_media(media);
         let scale = self.radiance_scale(n1, n2);
-        let transmitted = (1.0 - r) * glass.tint * scale * self.radiance(scene, &refracted, stats);
-        transmitted + r * self.radiance(scene, &self.reflected_ray(ray, hit), stats)
+        let transmitted = self.weighed(scene, &refracted, Vec3::splat((1.0 - r) * scale), stats);
+        let reflected = self.reflected_ray(ray, hit);
+        transmitted + self.weighed(scene, &reflected, Vec3::splat(r), stats)
+    }
+
+    /// The light along `next` times `factor` (R, or T and a thin wall's tint): a ray weighed
+    /// by exactly 0 (R = 0 where both sides have the same index, T = 0, a black tint, its
+    /// medium's included) could add nothing, so it is not cast, and counted as such.
+    fn weighed(&self, scene: &Scene, next: &Ray, factor: Vec3, stats: &mut RayStats) -> Vec3 {
+        let weight = factor * scene.medium_tint(&next.media);
+        if weight == Vec3::ZERO {
+            // Weighed as if traced, so that `--explain` measures its weight: 0.
+            return weight * stats.not_cast(next, NotCast::ZeroWeight, Vec3::ZERO);
+        }
+        factor * self.radiance(scene, next, stats)
     }
 
     /// The mirror reflection of `ray` at `hit`, which stays in the medium the ray is in.
@@ -310,15 +331,13 @@ impl Switches {
     /// What a shadow ray keeps of a light's radiance crossing a surface of `glass` at `cos`
     /// with the medium of index `outside` around it (`--glass-shadows transmit`): `T` of a
     /// solid dielectric, taken from outside into it at both its sides (the straight ray stands
-    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall, times
-    /// the tint.
+    /// for the bent one, and meets both sides at the same angle), `T'` of a thin wall times
+    /// its tint. (A solid's tint is its medium's: the scene tints each stretch in it.)
     fn shadow_weight(&self, glass: &Dielectric, cos: f32, outside: f32) -> Vec3 {
-        let r = if glass.thin_walled {
-            self.thin_wall_reflectance(cos, outside, glass.ior)
-        } else {
-            self.reflectance(cos, outside, glass.ior)
-        };
-        (1.0 - r) * glass.tint
+        if glass.thin_walled {
+            return (1.0 - self.thin_wall_reflectance(cos, outside, glass.ior)) * glass.tint;
+        }
+        Vec3::splat(1.0 - self.reflectance(cos, outside, glass.ior))
     }
 
     /// A matte surface: ambient light, plus each point light that a shadow ray finds unblocked.

@@ -701,6 +701,7 @@ fn the_lesson_says_how_large_the_tree_could_grow() {
     assert_eq!(
         lines,
         [
+            common::lab::CRITICAL_ANGLES_HEADING,
             "ball (1.5) -> vacuum (1): critical angle 41.8 degrees",
             "max-depth 8: a tree that split in two at every surface would hold up to 511 ray(s) \
              per camera ray",
@@ -1031,8 +1032,16 @@ fn the_reference_s_own_error_is_measured_and_small() {
     measure_depths(&Depth::default(), &scene, settings, &renderer, 0, &[1e-2]);
     let renders = lesson06_ray_depth::lab::charts::chart_renders(0, 1);
     assert_eq!(renderer.task_renders(), Some(renders));
-    let uncertainty = measured.reference_uncertainty;
-    assert!(uncertainty > 0.0 && uncertainty < 1e-4, "{uncertainty}");
+    let weight_change = measured.reference_weight_change;
+    assert!(
+        weight_change > 0.0 && weight_change < 1e-4,
+        "{weight_change}"
+    );
+    // What the rays it cuts off bring back changes it too (light trapped round the diamond's
+    // bubble); the error bar is the larger of the two.
+    assert!(measured.reference_cut_off > 0.0, "{measured:?}");
+    let bar = weight_change.max(measured.reference_cut_off);
+    assert_eq!(measured.reference_uncertainty, bar);
     // Depth 0 sees no mirror and no glass: a large error.
     assert!(measured.depths[0].error > 0.1, "{:?}", measured.depths[0]);
     assert!(measured.reference.below_min_weight > 0);
@@ -1120,4 +1129,72 @@ fn a_render_of_days_is_refused_before_it_starts() {
 #[test]
 fn the_scene_is_prepared_at_the_scale_and_intersection_asked() {
     testkit::assert_prepares_scale_and_intersection::<Depth>();
+}
+
+/// A ball of the index around it reflects nothing: `follow` casts no ray of factor 0, counts
+/// each in `zero_weight` (one per refracted ray), and the ball does not show. A ray of weight
+/// 0 past the depth limit is counted there, as before: at depth 1 the reflected rays the ball
+/// would spawn inside it are out of depth, not of weight 0.
+#[test]
+fn rays_of_weight_zero_are_counted_not_cast_and_change_nothing() {
+    use testkit::{SMALL, invisible_ball, largest_difference, render};
+    let lesson = Depth::default();
+    let with = render(&lesson, &invisible_ball(true), SMALL);
+    let without = render(&lesson, &invisible_ball(false), SMALL);
+    assert!(with.stats.refraction > 0, "the ball is in view");
+    assert_eq!(with.stats.reflection, 0);
+    assert_eq!(with.stats.zero_weight, with.stats.refraction);
+    let off = largest_difference(&with, &without);
+    assert!(off < 1e-5, "the ball shows: {off}");
+    let shallow = Depth {
+        max_depth: 1,
+        ..Depth::default()
+    };
+    let frame = render(&shallow, &invisible_ball(true), SMALL);
+    assert_eq!(frame.stats.zero_weight, frame.stats.refraction);
+    assert_eq!(frame.stats.out_of_depth, 2 * frame.stats.refraction);
+}
+
+/// The reference's error bar as the text gives it, at the chart's size: the rays the reference
+/// cuts off (light trapped by total internal reflection round the diamond's bubble) bringing
+/// back the background instead of black move it by more than a tenth of its minimum weight
+/// does; `--min-weight 0.001` comes within that bar, and depth 16 stays far outside it.
+#[test]
+fn the_reference_s_error_bar_is_what_the_text_says() {
+    use lesson06_ray_depth::lab::charts::{
+        REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT, RENDER_SIZE, cut_off_switched, relative_error,
+    };
+    let scene = common::cli::load_scene(&common::lesson::default_scene::<Depth>()).unwrap();
+    let with = |max_depth: u32, min_weight: f32| Depth {
+        max_depth,
+        min_weight,
+        ..Depth::default()
+    };
+    let render = |lesson: &Depth| testkit::render(lesson, &scene, RENDER_SIZE);
+    let reference = with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT);
+    let black = render(&reference);
+    let background = render(&cut_off_switched(&reference));
+    let finer = render(&with(REFERENCE_DEPTH, REFERENCE_MIN_WEIGHT / 10.0));
+    let cut_off = relative_error(&background, &black);
+    let largest = testkit::largest_difference(&background, &black);
+    assert!(
+        relative_error(&finer, &black) < cut_off,
+        "the larger of the two"
+    );
+    let weighted = relative_error(&render(&with(REFERENCE_DEPTH, 0.001)), &black);
+    let deep = relative_error(&render(&with(16, 0.0)), &black);
+    assert!(weighted < cut_off, "{weighted} within {cut_off}");
+    assert!(deep > 4.0 * (weighted + cut_off), "depth 16: {deep}");
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    let text = text
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for said in [
+        format!("the reference moves by {cut_off:.1e} of its mean ({largest:.2} at the pixel"),
+        format!("within the reference's own error bar ({cut_off:.1e})"),
+    ] {
+        assert!(text.contains(&said), "README: {said:?}");
+    }
 }
