@@ -130,8 +130,25 @@ fn matches_at(text: &str, at: usize, words: &str) -> Option<usize> {
 }
 
 /// How many bytes of a number start `text`: digits, thousands commas between digits, one
-/// decimal point.
+/// decimal point, and an exponent (`1.4e-3`).
 fn number_length(text: &str) -> usize {
+    let mantissa = mantissa_length(text);
+    let rest = &text.as_bytes()[mantissa..];
+    let sign = usize::from(matches!(rest.get(1), Some(b'-' | b'+')));
+    let digits = rest
+        .iter()
+        .skip(1 + sign)
+        .take_while(|b| b.is_ascii_digit())
+        .count();
+    if mantissa > 0 && rest.first() == Some(&b'e') && digits > 0 {
+        mantissa + 1 + sign + digits
+    } else {
+        mantissa
+    }
+}
+
+/// The digits, commas and point of a number at the start of `text`.
+fn mantissa_length(text: &str) -> usize {
     let bytes = text.as_bytes();
     let mut end = 0;
     let mut point = false;
@@ -151,8 +168,13 @@ fn number_length(text: &str) -> usize {
     end
 }
 
-/// `value` printed as `like` is: its decimals, and thousands commas if it has any.
+/// `value` printed as `like` is: its decimals, its exponent if it has one, and thousands commas
+/// if it has any.
 fn print_like(value: f64, like: &str) -> String {
+    if let Some((mantissa, _)) = like.split_once('e') {
+        let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len());
+        return format!("{value:.decimals$e}");
+    }
     let decimals = like.split_once('.').map_or(0, |(_, d)| d.len());
     let text = format!("{value:.decimals$}");
     if !like.contains(',') {
@@ -351,4 +373,10 @@ fn a_quote_is_found_in_wrapped_text_and_printed_as_it_is() {
     assert_eq!(number_length("1,994, then"), 5);
     assert_eq!(number_length("3.27 M"), 4);
     assert_eq!(number_length("8."), 1);
+    assert_eq!(number_length("1.4e-3 with"), 6);
+    assert_eq!(number_length("2e6 rays"), 3);
+    assert_eq!(number_length("3 e-3"), 1);
+    assert_eq!(number_length("5e-"), 1);
+    assert_eq!(print_like(0.001_23, "1.4e-3"), "1.2e-3");
+    assert_eq!(print_like(0.000_123, "2e-6"), "1e-4");
 }

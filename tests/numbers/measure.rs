@@ -199,6 +199,43 @@ fn differ_from_exact(model: &str) -> (f64, f64, f64) {
     )
 }
 
+/// A number of lesson 06's `--chart`, measured as the chart measures it (once): `error_at_D`
+/// and `rays_at_D` at depth D, `weight_error_W` and `weight_rays_W` at minimum weight W.
+fn chart_number(name: &str) -> f64 {
+    use lesson06_ray_depth::lab::charts::{
+        DEPTHS_CHARTED, DepthChart, MIN_WEIGHTS, RENDER_SIZE, measure_depths,
+    };
+    static CHART: std::sync::OnceLock<DepthChart> = std::sync::OnceLock::new();
+    let chart = CHART.get_or_init(|| {
+        let scene = scene::<lesson06_ray_depth::Switches>();
+        let renderer = common::render::Renderer::new(None).unwrap();
+        let lesson = lesson06_ray_depth::Switches::default();
+        measure_depths(
+            &lesson,
+            &scene,
+            RENDER_SIZE,
+            &renderer,
+            DEPTHS_CHARTED,
+            &MIN_WEIGHTS,
+        )
+    });
+    let (what, at) = name.rsplit_once('_').expect("a quantity and where");
+    let at: f64 = at.parse().expect("a depth or a weight");
+    let point = match what {
+        "error_at" | "rays_at" => &chart.depths[at as usize],
+        _ => chart
+            .weighted
+            .iter()
+            .find(|p| (p.min_weight as f64 - at).abs() < 1e-9)
+            .expect("a weight the chart measures"),
+    };
+    match what {
+        "error_at" | "weight_error" => point.error,
+        "rays_at" | "weight_rays" => point.tree_rays,
+        other => panic!("no chart quantity {other:?}"),
+    }
+}
+
 /// The measurement called `name`, measured once however many quotes give it.
 ///
 /// # Panics
@@ -361,6 +398,27 @@ fn measure(name: &str) -> f64 {
             let depth = &depth["lesson06.rays_per_camera_ray_480x270_depth_".len()..];
             tree_rays_per_camera_ray(&render::<L06>(&["--max-depth", depth], settings(480, 270)))
         }
+        chart if chart.starts_with("lesson06.chart.") => {
+            chart_number(&chart["lesson06.chart.".len()..])
+        }
+        "lesson06.full_tree_depth_16" => lesson06_ray_depth::full_tree_rays(16) as f64,
+        "lesson06.growth_at_depth_16" => {
+            let frame = render::<L06>(&["--max-depth", "16"], settings(480, 270));
+            frame.stats.by_depth[16] as f64 / frame.stats.by_depth[15] as f64
+        }
+        at_960 if at_960.starts_with("lesson06.960x540_depth_") => {
+            // lesson06.960x540_depth_<depth>.<count>
+            let (depth, count) = at_960["lesson06.960x540_depth_".len()..]
+                .split_once('.')
+                .unwrap();
+            let frame = render::<L06>(&["--max-depth", depth], DEFAULT);
+            match count {
+                "rays" => frame.stats.total() as f64,
+                "out_of_depth" => frame.stats.out_of_depth as f64,
+                other => panic!("no count {other:?}"),
+            }
+        }
+        "lesson06.rays_480x270" => render::<L06>(&[], settings(480, 270)).stats.total() as f64,
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
