@@ -418,6 +418,19 @@ fn measure(name: &str) -> f64 {
                 other => panic!("no count {other:?}"),
             }
         }
+        sized if sized.starts_with("rays.") => {
+            // rays.<lesson01|lesson02>.<width>x<height>
+            let mut parts = sized["rays.".len()..].split('.');
+            let lesson = parts.next().unwrap();
+            let (width, height) = parts.next().unwrap().split_once('x').unwrap();
+            let size = settings(width.parse().unwrap(), height.parse().unwrap());
+            let frame = match lesson {
+                "lesson01" => render::<L01>(&[], size),
+                "lesson02" => render::<L02>(&[], size),
+                other => panic!("no lesson {other:?} here"),
+            };
+            frame.stats.total() as f64
+        }
         "lesson06.rays_480x270" => render::<L06>(&[], settings(480, 270)).stats.total() as f64,
         unknown => panic!("no measurement called {unknown:?}"),
     }
