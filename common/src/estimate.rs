@@ -619,30 +619,12 @@ mod tests {
         }
     }
 
-    /// The rays a render of every pixel's sample casts with `trace`.
-    fn every_pixel(
+    /// The rays each row of a render of every pixel's sample casts with `trace`.
+    fn rows(
         scene: &Scene,
         settings: RenderSettings,
         trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
-    ) -> f64 {
-        let camera = Camera::new(&scene.camera, settings.width, settings.height);
-        let media = scene.media_at(scene.camera.position);
-        let mut stats = RayStats::default();
-        for y in 0..settings.height {
-            for x in 0..settings.width {
-                let ray = camera_ray(&camera, &media, settings, x, y, 0);
-                trace(scene, &ray, &mut stats);
-            }
-        }
-        stats.total() as f64
-    }
-
-    /// The rays of the costliest row of a render of every pixel's sample with `trace`.
-    fn costliest_row(
-        scene: &Scene,
-        settings: RenderSettings,
-        trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
-    ) -> f64 {
+    ) -> Vec<f64> {
         let camera = Camera::new(&scene.camera, settings.width, settings.height);
         let media = scene.media_at(scene.camera.position);
         (0..settings.height)
@@ -657,7 +639,25 @@ mod tests {
                 }
                 stats.total() as f64
             })
-            .fold(0.0, f64::max)
+            .collect()
+    }
+
+    /// The rays a render of every pixel's sample casts with `trace`.
+    fn every_pixel(
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    ) -> f64 {
+        rows(scene, settings, trace).iter().sum()
+    }
+
+    /// The rays of the costliest row of a render of every pixel's sample with `trace`.
+    fn costliest_row(
+        scene: &Scene,
+        settings: RenderSettings,
+        trace: &impl Fn(&Scene, &Ray, &mut RayStats) -> Vec3,
+    ) -> f64 {
+        rows(scene, settings, trace).into_iter().fold(0.0, f64::max)
     }
 
     fn settings(width: u32, height: u32) -> RenderSettings {

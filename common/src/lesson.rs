@@ -464,6 +464,39 @@ pub fn display_path(path: &Path) -> String {
     }
 }
 
+/// For tests of what runs a lesson (estimates, the window's passes): a lesson whose tracer
+/// casts one ray a sample, into the scene, and sees white.
+#[cfg(test)]
+pub(crate) mod one_ray {
+    use super::*;
+
+    crate::switches! {
+        /// A lesson of no switches, whose tracer casts one ray.
+        #[derive(clap::Args, Clone, Debug)]
+        pub struct OneRay {}
+    }
+
+    impl Lesson for OneRay {
+        const NAME: &'static str = "one ray";
+        const TITLE: &'static str = "a lesson for a test";
+        type Lab = NoLab;
+
+        fn trace(&self, scene: &Scene, ray: &crate::ray::Ray, stats: &mut RayStats) -> Vec3 {
+            scene.cast(ray, f32::INFINITY, stats);
+            Vec3::ONE
+        }
+    }
+
+    /// A scene of nothing but a camera.
+    pub fn empty_scene() -> Scene {
+        Scene::from_toml(
+            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
+            "test.toml",
+        )
+        .unwrap()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -476,32 +509,13 @@ mod tests {
         assert!(median(Vec::new()).is_nan());
     }
 
-    crate::switches! {
-        /// A lesson of no switches, whose tracer casts one ray.
-        #[derive(clap::Args, Clone, Debug)]
-        struct OneRay {}
-    }
-
-    impl Lesson for OneRay {
-        const NAME: &'static str = "one ray";
-        const TITLE: &'static str = "a lesson for a test";
-        type Lab = NoLab;
-
-        fn trace(&self, scene: &Scene, ray: &crate::ray::Ray, stats: &mut RayStats) -> Vec3 {
-            scene.cast(ray, f32::INFINITY, stats);
-            Vec3::ZERO
-        }
-    }
+    use one_ray::OneRay;
 
     /// An instrument's estimate is the sum of its renders', each as many times as it is
     /// made: its rays, its time and its busiest thread's rays alike.
     #[test]
     fn a_plan_costs_the_sum_of_its_renders() {
-        let scene = Scene::from_toml(
-            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
-            "test.toml",
-        )
-        .unwrap();
+        let scene = one_ray::empty_scene();
         let renderer = Renderer::new(Some(2)).unwrap();
         let settings = |width| RenderSettings {
             width,

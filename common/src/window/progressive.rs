@@ -239,37 +239,13 @@ mod tests {
         assert_eq!(watch.percent_done(settings(7, 3, 1)), 14, "3 of 21");
     }
 
-    crate::switches! {
-        /// A lesson of no switches, whose tracer casts one ray.
-        #[derive(clap::Args, Clone, Debug)]
-        struct OneRay {}
-    }
-
-    impl Lesson for OneRay {
-        const NAME: &'static str = "one ray";
-        const TITLE: &'static str = "a lesson for a test";
-        type Lab = crate::lesson::NoLab;
-
-        fn trace(
-            &self,
-            scene: &Scene,
-            ray: &crate::ray::Ray,
-            stats: &mut crate::stats::RayStats,
-        ) -> Vec3 {
-            scene.cast(ray, f32::INFINITY, stats);
-            Vec3::ONE
-        }
-    }
+    use crate::lesson::one_ray::{OneRay, empty_scene};
 
     /// A render in the window counts its full pass's pixels and rays into the watch, against
     /// its estimate, and hands over every pass; one past `--max-rays` is refused before any.
     #[test]
     fn the_full_pass_is_counted_against_its_estimate() {
-        let scene = Scene::from_toml(
-            "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nvfov = 40\n",
-            "test.toml",
-        )
-        .unwrap();
+        let scene = empty_scene();
         let renderer = Renderer::new(Some(2)).unwrap();
         let frame = settings(40, 20, 4);
         let watch = Watch::default();
