@@ -51,6 +51,87 @@ fn acne_share_on<L: Lesson + Default>(name: &str, size: RenderSettings) -> f64 {
     acne as f64 / shown as f64
 }
 
+/// `L` with the switches `args`, rendered on `scene` at `size`.
+fn render_on<L: Lesson>(args: &[&str], scene: &Scene, size: RenderSettings) -> Frame {
+    let lesson = testkit::cli::<L>(args).lesson;
+    testkit::render(&lesson, scene, size)
+}
+
+/// Lesson 02's telephoto scene at `ratio` radii (as `--sweep` moves it there; `None`: as its
+/// file gives it, 3000 radii) with `--offset scaled` and `--intersection intersection` at
+/// 960x540: the share of pixels with acne, and the share more than the sweep's 8 levels from
+/// its reference (`scaled`, `stable`, 100 radii).
+fn telephoto_shares(intersection: &str, ratio: Option<f32>) -> (f64, f64) {
+    use lesson02_epsilon::Switches as L02;
+    use lesson02_epsilon::lab::sweep::{
+        REFERENCE_RATIO, TELEPHOTO_SCENE, VISIBLE_DIFFERENCE, telephoto,
+    };
+    let source = testkit::workbook_scene(TELEPHOTO_SCENE);
+    let shown = |intersection: &str, ratio: Option<f32>| {
+        let args = ["--offset", "scaled", "--intersection", intersection];
+        let scene = ratio.map_or_else(|| source.clone(), |ratio| telephoto(&source, ratio));
+        render_on::<L02>(&args, &scene, DEFAULT)
+    };
+    static REFERENCE: std::sync::OnceLock<image::RgbImage> = std::sync::OnceLock::new();
+    let reference = REFERENCE
+        .get_or_init(|| common::image_io::to_rgb8(&shown("stable", Some(REFERENCE_RATIO)), false));
+    let frame = shown(intersection, ratio);
+    let image = common::image_io::to_rgb8(&frame, false);
+    let differing = common::snapshot::compare(&image, reference, VISIBLE_DIFFERENCE)
+        .expect("the same size")
+        .differing_pixels;
+    let pixels = frame.pixels.len() as f64;
+    (acne_share(&frame), differing as f64 / pixels)
+}
+
+/// Tree rays per camera ray of lesson 06's diamond rendered on its own (the scene without the
+/// other spheres) at `--max-depth 20`, 960x540, with its bubble or without.
+fn diamond_alone(bubble: bool) -> f64 {
+    use lesson06_ray_depth::Switches as L06;
+    let mut scene = scene::<L06>();
+    let kept: Vec<&str> = if bubble {
+        vec!["diamond", "air"]
+    } else {
+        vec!["diamond"]
+    };
+    let names = scene.material_names.clone();
+    scene
+        .spheres
+        .retain(|s| kept.contains(&names[s.material.0 as usize].as_str()));
+    tree_rays_per_camera_ray(&render_on::<L06>(&["--max-depth", "20"], &scene, DEFAULT))
+}
+
+/// The mean grey level (of the three sRGB channels) of the last 10 pixels inside Snell's window
+/// on the centre row's right, in lesson 05's window scene at 540x540 with `--fresnel model`,
+/// as lessons/pictures.sh renders it. The window's edge is where the view ray is the critical
+/// angle of water into vacuum from straight up.
+fn window_edge_grey(model: &str) -> f64 {
+    use lesson05_fresnel::Switches as L05;
+    let scene = testkit::workbook_scene("lesson05_window.toml");
+    let size = settings(540, 540);
+    let frame = render_on::<L05>(&["--fresnel", model], &scene, size);
+    let image = common::image_io::to_rgb8(&frame, false);
+    let water = common::optics::refractive_index("water").expect("water");
+    let critical = common::optics::critical_angle(water, 1.0).expect("water is denser") as f64;
+    let half = 0.5 * size.width as f64;
+    let radius = critical.tan() / (0.5 * scene.camera.vfov as f64).to_radians().tan() * half;
+    // Pixel x's centre is x + 0.5 - half from the middle.
+    let last_inside = (half + radius - 0.5).floor() as u32;
+    let row = size.height / 2;
+    let levels: Vec<f64> = (last_inside - 9..=last_inside)
+        .map(|x| {
+            image
+                .get_pixel(x, row)
+                .0
+                .iter()
+                .map(|&c| c as f64)
+                .sum::<f64>()
+                / 3.0
+        })
+        .collect();
+    levels.iter().sum::<f64>() / levels.len() as f64
+}
+
 /// The share of a frame's pixels with acne.
 fn acne_share(frame: &Frame) -> f64 {
     frame.acne_pixels() as f64 / frame.pixels.len() as f64
@@ -432,6 +513,40 @@ fn measure(name: &str) -> f64 {
             frame.stats.total() as f64
         }
         "lesson06.rays_480x270" => render::<L06>(&[], settings(480, 270)).stats.total() as f64,
+        tele if tele.starts_with("lesson02.telephoto_") => {
+            // lesson02.telephoto_<intersection>_<ratio|as-file>.<acne|differ>
+            let (which, share) = tele["lesson02.telephoto_".len()..].split_once('.').unwrap();
+            let (intersection, ratio) = which.split_once('_').unwrap();
+            let ratio = (ratio != "as-file").then(|| ratio.parse().unwrap());
+            let (acne, differ) = telephoto_shares(intersection, ratio);
+            match share {
+                "acne" => acne,
+                "differ" => differ,
+                other => panic!("no share {other:?}"),
+            }
+        }
+        "lesson06.diamond_alone_with_bubble" => diamond_alone(true),
+        "lesson06.diamond_alone_without_bubble" => diamond_alone(false),
+        "lesson05.window_edge_grey_naive" => window_edge_grey("schlick-naive"),
+        "lesson05.window_edge_grey_exact" => window_edge_grey("exact"),
+        "lesson01.mirror_pixels_per_acne_pixel" => 1.0 / measured("lesson01.mirror_acne"),
+        "lesson06.furnace_head_on_r" => common::optics::normal_reflectance(1.0, 1.5) as f64,
+        loss if loss.starts_with("lesson06.furnace_head_on_loss_depth_") => {
+            // What a glass ball (1.5) in lesson 06's furnace loses head-on, traced to depth D
+            // with black beyond: T·R^(D−1).
+            let depth: i32 = loss["lesson06.furnace_head_on_loss_depth_".len()..]
+                .parse()
+                .unwrap();
+            let r = measured("lesson06.furnace_head_on_r");
+            (1.0 - r) * r.powi(depth - 1)
+        }
+        // Constants the texts quote, read where the code defines them.
+        "common.differ_levels" => common::compare::DIFFER_LEVELS as f64,
+        "lesson02.visible_difference" => lesson02_epsilon::lab::sweep::VISIBLE_DIFFERENCE as f64,
+        "lesson05.max_depth" => lesson05_fresnel::MAX_DEPTH as f64,
+        "lesson01.pixels_160x90" => render::<L01>(&[], small).pixels.len() as f64,
+        // The largest f32 whose square does not overflow.
+        "f32.largest_square_root" => (f32::MAX as f64).sqrt(),
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
