@@ -132,6 +132,11 @@ fn window_edge_grey(model: &str) -> f64 {
     levels.iter().sum::<f64>() / levels.len() as f64
 }
 
+/// One step of an `f32` at `x`: the distance to the next larger one.
+fn ulp(x: f32) -> f64 {
+    (f32::from_bits(x.to_bits() + 1) - x) as f64
+}
+
 /// The share of a frame's pixels with acne.
 fn acne_share(frame: &Frame) -> f64 {
     frame.acne_pixels() as f64 / frame.pixels.len() as f64
@@ -547,6 +552,27 @@ fn measure(name: &str) -> f64 {
         "lesson01.pixels_160x90" => render::<L01>(&[], small).pixels.len() as f64,
         // The largest f32 whose square does not overflow.
         "f32.largest_square_root" => (f32::MAX as f64).sqrt(),
+        "f32.ulp_10000" => ulp(10_000.0),
+        "f32.ulp_16384" => ulp(16_384.0),
+        "lesson02.ulps_step_near_zero_at_1e-4" => {
+            // `--offset ulps` near zero steps by a fixed amount; at scale 1e-4, in units of
+            // the original scene.
+            let point = common::Vec3::ZERO;
+            let moved = common::ray::offset_ulps(point, common::Vec3::Y, common::Vec3::Y);
+            (moved - point).length() as f64 / 1e-4
+        }
+        "lesson02.ulps_differ_at_1e-4" => {
+            // As `--sweep` measures it: against `scaled` at scale 1, 8 levels apart.
+            use lesson02_epsilon::lab::sweep::VISIBLE_DIFFERENCE;
+            let shown =
+                |args: &[&str]| common::image_io::to_rgb8(&render::<L02>(args, DEFAULT), false);
+            let reference = shown(&["--offset", "scaled"]);
+            let ulps = shown(&["--offset", "ulps", "--scale", "1e-4"]);
+            let differing = common::snapshot::compare(&ulps, &reference, VISIBLE_DIFFERENCE)
+                .expect("the same size")
+                .differing_pixels;
+            differing as f64 / (DEFAULT.width * DEFAULT.height) as f64
+        }
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
