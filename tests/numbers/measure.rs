@@ -421,6 +421,7 @@ fn measure(name: &str) -> f64 {
                 "self_hits" => frame.stats.self_hits as f64,
                 "acne_pixels" => frame.acne_pixels() as f64,
                 "refraction" => frame.stats.refraction as f64,
+                "tir_events" => frame.stats.total_internal_reflections as f64,
                 other => panic!("no count {other:?}"),
             }
         }
@@ -572,6 +573,16 @@ fn measure(name: &str) -> f64 {
                 .expect("the same size")
                 .differing_pixels;
             differing as f64 / (DEFAULT.width * DEFAULT.height) as f64
+        }
+        "sky.half_texel_degrees" => {
+            // Half a texel of the workbook's sky map, in degrees of azimuth.
+            let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
+            let (width, _) = image::image_dimensions(&path).expect("the sky map");
+            0.5 * 360.0 / width as f64
+        }
+        "sky.width" => {
+            let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
+            image::image_dimensions(&path).expect("the sky map").0 as f64
         }
         unknown => panic!("no measurement called {unknown:?}"),
     }
