@@ -584,6 +584,7 @@ fn measure(name: &str) -> f64 {
             let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
             image::image_dimensions(&path).expect("the sky map").0 as f64
         }
+        "window.cap_share" => common::window::text::CAP_SHARE as f64,
         unknown => panic!("no measurement called {unknown:?}"),
     }
 }
