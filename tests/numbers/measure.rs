@@ -137,6 +137,21 @@ fn ulp(x: f32) -> f64 {
     (f32::from_bits(x.to_bits() + 1) - x) as f64
 }
 
+/// The share of the pixels of lesson 02's default frame with the switches `args` at 960x540
+/// that differ from `--offset scaled`'s at scale 1 by more than 8 levels, as `--sweep`
+/// measures it.
+fn lesson02_differ(args: &[&str]) -> f64 {
+    use lesson02_epsilon::Switches as L02;
+    use lesson02_epsilon::lab::sweep::VISIBLE_DIFFERENCE;
+    let shown = |args: &[&str]| common::image_io::to_rgb8(&render::<L02>(args, DEFAULT), false);
+    static REFERENCE: std::sync::OnceLock<image::RgbImage> = std::sync::OnceLock::new();
+    let reference = REFERENCE.get_or_init(|| shown(&["--offset", "scaled"]));
+    let differing = common::snapshot::compare(&shown(args), reference, VISIBLE_DIFFERENCE)
+        .expect("the same size")
+        .differing_pixels;
+    differing as f64 / (DEFAULT.width * DEFAULT.height) as f64
+}
+
 /// The share of a frame's pixels with acne.
 fn acne_share(frame: &Frame) -> f64 {
     frame.acne_pixels() as f64 / frame.pixels.len() as f64
@@ -562,18 +577,13 @@ fn measure(name: &str) -> f64 {
             let moved = common::ray::offset_ulps(point, common::Vec3::Y, common::Vec3::Y);
             (moved - point).length() as f64 / 1e-4
         }
-        "lesson02.ulps_differ_at_1e-4" => {
-            // As `--sweep` measures it: against `scaled` at scale 1, 8 levels apart.
-            use lesson02_epsilon::lab::sweep::VISIBLE_DIFFERENCE;
-            let shown =
-                |args: &[&str]| common::image_io::to_rgb8(&render::<L02>(args, DEFAULT), false);
-            let reference = shown(&["--offset", "scaled"]);
-            let ulps = shown(&["--offset", "ulps", "--scale", "1e-4"]);
-            let differing = common::snapshot::compare(&ulps, &reference, VISIBLE_DIFFERENCE)
-                .expect("the same size")
-                .differing_pixels;
-            differing as f64 / (DEFAULT.width * DEFAULT.height) as f64
-        }
+        "lesson02.ulps_differ_at_1e-4" => lesson02_differ(&["--offset", "ulps", "--scale", "1e-4"]),
+        "lesson02.fixed_1e-3_largest_differ_1_to_1e3" => ["1", "1e1", "1e2", "1e3"]
+            .iter()
+            .map(|scale| {
+                lesson02_differ(&["--offset", "fixed", "--epsilon", "1e-3", "--scale", scale])
+            })
+            .fold(0.0, f64::max),
         "sky.half_texel_degrees" => {
             // Half a texel of the workbook's sky map, in degrees of azimuth.
             let path = common::lesson::scenes_dir().join("envmaps/sky.hdr");
