@@ -465,24 +465,33 @@ pub fn display_path(path: &Path) -> String {
 }
 
 /// For tests of what runs a lesson (estimates, the window's passes): a lesson whose tracer
-/// casts one ray a sample, into the scene, and sees white.
+/// casts a given number of rays a sample, into the scene, and sees white.
 #[cfg(test)]
 pub(crate) mod one_ray {
     use super::*;
 
     crate::switches! {
-        /// A lesson of no switches, whose tracer casts one ray.
+        /// A lesson whose tracer casts `rays` rays a sample.
         #[derive(clap::Args, Clone, Debug)]
-        pub struct OneRay {}
+        pub struct Casts {
+            /// Rays a sample casts
+            #[arg(long, default_value_t = 1)]
+            pub rays: u64,
+        }
     }
 
-    impl Lesson for OneRay {
-        const NAME: &'static str = "one ray";
+    /// The lesson that casts one ray a sample.
+    pub const ONE_RAY: Casts = Casts { rays: 1 };
+
+    impl Lesson for Casts {
+        const NAME: &'static str = "casts";
         const TITLE: &'static str = "a lesson for a test";
         type Lab = NoLab;
 
         fn trace(&self, scene: &Scene, ray: &crate::ray::Ray, stats: &mut RayStats) -> Vec3 {
-            scene.cast(ray, f32::INFINITY, stats);
+            for _ in 0..self.rays {
+                scene.cast(ray, f32::INFINITY, stats);
+            }
             Vec3::ONE
         }
     }
@@ -509,7 +518,7 @@ mod tests {
         assert!(median(Vec::new()).is_nan());
     }
 
-    use one_ray::OneRay;
+    use one_ray::{Casts, ONE_RAY};
 
     /// An instrument's estimate is the sum of its renders', each as many times as it is
     /// made: its rays, its time and its busiest thread's rays alike.
@@ -523,14 +532,14 @@ mod tests {
             spp: 1,
         };
         let planned = |width, times| Planned {
-            lesson: OneRay {},
+            lesson: ONE_RAY,
             scene: Cow::Borrowed(&scene),
             settings: settings(width),
             times,
         };
         let plan = [planned(8, 1), planned(16, 3)];
         let all = estimate_plan("test", &plan, &renderer, f64::INFINITY).unwrap();
-        let one = |width| estimate_lesson(&OneRay {}, &scene, settings(width), &renderer);
+        let one = |width| estimate_lesson(&ONE_RAY, &scene, settings(width), &renderer);
         let (small, large) = (one(8), one(16));
         assert_eq!(all.rays, small.rays + 3.0 * large.rays);
         assert_eq!(all.rays, 64.0 + 3.0 * 128.0);
@@ -546,6 +555,25 @@ mod tests {
         assert!(all.seconds > 0.0 && !all.at_least && all.extrapolated.is_none());
         let refused = estimate_plan("test", &plan, &renderer, all.rays - 1.0).unwrap_err();
         assert_eq!(refused.what, "test (4 renders)");
+        // One render whose sample outgrows the budget makes the whole "at least".
+        let costly = Casts {
+            rays: 2 * crate::estimate::ESTIMATE_RAYS,
+        };
+        let with_costly = [
+            planned(8, 1),
+            Planned {
+                lesson: costly,
+                ..planned(8, 1)
+            },
+        ];
+        let all = estimate_plan("test", &with_costly, &renderer, f64::INFINITY).unwrap();
+        assert!(all.at_least, "{all:?}");
+        // A render made a million times takes a million times as long (within the clock's
+        // noise, which is far less than the factors a slip would make: a millionth, or a
+        // million seconds more).
+        let many = estimate_plan("test", &[planned(8, 1_000_000)], &renderer, f64::INFINITY);
+        let ratio = many.unwrap().seconds / one(8).seconds;
+        assert!((1e3..1e9).contains(&ratio), "{ratio}");
     }
 
     #[test]

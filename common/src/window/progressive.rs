@@ -239,7 +239,7 @@ mod tests {
         assert_eq!(watch.percent_done(settings(7, 3, 1)), 14, "3 of 21");
     }
 
-    use crate::lesson::one_ray::{OneRay, empty_scene};
+    use crate::lesson::one_ray::{ONE_RAY, empty_scene};
 
     /// A render in the window counts its full pass's pixels and rays into the watch, against
     /// its estimate, and hands over every pass; one past `--max-rays` is refused before any.
@@ -251,7 +251,7 @@ mod tests {
         let watch = Watch::default();
         let mut passes = Vec::new();
         render(
-            &OneRay {},
+            &ONE_RAY,
             &scene,
             frame,
             &renderer,
@@ -276,7 +276,7 @@ mod tests {
         let refused = Watch::default();
         let mut updates = Vec::new();
         render(
-            &OneRay {},
+            &ONE_RAY,
             &scene,
             frame,
             &renderer,

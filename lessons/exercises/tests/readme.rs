@@ -36,9 +36,10 @@ fn the_readme_quotes_the_checker_s_words() {
     // The progress line of a student who has done lessons 01 to 03 and the TIR test.
     let mut verdicts = vec![Verdict::NotStarted; EXERCISES.len()];
     verdicts[..7].fill(Verdict::Passed);
-    let said = progress(&verdicts);
+    // The check then counts the README questions answered right.
+    let said = format!("{}; README questions: ", progress(&verdicts));
     assert!(
-        readme.contains(&format!("\"{said}\"")),
+        readme.contains(&format!("\"{said}")),
         "the README does not quote {said:?}"
     );
     let (width, height) = SIZE;
