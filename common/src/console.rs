@@ -211,6 +211,17 @@ where
 mod tests {
     use super::*;
 
+    /// JSON for a terminal: DEL and the C1 controls as `\uXXXX`, everything else as it was.
+    #[test]
+    fn json_text_escapes_del_and_c1_controls_only() {
+        assert_eq!(
+            json_text("{\"name\":\"a\u{7f}b\u{9b}c é\"}"),
+            "{\"name\":\"a\\u007fb\\u009bc é\"}"
+        );
+        assert_eq!(json_text("[1, 2]"), "[1, 2]");
+        assert_eq!(json_text(""), "");
+    }
+
     #[test]
     fn control_characters_are_escaped_and_newlines_kept() {
         assert_eq!(printable("plain ñ text\nnext"), "plain ñ text\nnext");

@@ -179,6 +179,44 @@ mod tests {
         crate::scene_file::unchecked_scene(&text)
     }
 
+    /// Pairs overlap when their centres are closer than their radii added, not when they only
+    /// touch or lie apart along x or along y; the sweep finds a pair whatever the order listed.
+    #[test]
+    fn overlapping_pairs_are_those_closer_than_their_radii() {
+        let scene = balls(&[
+            ([0.0, 0.0, 0.0], 1.0),
+            ([1.5, 0.0, 0.0], 1.0),  // overlaps 0
+            ([3.5, 0.0, 0.0], 1.0),  // touches 1 only: no pair
+            ([0.0, 1.9, 0.0], 1.0),  // overlaps 0 (along y), not 1 (2.42 apart)
+            ([-3.0, 0.0, 0.0], 1.0), // apart from all
+            ([1.5, 0.0, 1.0], 0.1),  // inside 1
+        ]);
+        let mut pairs = overlapping_pairs(&scene, &[0, 1, 2, 3, 4, 5]);
+        pairs.sort();
+        assert_eq!(pairs, [(0, 1), (0, 3), (1, 5)]);
+        let mut reversed = overlapping_pairs(&scene, &[5, 4, 3, 2, 1, 0]);
+        reversed.sort();
+        assert_eq!(reversed, pairs);
+        assert_eq!(overlapping_pairs(&scene, &[2, 4]), []);
+    }
+
+    /// The middle of an overlap lies on the line between the centres, half-way across the part
+    /// both cover; concentric spheres have none.
+    #[test]
+    fn the_middle_of_an_overlap_is_half_way_across_it() {
+        let scene = balls(&[
+            ([1.0, 2.0, 3.0], 2.0),
+            ([1.0, 5.0, 3.0], 2.0), // covers y 3 to 7; the first y 0 to 4: middle 3.5
+            ([1.0, 2.0, 3.0], 0.5), // concentric with the first
+            ([2.0, 2.0, 3.0], 0.5), // inside the first: covers x 1.5 to 2.5
+        ]);
+        let middle = |a, b| middle_of_overlap(&scene, a, b);
+        assert_eq!(middle(0, 1), Some(DVec3::new(1.0, 3.5, 3.0)));
+        assert_eq!(middle(1, 0), Some(DVec3::new(1.0, 3.5, 3.0)));
+        assert_eq!(middle(0, 2), None);
+        assert_eq!(middle(0, 3), Some(DVec3::new(2.0, 2.0, 3.0)));
+    }
+
     #[test]
     fn nested_balls_are_deepest_at_the_innermost_centre() {
         let nine: Vec<_> = (0..9)
