@@ -206,6 +206,8 @@ pub fn run(args: Args) -> Result<()> {
     for (letter, stage, setup) in sides {
         let estimate = setup.estimate(&loaded, settings, &renderer);
         let name = label(letter, stage, setup);
+        // As the lessons refuse (`>=` would refuse an estimate of exactly --max-rays, which no
+        // sample of a render lands on: an equivalent mutant in effect).
         if estimate.rays > max_rays {
             let refused = TooCostly::new(estimate, max_rays)
                 .of(format!("{name}: this render"))
