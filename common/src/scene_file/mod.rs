@@ -42,8 +42,8 @@ impl Scene {
     /// Reads and validates the scene file at `path`.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let name = path.display().to_string();
-        let bytes =
-            read_scene_bytes(path).map_err(|message| SceneError::whole_file(&name, message))?;
+        let bytes = read_small_file(path, "scene file")
+            .map_err(|message| SceneError::whole_file(&name, message))?;
         let source = String::from_utf8(bytes).map_err(|err| {
             SceneError::whole_file(&name, format!("the scene file is not UTF-8 text ({err})"))
         })?;
@@ -76,18 +76,18 @@ impl Scene {
     }
 }
 
-/// The bytes of the scene file at `path`, if it is a regular file of at most
-/// [`MAX_SCENE_BYTES`]; otherwise what is wrong, in words.
+/// The bytes of the file at `path` (`what` it is: "scene file", "answers file"), if it is a
+/// regular file of at most [`MAX_SCENE_BYTES`]; otherwise what is wrong, in words.
 ///
 /// A named pipe would make `open` wait for a writer forever, so the kind of file is checked
 /// before opening; the file is opened without blocking all the same (the path could be
 /// swapped between the two looks) and checked again once open. The size is enforced by the
 /// reading itself, not by what the metadata says (a file can grow, `/proc` files say 0).
-fn read_scene_bytes(path: &Path) -> Result<Vec<u8>, String> {
+pub fn read_small_file(path: &Path, what: &str) -> Result<Vec<u8>, String> {
     use std::io::Read;
-    let cannot_read = |err: std::io::Error| format!("cannot read the scene file: {err}");
+    let cannot_read = |err: std::io::Error| format!("cannot read the {what}: {err}");
     let kind = std::fs::metadata(path).map_err(cannot_read)?.file_type();
-    refuse_unless_regular(kind)?;
+    refuse_unless_regular(kind, what)?;
     let mut options = std::fs::OpenOptions::new();
     options.read(true);
     #[cfg(unix)]
@@ -96,32 +96,31 @@ fn read_scene_bytes(path: &Path) -> Result<Vec<u8>, String> {
         options.custom_flags(libc::O_NONBLOCK);
     }
     let file = options.open(path).map_err(cannot_read)?;
-    refuse_unless_regular(file.metadata().map_err(cannot_read)?.file_type())?;
+    refuse_unless_regular(file.metadata().map_err(cannot_read)?.file_type(), what)?;
     let mut bytes = Vec::new();
     file.take(MAX_SCENE_BYTES + 1)
         .read_to_end(&mut bytes)
         .map_err(cannot_read)?;
     if bytes.len() as u64 > MAX_SCENE_BYTES {
         return Err(format!(
-            "the scene file is larger than {} bytes (1 MiB), the most a scene file may be",
-            MAX_SCENE_BYTES
+            "the {what} is larger than {MAX_SCENE_BYTES} bytes (1 MiB), the most a {what} may be"
         ));
     }
     Ok(bytes)
 }
 
 /// Ok for a regular file (a symbolic link is followed first); otherwise says what it is.
-fn refuse_unless_regular(kind: std::fs::FileType) -> Result<(), String> {
+fn refuse_unless_regular(kind: std::fs::FileType, what: &str) -> Result<(), String> {
     if kind.is_file() {
         return Ok(());
     }
-    let what = if kind.is_dir() {
+    let kind = if kind.is_dir() {
         "a folder"
     } else {
         special_file_kind(kind)
     };
     Err(format!(
-        "cannot read the scene file: it is {what}, not a regular file"
+        "cannot read the {what}: it is {kind}, not a regular file"
     ))
 }
 

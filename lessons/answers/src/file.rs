@@ -16,9 +16,16 @@ use crate::question::{Given, Kind, Question};
 pub fn read(path: &Path, questions: &[Question]) -> Vec<Given> {
     let name = display_path(path);
     let everywhere = |message: String| vec![Given::Unreadable(message); questions.len()];
-    let source = match std::fs::read_to_string(path) {
-        Ok(source) => source,
-        Err(err) => return everywhere(format!("{name}: cannot be read: {err}")),
+    // As a scene file is read: a regular file of at most 1 MiB (a named pipe or /dev/zero
+    // would wait or read forever), in UTF-8.
+    let bytes = match common::scene_file::read_small_file(path, "answers file") {
+        Ok(bytes) => bytes,
+        Err(message) => return everywhere(format!("{name}: {message}")),
+    };
+    let Ok(source) = String::from_utf8(bytes) else {
+        return everywhere(format!(
+            "{name}: cannot read the answers file: it is not UTF-8 text"
+        ));
     };
     let table: BTreeMap<String, Spanned<Value>> = match toml::from_str(&source) {
         Ok(table) => table,

@@ -233,6 +233,41 @@ fn a_key_that_is_no_question_and_a_missing_file_are_said() {
     }
 }
 
+/// A named pipe, a device, a folder, a file over 1 MiB or not UTF-8 as the answers file is
+/// refused at once, saying what it is, as a scene file would be: never a wait for a writer
+/// that never comes, nor a read that never ends.
+#[test]
+fn an_answers_file_that_is_not_a_small_text_file_is_refused_at_once() {
+    let dir = scratch("not-a-file");
+    let fifo = dir.path().join("pipe.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let large = write(dir.path(), "large.toml", &"# a comment\n".repeat(100_000));
+    let binary = dir.path().join("binary.toml");
+    std::fs::write(&binary, [0xff, 0xfe, b'q']).unwrap();
+    let cases = [
+        (fifo, "it is a named pipe (FIFO), not a regular file"),
+        ("/dev/zero".into(), "it is a device, not a regular file"),
+        (
+            dir.path().to_path_buf(),
+            "it is a folder, not a regular file",
+        ),
+        (large, "larger than 1048576 bytes (1 MiB)"),
+        (binary, "it is not UTF-8 text"),
+    ];
+    for (path, says) in cases {
+        for outcome in outcomes(&check_file(4, &path).unwrap()) {
+            assert!(
+                matches!(outcome, Outcome::Unreadable { error } if error.contains(says)),
+                "{path:?}: {outcome:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn a_lesson_that_does_not_exist_is_an_error() {
     for lesson in [0, 7, 99] {
