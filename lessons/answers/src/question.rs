@@ -126,12 +126,15 @@ impl Question {
         explanation: String,
     ) -> Outcome {
         // The answer is compared with the measurement as written, so a tolerance of 0.5 lets
-        // through 0.5 off (plus the rounding of the measurement's own f32 arithmetic).
+        // through 0.5 off (plus the rounding of the measurement's own f32 arithmetic; how much
+        // slack that is, a millionth or a nanounit more or less, no answer a person writes
+        // can tell, so those mutants are equivalent in effect).
         let off = value - right;
         if off.abs() <= tolerance * (1.0 + 1e-6) + 1e-9 {
             return Outcome::Right { explanation };
         }
         // Which way, and whether it is near: never by how much, which would give it away.
+        // (`off` is never 0 here, so `>=` would read the same: an equivalent mutant.)
         let direction = if off > 0.0 { "Too high" } else { "Too low" };
         let near = if off.abs() <= NEAR * tolerance {
             ", but near"

@@ -268,6 +268,42 @@ fn an_answers_file_that_is_not_a_small_text_file_is_refused_at_once() {
     }
 }
 
+/// What a wrong or unreadable answer is told, in its words: far is not "near", an exact
+/// count "must be exact", an infinite number or a word where a number in degrees goes is no
+/// number, and a choice not listed is told the choices.
+#[test]
+fn a_wrong_or_unreadable_answer_is_told_what_is_expected() {
+    let dir = scratch("told");
+    let told = |lesson: u32, text: &str, question: usize| {
+        let path = write(dir.path(), "told.toml", text);
+        match &check_file(lesson, &path).unwrap()[question].outcome {
+            Outcome::Wrong { why } => why.clone(),
+            Outcome::Unreadable { error } => error.clone(),
+            other => panic!("{text}: {other:?}"),
+        }
+    };
+    // 04.1 is a fraction to 0.01, and far below any right answer at 10.
+    let far = told(4, "q1 = 10.0\n", 0);
+    assert!(far.starts_with("Too high (right is within 0.01)"), "{far}");
+    let exact = told(4, "q4 = 1000000000\n", 3);
+    assert!(exact.starts_with("Too high (it must be exact)"), "{exact}");
+    let infinite = told(4, "q1 = inf\n", 0);
+    assert!(
+        infinite.contains("the answer is a finite number"),
+        "{infinite}"
+    );
+    let degrees = told(3, "q2 = \"forty\"\n", 1);
+    assert!(
+        degrees.contains("the answer is a number in degrees, written without quotes"),
+        "{degrees}"
+    );
+    let choice = told(4, "q2 = \"maybe\"\n", 1);
+    assert!(
+        choice.contains(r#"the answer is one of "picture", "circle", "both" or "neither""#),
+        "{choice}"
+    );
+}
+
 #[test]
 fn a_lesson_that_does_not_exist_is_an_error() {
     for lesson in [0, 7, 99] {
