@@ -176,3 +176,24 @@ impl Seeded {
 pub fn close(a: f32, b: f32, tolerance: f32) -> bool {
     (a - b).abs() <= tolerance * a.abs().max(b.abs()).max(1.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The messages' words for vectors, counts and angles.
+    #[test]
+    fn messages_write_vectors_counts_and_angles_as_a_person_reads_them() {
+        assert_eq!(v(Vec3::new(-0.0, 1.0, 0.5)), "(0.0000, 1.0000, 0.5000)");
+        assert_eq!(v(Vec3::new(-0.25, 0.0, 2.0)), "(-0.2500, 0.0000, 2.0000)");
+        assert_eq!(count(1, "reflection"), "1 reflection");
+        assert_eq!(count(3, "reflection"), "3 reflections");
+        assert_eq!(count(0, "bounce"), "0 bounces");
+        let thirty = at_angle(30.0);
+        assert!((thirty - Vec3::new(0.5, -(0.75f32).sqrt(), 0.0)).length() < 1e-6);
+        assert!(
+            (at_angle(0.0) - Vec3::NEG_Y).length() < 1e-7,
+            "straight down"
+        );
+    }
+}
