@@ -148,7 +148,8 @@ impl Seeded {
         Seeded(seed.max(1))
     }
 
-    /// A number in `[lo, hi)`.
+    /// A number in `[lo, hi)`. (Which sequence it makes matters to no check, only that it is
+    /// the same every run: mutants of the shifts and xors that keep it in range are equivalent.)
     pub fn uniform(&mut self, lo: f32, hi: f32) -> f32 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
