@@ -103,7 +103,8 @@ fn unit_words(unit: &str) -> String {
     }
 }
 
-/// `"a", "b" or "c"`.
+/// `"a", "b" or "c"`. (Every question has two choices or more, so the guard against a list of
+/// one made always true reads the same: an equivalent mutant.)
 fn listed(options: &[&str]) -> String {
     let quoted: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
     match quoted.split_last() {
