@@ -53,8 +53,8 @@ impl Gauge {
 
 /// A progress line, `seconds` into the run called `what` ("rendering", "lesson02_epsilon:
 /// --sweep"): "rendering: 40 % of about 1.2e9 rays (78 % of the pixels) after 12.0 s, about
-/// 18.0 s to go". The time to go is the time so far times the rays still to go over the rays
-/// cast; past its estimate ([`Gauge::is_past`]), a run says so, and that its time to go is
+/// 18.0 s to go". The time to go is [`rest`]'s: the rate so far's, never less than the
+/// estimated time leaves; past its estimate ([`Gauge::is_past`]), a run says so, and that its time to go is
 /// not known. Without an estimate, the share of the parts done is the progress.
 pub fn progress_line(what: &str, gauge: &Gauge, seconds: f64) -> String {
     let share = |done: f64, all: f64| 100.0 * done / all.max(1.0);
